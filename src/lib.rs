@@ -6,6 +6,7 @@
 
 pub mod assets;
 pub mod error;
+pub mod glsl;
 pub mod gpu;
 pub mod harness;
 pub mod report;

@@ -1,6 +1,7 @@
 //! The GPU side: adapter and device, shader composition, pipelines, buffers and readback.
 
 pub mod parts;
+pub mod program;
 pub mod readback;
 pub mod render;
 pub mod resources;

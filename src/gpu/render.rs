@@ -8,6 +8,7 @@ use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
 use crate::gpu::parts::{edge_quad_ranges, surface_parts};
+use crate::gpu::program::{Program, ShaderSet, Stages};
 pub(crate) use crate::gpu::resources::{cleared_depth, target};
 pub use crate::gpu::resources::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture,
@@ -158,8 +159,13 @@ pub(crate) const EDGE_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3];
 
 impl Renderer {
-    /// Compiles the pipelines from `sources` on `gpu`.
+    /// Compiles the pipelines from the WGSL `sources` on `gpu`.
     pub fn new(gpu: &Gpu, sources: &ShaderSources) -> Result<Renderer> {
+        Renderer::from_set(gpu, &ShaderSet::Wgsl(sources.clone()))
+    }
+
+    /// Compiles the pipelines from `shaders` (WGSL or the course's GLSL) on `gpu`.
+    pub fn from_set(gpu: &Gpu, shaders: &ShaderSet) -> Result<Renderer> {
         let device = &gpu.device;
         let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
         let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -183,13 +189,11 @@ impl Renderer {
         let artsy_pl = layout(&[&surface_layout, &ramp_layout]);
         let outline_pl = layout(&[&outline_layout]);
 
-        let surface = |module: Module, fs: &str, pl: &wgpu::PipelineLayout| -> Result<_> {
-            let m = compile(gpu, sources, module)?;
+        let surface = |program: Program, pl: &wgpu::PipelineLayout| -> Result<_> {
+            let stages = shaders.stages(gpu, program)?;
             Ok(pipeline(
                 gpu,
-                &m,
-                "vs_surface",
-                fs,
+                &stages,
                 pl,
                 &MESH_ATTRIBUTES,
                 24,
@@ -197,16 +201,14 @@ impl Renderer {
                 &COLOR_TARGET,
             ))
         };
-        let unlit = surface(Module::Unlit, "fs_unlit", &surface_pl)?;
-        let phong = surface(Module::Phong, "fs_phong", &surface_pl)?;
-        let artsy = surface(Module::Artsy, "fs_artsy", &artsy_pl)?;
-        let om = compile(gpu, sources, Module::Outline)?;
+        let unlit = surface(Program::Unlit, &surface_pl)?;
+        let phong = surface(Program::Phong, &surface_pl)?;
+        let artsy = surface(Program::Artsy, &artsy_pl)?;
+        let om = shaders.stages(gpu, Program::Outline)?;
         let stride = std::mem::size_of::<EdgeVertex>() as u64;
         let outline = pipeline(
             gpu,
             &om,
-            "vs_outline",
-            "fs_outline",
             &outline_pl,
             &EDGE_ATTRIBUTES,
             stride,
@@ -446,9 +448,7 @@ pub(crate) const COLOR_TARGET: [Option<wgpu::ColorTargetState>; 1] =
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pipeline(
     gpu: &Gpu,
-    module: &wgpu::ShaderModule,
-    vs: &str,
-    fs: &str,
+    stages: &Stages,
     layout: &wgpu::PipelineLayout,
     attributes: &[wgpu::VertexAttribute],
     stride: u64,
@@ -457,11 +457,11 @@ pub(crate) fn pipeline(
 ) -> wgpu::RenderPipeline {
     gpu.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(fs),
+            label: Some(stages.fs),
             layout: Some(layout),
             vertex: wgpu::VertexState {
-                module,
-                entry_point: Some(vs),
+                module: &stages.vertex,
+                entry_point: Some(stages.vs),
                 compilation_options: Default::default(),
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: stride,
@@ -497,8 +497,8 @@ pub(crate) fn pipeline(
             }),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module,
-                entry_point: Some(fs),
+                module: &stages.fragment,
+                entry_point: Some(stages.fs),
                 compilation_options: Default::default(),
                 targets,
             }),

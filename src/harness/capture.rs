@@ -5,12 +5,14 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
+use crate::gpu::program::{Program, ShaderSet};
 use crate::gpu::readback::read_buffer;
 use crate::gpu::render::{
-    cleared_depth, compile, pipeline, read_texture, target, GpuModel, GpuRamps, Renderer, Style,
+    cleared_depth, pipeline, read_texture, target, GpuModel, GpuRamps, Renderer, Style,
     COLOR_TARGET, DEPTH_FORMAT, EDGE_ATTRIBUTES, MESH_ATTRIBUTES,
 };
-use crate::gpu::shaders::{Module, ShaderSources};
+use crate::gpu::shaders::ShaderSources;
+use crate::gpu::Gpu;
 use crate::reference::cases::{OutlineResult, SENTINEL_WORD};
 use crate::reference::edge_mesh::EdgeVertex;
 use crate::reference::scene::Scene;
@@ -40,11 +42,17 @@ pub struct Capture<'r> {
     phong: wgpu::RenderPipeline,
     artsy: wgpu::RenderPipeline,
     outline: Option<(wgpu::RenderPipeline, wgpu::BindGroupLayout)>,
+    outline_decisions: bool,
 }
 
 impl<'r> Capture<'r> {
-    /// Compiles the capture pipelines from `sources` (the same sources as `renderer`'s).
+    /// Compiles the capture pipelines from the WGSL `sources` (the same as `renderer`'s).
     pub fn new(renderer: &'r Renderer, sources: &ShaderSources) -> Result<Capture<'r>> {
+        Capture::from_set(renderer, &ShaderSet::Wgsl(sources.clone()))
+    }
+
+    /// Compiles the capture pipelines from `shaders` (the same as `renderer`'s).
+    pub fn from_set(renderer: &'r Renderer, shaders: &ShaderSet) -> Result<Capture<'r>> {
         let gpu = &renderer.gpu;
         let device = &gpu.device;
         let layout = |groups: &[&wgpu::BindGroupLayout]| {
@@ -61,25 +69,22 @@ impl<'r> Capture<'r> {
             write_mask: wgpu::ColorWrites::ALL,
         });
         let targets = [float.clone(), float.clone(), float];
-        let module = compile(gpu, sources, Module::Capture)?;
         let pl = layout(&[&renderer.surface_layout, &renderer.ramp_layout]);
-        let surface = |fs| {
-            pipeline(
+        let surface = |program| -> Result<_> {
+            Ok(pipeline(
                 gpu,
-                &module,
-                "vs_surface",
-                fs,
+                &shaders.stages(gpu, program)?,
                 &pl,
                 &MESH_ATTRIBUTES,
                 24,
                 false,
                 &targets,
-            )
+            ))
         };
-        let phong = surface("fs_phong_capture");
-        let artsy = surface("fs_artsy_capture");
+        let phong = surface(Program::PhongCapture)?;
+        let artsy = surface(Program::ArtsyCapture)?;
         let outline = if gpu.has(wgpu::Features::VERTEX_WRITABLE_STORAGE) {
-            let m = compile(gpu, sources, Module::OutlineCapture)?;
+            let m = shaders.stages(gpu, Program::OutlineCapture)?;
             let results = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("outline capture"),
                 entries: &[wgpu::BindGroupLayoutEntry {
@@ -95,17 +100,7 @@ impl<'r> Capture<'r> {
             });
             let pl = layout(&[&renderer.outline_layout, &results]);
             let stride = size_of::<EdgeVertex>() as u64;
-            let p = pipeline(
-                gpu,
-                &m,
-                "vs_outline_capture",
-                "fs_outline",
-                &pl,
-                &EDGE_ATTRIBUTES,
-                stride,
-                true,
-                &COLOR_TARGET,
-            );
+            let p = pipeline(gpu, &m, &pl, &EDGE_ATTRIBUTES, stride, true, &COLOR_TARGET);
             Some((p, results))
         } else {
             None
@@ -116,6 +111,7 @@ impl<'r> Capture<'r> {
             phong,
             artsy,
             outline,
+            outline_decisions: shaders.outline_writes_decisions(),
         })
     }
 
@@ -212,9 +208,22 @@ impl<'r> Capture<'r> {
         })
     }
 
+    /// The device.
+    pub fn gpu(&self) -> &Gpu {
+        &self.renderer.gpu
+    }
+
     /// Whether the adapter can capture the outline vertex stage (vertex-stage storage writes).
     pub fn can_capture_outline(&self) -> bool {
         self.outline.is_some()
+    }
+
+    /// Whether [`Capture::outline`] returns the vertex stage's own silhouette decision and
+    /// displaced position (artrender's WGSL interface), or only its clip-space position (the
+    /// course's GLSL, whose `outline.vert` exposes nothing else; the rest of each result keeps
+    /// the sentinel).
+    pub fn outline_decisions(&self) -> bool {
+        self.outline_decisions
     }
 
     /// Draws the edge mesh with the real outline vertex stage and returns what it decided for

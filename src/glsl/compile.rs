@@ -1,0 +1,111 @@
+//! Compiling the translated GLSL with naga's GLSL front end, errors mapped back to the
+//! student's own file and line.
+
+use std::borrow::Cow;
+
+use crate::error::{Error, Result};
+use crate::glsl::translate::{translate, Mode, Stage, Translated};
+use crate::glsl::{GlslFile, GlslSources};
+use crate::gpu::Gpu;
+
+/// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
+/// with their locations.
+#[derive(Clone, Debug)]
+pub struct CompiledStage {
+    /// The validated module.
+    pub module: naga::Module,
+    /// A vertex stage's outputs (name, location); empty for a fragment stage.
+    pub outputs: Vec<(String, u32)>,
+}
+
+/// `file:line:column` in the student's file for a location in the translated text.
+fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> String {
+    match loc.map(|l| (t.original_line(l.line_number), l)) {
+        Some((Some(line), l)) => format!("{origin}:{line}:{}", l.line_position),
+        // A line the translation added: name the file, and say so.
+        Some((None, l)) => format!("{origin} (translated line {})", l.line_number),
+        None => origin.to_string(),
+    }
+}
+
+/// Translates and compiles one file for `mode`; `varyings` are the vertex stage's outputs for a
+/// fragment stage. Every error names the student's `file:line:column`.
+pub fn compile_stage(
+    sources: &GlslSources,
+    file: GlslFile,
+    mode: Mode,
+    varyings: &[(String, u32)],
+) -> Result<CompiledStage> {
+    let origin = sources.origin(file);
+    let t = translate(sources.source(file), file.stage(), mode, varyings).map_err(|e| {
+        Error::Shader {
+            location: format!("{origin}:{}:{}", e.line, e.column),
+            message: e.message,
+        }
+    })?;
+    let stage = match file.stage() {
+        Stage::Vertex => naga::ShaderStage::Vertex,
+        Stage::Fragment => naga::ShaderStage::Fragment,
+    };
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&naga::front::glsl::Options::from(stage), &t.text)
+        .map_err(|errors| {
+            let first = errors.errors.first();
+            Error::Shader {
+                location: locate(&origin, &t, first.and_then(|e| e.location(&t.text))),
+                message: first.map_or_else(|| "does not compile".into(), |e| e.kind.to_string()),
+            }
+        })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| {
+        let mut message = e.as_inner().to_string();
+        let mut source = std::error::Error::source(e.as_inner());
+        while let Some(s) = source {
+            message.push_str(&format!(": {s}"));
+            source = s.source();
+        }
+        Error::Shader {
+            location: locate(&origin, &t, e.location(&t.text)),
+            message,
+        }
+    })?;
+    Ok(CompiledStage {
+        module,
+        outputs: t.outputs,
+    })
+}
+
+/// Creates the device's shader module from a compiled stage, inside an error scope so a
+/// driver's refusal is an error, never a panic.
+pub fn shader_module(gpu: &Gpu, label: &str, stage: CompiledStage) -> Result<wgpu::ShaderModule> {
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(stage.module)),
+        });
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(Error::Shader {
+            location: label.to_string(),
+            message: e.to_string(),
+        }),
+        None => Ok(module),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_solution_compiles_in_every_mode() {
+        GlslSources::solution()
+            .check()
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}

@@ -1,0 +1,233 @@
+//! The shading check of a student's fragment shaders on arbitrary inputs, with no function
+//! boundary to call: each case is one pixel of a full-screen draw of the student's own
+//! `phong.frag` or `artsy.frag`, translated in [`Mode::Kernel`] so that its inputs and uniforms
+//! are set from a buffer of cases at the pixel's index. The colour comes back as bit patterns.
+
+use wgpu::util::DeviceExt;
+
+use crate::error::Result;
+use crate::glsl::compile::{compile_stage, shader_module};
+use crate::glsl::{GlslFile, GlslSources, Mode};
+use crate::gpu::render::{
+    ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
+};
+use crate::gpu::Gpu;
+use crate::reference::cases::{ShadingCase, ShadingResult, SENTINEL_WORD};
+use crate::reference::ramp::Ramp;
+
+/// The width of the case grid: case i is pixel (i mod WIDTH, i / WIDTH).
+pub const WIDTH: u32 = 256;
+
+/// Its target format: the colour's f32 bit patterns.
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// A full-screen triangle; the student's fragment stage has no inputs in kernel mode.
+const FULL_SCREEN: &str = "@vertex
+fn vs_full_screen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
+    let p = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4f(p * 2.0 - 1.0, 0.0, 1.0);
+}";
+
+/// The student's Phong and artsy fragment stages as shading kernels.
+#[derive(Debug)]
+pub struct GlslKernel {
+    gpu: Gpu,
+    phong: wgpu::RenderPipeline,
+    artsy: wgpu::RenderPipeline,
+    cases_layout: wgpu::BindGroupLayout,
+    ramp_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+}
+
+impl GlslKernel {
+    /// Translates and compiles `phong.frag` and `artsy.frag` of `sources` as kernels.
+    pub fn new(gpu: &Gpu, sources: &GlslSources) -> Result<GlslKernel> {
+        let device = &gpu.device;
+        let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glsl kernel cases"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let ramp_layout = ramp_layout(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glsl kernel"),
+            bind_group_layouts: &[Some(&cases_layout), Some(&ramp_layout)],
+            immediate_size: 0,
+        });
+        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("full screen"),
+            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN.into()),
+        });
+        let pipeline = |file: GlslFile| -> Result<wgpu::RenderPipeline> {
+            let stage = compile_stage(sources, file, Mode::Kernel { width: WIDTH }, &[])?;
+            let fragment = shader_module(gpu, file.file_name(), stage)?;
+            Ok(
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(file.file_name()),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &vertex,
+                        entry_point: Some("vs_full_screen"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &fragment,
+                        entry_point: Some("main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: FORMAT,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                }),
+            )
+        };
+        let phong = pipeline(GlslFile::PhongFrag)?;
+        let artsy = pipeline(GlslFile::ArtsyFrag)?;
+        gpu.take_error()?;
+        Ok(GlslKernel {
+            gpu: gpu.clone(),
+            phong,
+            artsy,
+            cases_layout,
+            ramp_layout,
+            sampler: ramp_sampler(device),
+        })
+    }
+
+    /// The device.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// The most cases one draw takes: rows of [`WIDTH`] that fit one storage binding and one
+    /// texture.
+    fn rows_per_draw(&self) -> u32 {
+        let limits = self.gpu.device.limits();
+        let by_binding = limits.max_storage_buffer_binding_size
+            / (WIDTH as u64 * size_of::<ShadingCase>() as u64);
+        (by_binding as u32)
+            .min(limits.max_texture_dimension_2d)
+            .max(1)
+    }
+
+    /// Shades every case with the student's `phong.frag` and `artsy.frag`. Only the colours are
+    /// observed: the other fields of each result keep the sentinel.
+    pub fn run_shading(
+        &self,
+        cases: &[ShadingCase],
+        diffuse: &Ramp,
+        specular: &Ramp,
+    ) -> Result<Vec<ShadingResult>> {
+        let d = ramp_texture(&self.gpu, diffuse);
+        let s = ramp_texture(&self.gpu, specular);
+        let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
+        let per_draw = (self.rows_per_draw() * WIDTH) as usize;
+        let sentinel = f32::from_bits(SENTINEL_WORD);
+        let mut out = Vec::with_capacity(cases.len());
+        for chunk in cases.chunks(per_draw) {
+            let phong = self.draw(&self.phong, chunk, &ramps)?;
+            let artsy = self.draw(&self.artsy, chunk, &ramps)?;
+            out.extend(phong.iter().zip(&artsy).map(|(p, a)| ShadingResult {
+                n_dot_l: sentinel,
+                h_dot_n: sentinel,
+                specular: sentinel,
+                diffuse_coord: sentinel,
+                specular_coord: sentinel,
+                _pad: [sentinel; 3],
+                phong: *p,
+                artsy: *a,
+            }));
+        }
+        Ok(out)
+    }
+
+    /// One full-screen draw over `cases` (padded to whole rows with copies of the first case,
+    /// whose pixels are not read).
+    fn draw(
+        &self,
+        pipeline: &wgpu::RenderPipeline,
+        cases: &[ShadingCase],
+        ramps: &wgpu::BindGroup,
+    ) -> Result<Vec<[f32; 4]>> {
+        let gpu = &self.gpu;
+        gpu.check_alive()?;
+        let device = &gpu.device;
+        let rows = (cases.len() as u32).div_ceil(WIDTH).max(1);
+        let mut padded = cases.to_vec();
+        padded.resize((rows * WIDTH) as usize, cases[0]);
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("glsl kernel cases"),
+            contents: bytemuck::cast_slice(&padded),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("glsl kernel cases"),
+            layout: &self.cases_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: buffer.as_entire_binding(),
+            }],
+        });
+        let size = wgpu::Extent3d {
+            width: WIDTH,
+            height: rows,
+            depth_or_array_layers: 1,
+        };
+        let texture = target(
+            device,
+            size,
+            FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let view = texture.create_view(&Default::default());
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("glsl kernel"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        // The sentinel: a pixel the student's shader never wrote cannot pass.
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: f64::from(SENTINEL_WORD),
+                            g: f64::from(SENTINEL_WORD),
+                            b: f64::from(SENTINEL_WORD),
+                            a: f64::from(SENTINEL_WORD),
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.set_bind_group(1, ramps, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        let bytes = read_texture(gpu, &mut encoder, &texture, size, 16)?;
+        let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+        colours.truncate(cases.len());
+        Ok(colours)
+    }
+}

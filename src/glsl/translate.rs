@@ -1,0 +1,1046 @@
+//! The translation step: the course's GLSL dialect brought to what naga's GLSL front end takes.
+//!
+//! The course's files are `#version 330` with loose `uniform` declarations, `in`/`out`
+//! variables without locations and combined `sampler2D` uniforms. naga takes `#version 450`
+//! with uniforms in blocks that have a binding, varyings with locations, and separate textures
+//! and samplers. The translation:
+//!
+//! - rewrites the `#version` line to `#version 450`;
+//! - removes each loose uniform declaration and declares the uniform instead as a member of a
+//!   block with the layout of artrender's `Frame` (group 0, binding 0) or `Shading` (group 0,
+//!   binding 1) uniform structs, in their order, so the renderer's own uniform buffers feed the
+//!   student's shader; members the file does not declare are named `artrender_unused_*`;
+//! - declares each `sampler2D` as a `texture2D` of the ramp group (group 1) and one shared
+//!   `sampler`, and `#define`s the student's name as `sampler2D(texture, sampler)`;
+//! - gives vertex inputs without a location the course app's location for their name, and
+//!   assigns varying locations by name (the vertex stage's outputs, in declaration order, with
+//!   `position_in_eye_space` at 0 and `normal_in_eye_space` at 1), the fragment output location 0.
+//!
+//! Everything added goes on lines after the `#version` line; every other line keeps its number,
+//! so [`Translated::original_line`] maps any error back to the student's own line.
+//!
+//! Two further modes let the harness look inside the student's stages without any change to
+//! their file: the student's `main` is renamed by a `#define` and called from a `main` the
+//! translation appends, which then writes what the harness reads (see [`Mode`]).
+
+use std::fmt;
+
+/// The stage a file is compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// A vertex shader (`.vert`).
+    Vertex,
+    /// A fragment shader (`.frag`).
+    Fragment,
+}
+
+/// What the translated shader does beside the student's own code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Exactly what the course app runs.
+    Render,
+    /// Fragment: writes the student's colour and the interpolated `position_in_eye_space` and
+    /// `normal_in_eye_space` it shaded, as bit patterns, to three `Rgba32Uint` targets.
+    /// Vertex: also writes `gl_Position` into a storage buffer (group 1, binding 0) at the
+    /// vertex's index, in the layout of artrender's `OutlineResult` (only `clip` is written).
+    Capture,
+    /// Fragment only: the student's inputs and uniforms become plain variables that the appended
+    /// `main` sets from a buffer of shading cases (group 0, binding 0) at the pixel's index
+    /// (`y · width + x`), so a full-screen draw runs the shading on arbitrary inputs. The colour
+    /// goes out as bit patterns to one `Rgba32Uint` target.
+    Kernel {
+        /// The width of the target in pixels.
+        width: u32,
+    },
+}
+
+/// A translation failure, at the student's line and column (1-based).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TranslateError {
+    /// The line in the student's file.
+    pub line: u32,
+    /// The column.
+    pub column: u32,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for TranslateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
+
+/// The translated text and how its lines map to the student's.
+#[derive(Clone, Debug)]
+pub struct Translated {
+    /// The GLSL naga compiles.
+    pub text: String,
+    /// The student's lines up to and including `#version`.
+    head: u32,
+    /// Lines the translation inserted after them.
+    inserted: u32,
+    /// The student's line count: lines past it were appended by the translation.
+    lines: u32,
+    /// A vertex stage's outputs and the locations they were given.
+    pub outputs: Vec<(String, u32)>,
+}
+
+impl Translated {
+    /// The student's line for a line of the translated text, or `None` for a line the
+    /// translation added.
+    pub fn original_line(&self, line: u32) -> Option<u32> {
+        let original = if line <= self.head {
+            line
+        } else if line <= self.head + self.inserted {
+            return None;
+        } else {
+            line - self.inserted
+        };
+        (original <= self.lines).then_some(original)
+    }
+}
+
+/// Where a uniform lives: its block (or the ramp group) and the types the course app's data
+/// can be read as.
+struct UniformSlot {
+    name: &'static str,
+    block: Block,
+    /// The course's type first; vec3 reads the first three components of a vec4 slot (std140
+    /// gives both a 16-byte alignment, so the offsets are the same).
+    types: &'static [&'static str],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Block {
+    Frame,
+    Shading,
+    Ramp,
+}
+
+/// The course app's uniforms, in the member order of `Frame` and `Shading`
+/// (shaders/common.wgsl).
+const UNIFORMS: [UniformSlot; 14] = [
+    slot("model_view_matrix", Block::Frame, &["mat4"]),
+    slot("normal_matrix", Block::Frame, &["mat4"]),
+    slot("proj_matrix", Block::Frame, &["mat4"]),
+    slot("thickness", Block::Frame, &["float"]),
+    slot("light_in_eye_space", Block::Shading, &["vec3", "vec4"]),
+    slot("Ia", Block::Shading, &["vec4", "vec3"]),
+    slot("Id", Block::Shading, &["vec4", "vec3"]),
+    slot("Is", Block::Shading, &["vec4", "vec3"]),
+    slot("ka", Block::Shading, &["vec4", "vec3"]),
+    slot("kd", Block::Shading, &["vec4", "vec3"]),
+    slot("ks", Block::Shading, &["vec4", "vec3"]),
+    slot("s", Block::Shading, &["float"]),
+    slot("diffuse_ramp", Block::Ramp, &["sampler2D"]),
+    slot("specular_ramp", Block::Ramp, &["sampler2D"]),
+];
+
+const fn slot(name: &'static str, block: Block, types: &'static [&'static str]) -> UniformSlot {
+    UniformSlot { name, block, types }
+}
+
+/// The fields of a shading case (`ShadingCase` in shaders/common.wgsl) that feed each uniform
+/// or input of a fragment shader in [`Mode::Kernel`].
+const KERNEL_FIELDS: [(&str, &str); 10] = [
+    ("position_in_eye_space", "position_eye"),
+    ("normal_in_eye_space", "normal_eye"),
+    ("light_in_eye_space", "light"),
+    ("Ia", "ia"),
+    ("Id", "id"),
+    ("Is", "is"),
+    ("ka", "ka"),
+    ("kd", "kd"),
+    ("ks", "ks"),
+    ("s", "shininess"),
+];
+
+/// The course app's vertex attribute locations, by name.
+const ATTRIBUTES: [(&str, u32); 4] = [
+    ("vertex", 0),
+    ("normal", 1),
+    ("left_normal", 2),
+    ("right_normal", 3),
+];
+
+/// Varyings with a fixed location: the ones the fragment-capture pass reads.
+const FIXED_VARYINGS: [(&str, u32); 2] = [("position_in_eye_space", 0), ("normal_in_eye_space", 1)];
+
+/// One `in`, `out` or `uniform` declaration of a single variable.
+#[derive(Clone, Debug)]
+struct Decl {
+    storage: &'static str,
+    interpolation: Option<String>,
+    location: Option<u32>,
+    ty: String,
+    name: String,
+    line: u32,
+    column: u32,
+}
+
+/// A top-level statement: its byte range and what it declares.
+struct Statement {
+    start: usize,
+    end: usize,
+    decls: Vec<Decl>,
+}
+
+/// Comments replaced by spaces (newlines kept), so byte offsets and lines stay the same.
+fn strip_comments(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'/' && b.get(i + 1) == Some(&b'/') {
+            while i < b.len() && b[i] != b'\n' {
+                out.push(b' ');
+                i += 1;
+            }
+        } else if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
+            out.extend_from_slice(b"  ");
+            i += 2;
+            while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
+                out.push(if b[i] == b'\n' { b'\n' } else { b' ' });
+                i += 1;
+            }
+            if i < b.len() {
+                out.extend_from_slice(b"  ");
+                i += 2;
+            }
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    // Only ASCII bytes were replaced, each by one ASCII byte, and only outside multi-byte
+    // characters' continuation bytes (comment text is replaced whole), so this stays UTF-8.
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// (line, column), 1-based, of a byte offset.
+fn position(text: &str, offset: usize) -> (u32, u32) {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() as u32 + 1;
+    let column = before.rfind('\n').map_or(offset, |n| offset - n - 1) as u32 + 1;
+    (line, column)
+}
+
+/// A token: an identifier or number, or one punctuation character.
+#[derive(Clone, Debug)]
+struct Token<'a> {
+    text: &'a str,
+    at: usize,
+}
+
+fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut i = start;
+    while i < end {
+        let c = b[i];
+        if c.is_ascii_whitespace() {
+            i += 1;
+        } else if c.is_ascii_alphanumeric() || c == b'_' || c == b'.' {
+            let s = i;
+            while i < end && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.') {
+                i += 1;
+            }
+            out.push(Token {
+                text: &code[s..i],
+                at: s,
+            });
+        } else {
+            let len = code[i..].chars().next().map_or(1, char::len_utf8);
+            out.push(Token {
+                text: &code[i..i + len],
+                at: i,
+            });
+            i += len;
+        }
+    }
+    out
+}
+
+/// Splits the code (comments and preprocessor lines blanked) into top-level statements: up to
+/// a `;` outside braces, or a function definition's closing brace.
+fn statements(code: &str) -> Vec<(usize, usize)> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    let mut depth = 0usize;
+    let mut function = false;
+    let mut parens = false;
+    for (i, &c) in b.iter().enumerate() {
+        if start.is_none() {
+            if c.is_ascii_whitespace() {
+                continue;
+            }
+            start = Some(i);
+            function = false;
+            parens = false;
+        }
+        match c {
+            b'(' if depth == 0 => parens = true,
+            b'{' => {
+                if depth == 0 && parens {
+                    function = true;
+                }
+                depth += 1;
+            }
+            b'}' => {
+                depth = depth.saturating_sub(1);
+                if depth == 0 && function {
+                    out.push((start.take().unwrap_or(i), i + 1));
+                }
+            }
+            b';' if depth == 0 => out.push((start.take().unwrap_or(i), i + 1)),
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((s, b.len()));
+    }
+    out
+}
+
+const INTERPOLATION: [&str; 4] = ["flat", "smooth", "noperspective", "centroid"];
+const PRECISION: [&str; 4] = ["highp", "mediump", "lowp", "invariant"];
+
+/// Parses one statement's declarations of `in`, `out` or `uniform` variables (none for any
+/// other statement).
+fn parse_statement(code: &str, start: usize, end: usize) -> Result<Vec<Decl>, TranslateError> {
+    let toks = tokens(code, start, end);
+    let err = |at: usize, message: String| {
+        let (line, column) = position(code, at);
+        TranslateError {
+            line,
+            column,
+            message,
+        }
+    };
+    let mut i = 0;
+    let mut location = None;
+    let mut interpolation = None;
+    let mut storage = None;
+    while i < toks.len() {
+        let t = toks[i].text;
+        if t == "layout" && toks.get(i + 1).is_some_and(|t| t.text == "(") {
+            let close = toks[i..]
+                .iter()
+                .position(|t| t.text == ")")
+                .map(|p| p + i)
+                .ok_or_else(|| err(toks[i].at, "unclosed layout(".into()))?;
+            let inner = &toks[i + 2..close];
+            for (k, t) in inner.iter().enumerate() {
+                if t.text == "location" && inner.get(k + 1).is_some_and(|t| t.text == "=") {
+                    location = inner.get(k + 2).and_then(|t| t.text.parse::<u32>().ok());
+                }
+            }
+            i = close + 1;
+        } else if INTERPOLATION.contains(&t) {
+            interpolation = Some(t.to_string());
+            i += 1;
+        } else if PRECISION.contains(&t) {
+            i += 1;
+        } else {
+            storage = match t {
+                "uniform" => Some("uniform"),
+                "in" => Some("in"),
+                "out" => Some("out"),
+                _ => None,
+            };
+            i += 1;
+            break;
+        }
+    }
+    let Some(storage) = storage else {
+        return Ok(Vec::new());
+    };
+    while toks.get(i).is_some_and(|t| PRECISION.contains(&t.text)) {
+        i += 1;
+    }
+    let Some(ty) = toks.get(i) else {
+        return Err(err(toks[0].at, format!("`{storage}` without a type")));
+    };
+    if toks.iter().any(|t| t.text == "{") {
+        return Err(err(
+            ty.at,
+            format!(
+                "`{storage}` blocks are not part of the course's dialect: declare each variable on its own (the translation gathers uniforms into blocks)"
+            ),
+        ));
+    }
+    i += 1;
+    let mut decls = Vec::new();
+    loop {
+        let Some(name) = toks.get(i) else {
+            return Err(err(
+                ty.at,
+                format!("`{storage} {}` without a name", ty.text),
+            ));
+        };
+        if !name
+            .text
+            .starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        {
+            return Err(err(
+                name.at,
+                format!("expected a name after `{}`, found `{}`", ty.text, name.text),
+            ));
+        }
+        let (line, column) = position(code, name.at);
+        decls.push(Decl {
+            storage,
+            interpolation: interpolation.clone(),
+            location,
+            ty: ty.text.to_string(),
+            name: name.text.to_string(),
+            line,
+            column,
+        });
+        match toks.get(i + 1).map(|t| t.text) {
+            Some(",") => i += 2,
+            Some(";") | None => break,
+            Some("[") => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!("`{}`: arrays are not supported here", name.text),
+                ))
+            }
+            Some("=") => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!(
+                        "`{}`: a {storage} variable cannot have an initialiser",
+                        name.text
+                    ),
+                ))
+            }
+            Some(other) => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!("unexpected `{other}` after `{}`", name.text),
+                ))
+            }
+        }
+    }
+    Ok(decls)
+}
+
+/// The declarations a replacement for `statement` writes, on one line.
+fn declare(decls: &[Decl], render: impl Fn(&Decl) -> String) -> String {
+    decls.iter().map(render).collect::<Vec<_>>().join(" ")
+}
+
+/// Translates one file of the course's dialect. `varyings` are the vertex stage's outputs
+/// (name, location), needed for a fragment stage in [`Mode::Render`] or [`Mode::Capture`].
+pub fn translate(
+    source: &str,
+    stage: Stage,
+    mode: Mode,
+    varyings: &[(String, u32)],
+) -> Result<Translated, TranslateError> {
+    let code = strip_comments(source);
+    let at = |line: u32, message: String| TranslateError {
+        line,
+        column: 1,
+        message,
+    };
+    // The #version line comes first; every preprocessor line is blanked for the statement scan.
+    let mut blanked = String::with_capacity(code.len());
+    let mut version_line = None;
+    let mut seen_code = false;
+    for (k, line) in code.split_inclusive('\n').enumerate() {
+        let n = k as u32 + 1;
+        let trimmed = line.trim_start();
+        if let Some(directive) = trimmed.strip_prefix('#') {
+            let words: Vec<&str> = directive.split_whitespace().collect();
+            if words.first() == Some(&"version") {
+                if seen_code || version_line.is_some() {
+                    return Err(at(n, "#version must come first, once".into()));
+                }
+                let v: u32 = words.get(1).and_then(|v| v.parse().ok()).unwrap_or(0);
+                if !(330..=460).contains(&v) {
+                    return Err(at(
+                        n,
+                        format!(
+                            "#version {}: the course's dialect is #version 330 (330 to 460 are taken)",
+                            words.get(1).unwrap_or(&"")
+                        ),
+                    ));
+                }
+                version_line = Some(n);
+            }
+            blanked.extend(line.chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+        } else {
+            if !trimmed.is_empty() {
+                seen_code = true;
+            }
+            blanked.push_str(line);
+        }
+    }
+    let Some(head) = version_line else {
+        return Err(at(
+            1,
+            "no #version line (the course's files start with #version 330)".into(),
+        ));
+    };
+
+    let mut stmts = Vec::new();
+    for (s, e) in statements(&blanked) {
+        stmts.push(Statement {
+            start: s,
+            end: e,
+            decls: parse_statement(&blanked, s, e)?,
+        });
+    }
+    let has_main = stmts.iter().any(|s| {
+        let t = tokens(&blanked, s.start, s.end);
+        t.windows(3)
+            .any(|w| w[0].text == "void" && w[1].text == "main" && w[2].text == "(")
+    });
+    if !has_main {
+        return Err(at(1, "no `void main()`".into()));
+    }
+
+    let wrap = mode != Mode::Render;
+    let mut prelude: Vec<String> = Vec::new();
+    if wrap {
+        prelude.push("#define main artrender_student_main".into());
+    }
+    let mut replacements: Vec<(usize, usize, String)> = Vec::new();
+    let mut uniforms: Vec<&Decl> = Vec::new();
+    let mut inputs: Vec<&Decl> = Vec::new();
+    let mut outputs_decl: Vec<&Decl> = Vec::new();
+    let mut outputs: Vec<(String, u32)> = Vec::new();
+    let kernel = matches!(mode, Mode::Kernel { .. });
+    if kernel && stage == Stage::Vertex {
+        return Err(at(1, "the kernel mode is for fragment shaders".into()));
+    }
+
+    for st in &stmts {
+        let Some(first) = st.decls.first() else {
+            continue;
+        };
+        let replacement = match first.storage {
+            "uniform" => {
+                for d in &st.decls {
+                    let slot = UNIFORMS.iter().find(|u| u.name == d.name).ok_or_else(|| {
+                        TranslateError {
+                            line: d.line,
+                            column: d.column,
+                            message: format!(
+                                "uniform `{}` is not one the course app sets (it sets {})",
+                                d.name,
+                                UNIFORMS.map(|u| u.name).join(", ")
+                            ),
+                        }
+                    })?;
+                    if !slot.types.contains(&d.ty.as_str()) {
+                        return Err(TranslateError {
+                            line: d.line,
+                            column: d.column,
+                            message: format!(
+                                "uniform `{}` is declared `{}`; the course app sets it as `{}`",
+                                d.name, d.ty, slot.types[0]
+                            ),
+                        });
+                    }
+                    if uniforms.iter().any(|u| u.name == d.name) {
+                        return Err(TranslateError {
+                            line: d.line,
+                            column: d.column,
+                            message: format!("uniform `{}` is declared twice", d.name),
+                        });
+                    }
+                    uniforms.push(d);
+                }
+                if kernel {
+                    // Plain variables, set from the case buffer by the appended main.
+                    let plain: Vec<&Decl> =
+                        st.decls.iter().filter(|d| d.ty != "sampler2D").collect();
+                    plain
+                        .iter()
+                        .map(|d| format!("{} {};", d.ty, d.name))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                } else {
+                    String::new()
+                }
+            }
+            "in" => {
+                for d in &st.decls {
+                    inputs.push(d);
+                }
+                match (stage, kernel) {
+                    (_, true) => declare(&st.decls, |d| format!("{} {};", d.ty, d.name)),
+                    (Stage::Vertex, false) => {
+                        let mut out = Vec::new();
+                        for d in &st.decls {
+                            let location = match d.location {
+                                Some(l) => l,
+                                None => ATTRIBUTES
+                                    .iter()
+                                    .find(|(n, _)| *n == d.name)
+                                    .map(|(_, l)| *l)
+                                    .ok_or_else(|| TranslateError {
+                                        line: d.line,
+                                        column: d.column,
+                                        message: format!(
+                                            "vertex input `{}` has no location and is not one of the course app's attributes ({})",
+                                            d.name,
+                                            ATTRIBUTES.map(|a| a.0).join(", ")
+                                        ),
+                                    })?,
+                            };
+                            out.push(format!(
+                                "layout(location = {location}) in {} {};",
+                                d.ty, d.name
+                            ));
+                        }
+                        out.join(" ")
+                    }
+                    (Stage::Fragment, false) => {
+                        let mut out = Vec::new();
+                        for d in &st.decls {
+                            let location = varyings
+                                .iter()
+                                .find(|(n, _)| *n == d.name)
+                                .map(|(_, l)| *l)
+                                .ok_or_else(|| TranslateError {
+                                    line: d.line,
+                                    column: d.column,
+                                    message: format!(
+                                        "fragment input `{}` is not an output of the vertex shader",
+                                        d.name
+                                    ),
+                                })?;
+                            out.push(format!(
+                                "layout(location = {location}) {}in {} {};",
+                                d.interpolation
+                                    .as_ref()
+                                    .map(|q| format!("{q} "))
+                                    .unwrap_or_default(),
+                                d.ty,
+                                d.name
+                            ));
+                        }
+                        out.join(" ")
+                    }
+                }
+            }
+            _ => match stage {
+                Stage::Vertex => {
+                    let mut out = Vec::new();
+                    for d in &st.decls {
+                        let fixed = FIXED_VARYINGS.iter().find(|(n, _)| *n == d.name);
+                        let location = match fixed {
+                            Some((_, l)) => *l,
+                            None => (FIXED_VARYINGS.len() as u32..)
+                                .find(|l| !outputs.iter().any(|(_, u)| u == l))
+                                .unwrap_or(0),
+                        };
+                        outputs.push((d.name.clone(), location));
+                        out.push(format!(
+                            "layout(location = {location}) {}out {} {};",
+                            d.interpolation
+                                .as_ref()
+                                .map(|q| format!("{q} "))
+                                .unwrap_or_default(),
+                            d.ty,
+                            d.name
+                        ));
+                    }
+                    out.join(" ")
+                }
+                Stage::Fragment => {
+                    for d in &st.decls {
+                        outputs_decl.push(d);
+                    }
+                    if wrap {
+                        declare(&st.decls, |d| format!("{} {};", d.ty, d.name))
+                    } else {
+                        declare(&st.decls, |d| {
+                            format!("layout(location = 0) out {} {};", d.ty, d.name)
+                        })
+                    }
+                }
+            },
+        };
+        // Keep every newline of the original statement, so later lines keep their numbers.
+        let keep: String = blanked[st.start..st.end]
+            .chars()
+            .filter(|c| *c == '\n')
+            .collect();
+        replacements.push((st.start, st.end, format!("{replacement}{keep}")));
+    }
+
+    if stage == Stage::Fragment {
+        match outputs_decl.as_slice() {
+            [d] if d.ty == "vec4" => {}
+            [d] => {
+                return Err(TranslateError {
+                    line: d.line,
+                    column: d.column,
+                    message: format!("the fragment output `{}` must be a vec4", d.name),
+                })
+            }
+            [] => return Err(at(1, "no fragment output (`out vec4 color;`)".into())),
+            [_, d, ..] => {
+                return Err(TranslateError {
+                    line: d.line,
+                    column: d.column,
+                    message: "a second fragment output: the course app draws to one colour".into(),
+                })
+            }
+        }
+    }
+
+    // The uniform blocks, in the layout of Frame and Shading, and the ramp bindings.
+    let block_of = |block: Block, binding: u32, name: &str| -> Option<String> {
+        if kernel || !uniforms.iter().any(|u| slot_of(&u.name).block == block) {
+            return None;
+        }
+        let members: Vec<String> = UNIFORMS
+            .iter()
+            .filter(|s| s.block == block)
+            .map(|s| match uniforms.iter().find(|u| u.name == s.name) {
+                Some(u) => format!("{} {};", u.ty, u.name),
+                None => format!("{} artrender_unused_{};", s.types[0], s.name),
+            })
+            .collect();
+        Some(format!(
+            "layout(set = 0, binding = {binding}, std140) uniform {name} {{ {} }};",
+            members.join(" ")
+        ))
+    };
+    prelude.extend(block_of(Block::Frame, 0, "ArtrenderFrame"));
+    prelude.extend(block_of(Block::Shading, 1, "ArtrenderShading"));
+    let samplers: Vec<&&Decl> = uniforms.iter().filter(|u| u.ty == "sampler2D").collect();
+    if !samplers.is_empty() {
+        prelude.push("layout(set = 1, binding = 2) uniform sampler artrender_ramp_sampler;".into());
+    }
+    for u in &samplers {
+        let binding = if u.name == "diffuse_ramp" { 0 } else { 1 };
+        prelude.push(format!(
+            "layout(set = 1, binding = {binding}) uniform texture2D artrender_{}_texture;",
+            u.name
+        ));
+        prelude.push(format!(
+            "#define {0} sampler2D(artrender_{0}_texture, artrender_ramp_sampler)",
+            u.name
+        ));
+    }
+
+    let appended = match (stage, mode) {
+        (_, Mode::Render) => String::new(),
+        (Stage::Fragment, Mode::Capture) => {
+            for (name, _) in FIXED_VARYINGS {
+                match inputs.iter().find(|d| d.name == name) {
+                    Some(d) if d.ty == "vec3" => {}
+                    Some(d) => {
+                        return Err(TranslateError {
+                            line: d.line,
+                            column: d.column,
+                            message: format!("`{name}` must be a vec3, as the course declares it"),
+                        })
+                    }
+                    None => {
+                        return Err(at(
+                            1,
+                            format!(
+                                "the fragment check reads the input `{name}`, which this file does not declare"
+                            ),
+                        ))
+                    }
+                }
+            }
+            format!(
+                "#undef main\n\
+                 layout(location = 0) out uvec4 artrender_color;\n\
+                 layout(location = 1) out uvec4 artrender_position;\n\
+                 layout(location = 2) out uvec4 artrender_normal;\n\
+                 void main() {{\n\
+                 \x20   artrender_student_main();\n\
+                 \x20   artrender_color = floatBitsToUint({});\n\
+                 \x20   artrender_position = floatBitsToUint(vec4(position_in_eye_space, 1.0));\n\
+                 \x20   artrender_normal = floatBitsToUint(vec4(normal_in_eye_space, 1.0));\n\
+                 }}\n",
+                outputs_decl[0].name
+            )
+        }
+        (Stage::Vertex, Mode::Capture) => "#undef main\n\
+             struct ArtrenderOutline { vec4 clip; vec3 displaced; uint silhouette; };\n\
+             layout(set = 1, binding = 0, std430) buffer ArtrenderResults { ArtrenderOutline artrender_results[]; };\n\
+             void main() {\n\
+             \x20   artrender_student_main();\n\
+             \x20   artrender_results[gl_VertexIndex].clip = gl_Position;\n\
+             }\n"
+            .to_string(),
+        (Stage::Fragment, Mode::Kernel { width }) => {
+            let mut sets = Vec::new();
+            for d in inputs.iter().chain(uniforms.iter().filter(|u| u.ty != "sampler2D")) {
+                let field = KERNEL_FIELDS
+                    .iter()
+                    .find(|(n, _)| *n == d.name)
+                    .map(|(_, f)| *f)
+                    .ok_or_else(|| TranslateError {
+                        line: d.line,
+                        column: d.column,
+                        message: format!(
+                            "the shading-kernel check supplies {}; it has no value for `{}`",
+                            KERNEL_FIELDS.map(|k| k.0).join(", "),
+                            d.name
+                        ),
+                    })?;
+                let swizzle = match d.ty.as_str() {
+                    "vec3" => ".xyz",
+                    "vec4" | "float" => "",
+                    other => {
+                        return Err(TranslateError {
+                            line: d.line,
+                            column: d.column,
+                            message: format!("`{}` has type `{other}`, expected vec3 or vec4", d.name),
+                        })
+                    }
+                };
+                sets.push(format!("    {} = c.{field}{swizzle};\n", d.name));
+            }
+            format!(
+                "#undef main\n\
+                 struct ArtrenderCase {{ vec4 position_eye; vec4 normal_eye; vec4 light; vec4 ia; vec4 id; vec4 is; vec4 ka; vec4 kd; vec4 ks; float shininess; }};\n\
+                 layout(set = 0, binding = 0, std430) readonly buffer ArtrenderCases {{ ArtrenderCase artrender_cases[]; }};\n\
+                 layout(location = 0) out uvec4 artrender_color;\n\
+                 void main() {{\n\
+                 \x20   ArtrenderCase c = artrender_cases[uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)];\n\
+                 {}\
+                 \x20   artrender_student_main();\n\
+                 \x20   artrender_color = floatBitsToUint({});\n\
+                 }}\n",
+                sets.concat(),
+                outputs_decl[0].name
+            )
+        }
+        (Stage::Vertex, Mode::Kernel { .. }) => unreachable!("refused above"),
+    };
+
+    // Apply: the #version line rewritten and the prelude after it, statements replaced in
+    // place, the appended main at the end.
+    let mut body = String::with_capacity(source.len() + 512);
+    let mut last = 0;
+    for (s, e, r) in &replacements {
+        body.push_str(&source[last..*s]);
+        body.push_str(r);
+        last = *e;
+    }
+    body.push_str(&source[last..]);
+    let lines = source.matches('\n').count() as u32 + u32::from(!source.ends_with('\n'));
+    let mut text = String::with_capacity(body.len() + 1024);
+    for (k, line) in body.split_inclusive('\n').enumerate() {
+        if k as u32 + 1 == head {
+            text.push_str("#version 450\n");
+            for p in &prelude {
+                text.push_str(p);
+                text.push('\n');
+            }
+        } else {
+            text.push_str(line);
+        }
+    }
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    text.push_str(&appended);
+    Ok(Translated {
+        text,
+        head,
+        inserted: prelude.len() as u32,
+        lines,
+        outputs,
+    })
+}
+
+fn slot_of(name: &str) -> &'static UniformSlot {
+    UNIFORMS
+        .iter()
+        .find(|u| u.name == name)
+        .expect("only known uniforms are kept")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const VERT: &str = "#version 330\n\
+        layout(location = 0) in vec3 vertex;\n\
+        in vec3 normal; // no location: the course app's\n\
+        uniform mat4 model_view_matrix, normal_matrix, proj_matrix;\n\
+        out vec3 position_in_eye_space;\n\
+        out vec3 extra, normal_in_eye_space;\n\
+        void main() { gl_Position = proj_matrix * model_view_matrix * vec4(vertex, 1.0); }\n";
+
+    fn vert() -> Translated {
+        translate(VERT, Stage::Vertex, Mode::Render, &[]).unwrap()
+    }
+
+    #[test]
+    fn every_line_of_the_student_keeps_its_number() {
+        let t = vert();
+        let lines: Vec<&str> = t.text.lines().collect();
+        assert_eq!(lines[0], "#version 450");
+        for (k, original) in VERT.lines().enumerate().skip(1) {
+            let n = k as u32 + 1;
+            let at = (1..=lines.len() as u32)
+                .find(|l| t.original_line(*l) == Some(n))
+                .unwrap();
+            if original.contains("main") {
+                assert_eq!(lines[at as usize - 1], original, "line {n} is unchanged");
+            }
+        }
+        // The inserted lines map to no line of the student's.
+        assert_eq!(t.original_line(2), None);
+        assert_eq!(t.original_line(1), Some(1));
+    }
+
+    #[test]
+    fn loose_uniforms_become_a_block_in_the_layout_of_frame() {
+        let t = vert();
+        assert!(t.text.contains(
+            "layout(set = 0, binding = 0, std140) uniform ArtrenderFrame { mat4 model_view_matrix; mat4 normal_matrix; mat4 proj_matrix; float artrender_unused_thickness; };"
+        ), "{}", t.text);
+        assert!(!t.text.contains("uniform mat4 model_view_matrix,"));
+        assert!(
+            !t.text.contains("ArtrenderShading"),
+            "no Shading block without its uniforms"
+        );
+    }
+
+    #[test]
+    fn locations_are_assigned_by_name() {
+        let t = vert();
+        assert!(t.text.contains("layout(location = 1) in vec3 normal;"));
+        assert!(t.text.contains("layout(location = 0) in vec3 vertex;"));
+        assert!(t
+            .text
+            .contains("layout(location = 0) out vec3 position_in_eye_space;"));
+        assert!(t.text.contains(
+            "layout(location = 2) out vec3 extra; layout(location = 1) out vec3 normal_in_eye_space;"
+        ));
+        assert_eq!(
+            t.outputs,
+            [
+                ("position_in_eye_space".to_string(), 0),
+                ("extra".to_string(), 2),
+                ("normal_in_eye_space".to_string(), 1)
+            ]
+        );
+        let frag = "#version 330\nin vec3 extra;\nout vec4 color;\nvoid main() { color = vec4(extra, 1.0); }\n";
+        let f = translate(frag, Stage::Fragment, Mode::Render, &t.outputs).unwrap();
+        assert!(f.text.contains("layout(location = 2) in vec3 extra;"));
+        assert!(f.text.contains("layout(location = 0) out vec4 color;"));
+    }
+
+    #[test]
+    fn a_combined_sampler_is_split_and_its_name_kept() {
+        let frag = "#version 330\n/* ramps */ uniform sampler2D diffuse_ramp;\nuniform float s;\nout vec4 color;\nvoid main() { color = texture(diffuse_ramp, vec2(s, 0.5)); }\n";
+        let t = translate(frag, Stage::Fragment, Mode::Render, &[]).unwrap();
+        assert!(t.text.contains(
+            "layout(set = 1, binding = 0) uniform texture2D artrender_diffuse_ramp_texture;"
+        ));
+        assert!(t.text.contains(
+            "#define diffuse_ramp sampler2D(artrender_diffuse_ramp_texture, artrender_ramp_sampler)"
+        ));
+        assert!(t.text.contains("float s;"), "s goes into the Shading block");
+        assert!(!t.text.contains("uniform sampler2D"));
+    }
+
+    #[test]
+    fn the_course_dialect_is_enforced_with_the_students_line() {
+        let bad = |src: &str, stage: Stage| translate(src, stage, Mode::Render, &[]).unwrap_err();
+        let e = bad(
+            "#version 330\n\nuniform vec4 light;\nvoid main() {}\n",
+            Stage::Fragment,
+        );
+        assert_eq!((e.line, e.column), (3, 14));
+        assert!(
+            e.message.contains("`light` is not one the course app sets"),
+            "{e}"
+        );
+        let e = bad(
+            "#version 330\nuniform mat3 normal_matrix;\nvoid main() {}\n",
+            Stage::Vertex,
+        );
+        assert_eq!(e.line, 2);
+        assert!(
+            e.message.contains("the course app sets it as `mat4`"),
+            "{e}"
+        );
+        let e = bad(
+            "#version 330\nin vec3 n;\nout vec4 color;\nvoid main() {}\n",
+            Stage::Fragment,
+        );
+        assert!(
+            e.message
+                .contains("`n` is not an output of the vertex shader"),
+            "{e}"
+        );
+        let e = bad(
+            "#version 330\nin vec3 texcoord;\nvoid main() {}\n",
+            Stage::Vertex,
+        );
+        assert!(
+            e.message.contains("not one of the course app's attributes"),
+            "{e}"
+        );
+        let e = bad("void main() {}\n", Stage::Vertex);
+        assert!(e.message.contains("no #version"), "{e}");
+        let e = bad("#version 120\nvoid main() {}\n", Stage::Vertex);
+        assert!(e.message.contains("#version 330"), "{e}");
+        let e = bad(
+            "#version 330\nout vec4 a;\nout vec4 b;\nvoid main() {}\n",
+            Stage::Fragment,
+        );
+        assert_eq!(e.line, 3);
+        let e = bad(
+            "#version 330\nuniform Block { float s; };\nvoid main() {}\n",
+            Stage::Vertex,
+        );
+        assert!(
+            e.message
+                .contains("blocks are not part of the course's dialect"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn capture_and_kernel_modes_wrap_the_students_main() {
+        let frag = PHONG_FRAG;
+        let c = translate(frag, Stage::Fragment, Mode::Capture, &vert().outputs).unwrap();
+        assert!(c.text.contains("#define main artrender_student_main"));
+        assert!(c.text.contains("artrender_color = floatBitsToUint(color);"));
+        assert!(
+            c.text.contains("\nvec4 color;"),
+            "the output becomes a plain variable"
+        );
+        let k = translate(frag, Stage::Fragment, Mode::Kernel { width: 64 }, &[]).unwrap();
+        assert!(k
+            .text
+            .contains("[uint(gl_FragCoord.y) * 64u + uint(gl_FragCoord.x)]"));
+        assert!(k.text.contains("    Ia = c.ia;"));
+        assert!(k.text.contains("    light_in_eye_space = c.light.xyz;"));
+        assert!(k.text.contains("    s = c.shininess;"));
+        assert!(!k.text.contains("ArtrenderShading"));
+    }
+
+    /// The course's declarations of phong.frag, as students receive them.
+    const PHONG_FRAG: &str = "#version 330\n\
+        in vec3 position_in_eye_space;\n\
+        in vec3 normal_in_eye_space;\n\
+        uniform vec3 light_in_eye_space;\n\
+        uniform vec4 Ia, Id, Is;\n\
+        uniform vec4 ka, kd, ks;\n\
+        uniform float s;\n\
+        out vec4 color;\n\
+        void main() { color = ka * Ia; }\n";
+}
