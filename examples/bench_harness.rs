@@ -10,7 +10,7 @@ use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::edges::check_edges;
 use artrender::harness::kernels::Kernels;
-use artrender::harness::shading::{check_batch, random_cases};
+use artrender::harness::shading::{check_batch, random_cases, Observed};
 use artrender::harness::sub_texel_bits;
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::scene::Scene;
@@ -34,7 +34,7 @@ fn main() {
         let t1 = Instant::now();
         let results = kernels.run_shading(&cases, &d, &s).expect("dispatch");
         let t2 = Instant::now();
-        let failure = check_batch(&cases, &results, &d, &s, bits);
+        let failure = check_batch(&cases, &results, &d, &s, bits, Observed::All);
         let t3 = Instant::now();
         assert!(failure.is_none(), "{failure:?}");
         let total = (t3 - t0).as_secs_f64();

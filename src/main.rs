@@ -11,6 +11,8 @@ use clap::{Args, Parser, Subcommand};
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
 use artrender::error::{Error, Result};
+use artrender::glsl::GlslSources;
+use artrender::gpu::program::ShaderSet;
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
@@ -53,10 +55,15 @@ enum Command {
 
 #[derive(Subcommand, Debug)]
 enum ShadersCommand {
-    /// Write the built-in shaders into a folder, in exactly the form `verify --shader` takes.
+    /// Write the built-in shaders into a folder, in exactly the form `verify --shader` takes
+    /// (or, with `--glsl`, artrender's solution of the course's six GLSL files, in the form
+    /// `verify --glsl` takes).
     Export {
         /// The folder (created if missing).
         dir: PathBuf,
+        /// Write the course's GLSL files instead of the WGSL interface.
+        #[arg(long)]
+        glsl: bool,
     },
 }
 
@@ -76,8 +83,12 @@ struct VerifyArgs {
     models: Vec<String>,
     /// Shaders under test: a folder of .wgsl files named as in `shaders export`, or one file;
     /// files it lacks stay built in.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "glsl")]
     shader: Option<PathBuf>,
+    /// The course's own GLSL shaders under test: a folder holding phong.vert, phong.frag,
+    /// artsy.vert, artsy.frag, outline.vert and outline.frag, in the course's dialect.
+    #[arg(long, value_name = "DIR")]
+    glsl: Option<PathBuf>,
     /// Report folder.
     #[arg(long, default_value = "target/artrender-report")]
     report: PathBuf,
@@ -342,12 +353,25 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         let m = load(&args.models)?;
         (m.clone(), m)
     };
-    let (shaders, shader_origin) = match &args.shader {
-        Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),
-        None => (ShaderSources::builtin(), "built-in".to_string()),
+    let (shaders, shader_origin) = match (&args.shader, &args.glsl) {
+        (_, Some(dir)) => {
+            let glsl = GlslSources::from_dir(dir)?;
+            glsl.check()?;
+            (ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display()))
+        }
+        (Some(p), None) => (
+            ShaderSet::Wgsl(ShaderSources::from_path(p)?),
+            p.display().to_string(),
+        ),
+        (None, None) => (
+            ShaderSet::Wgsl(ShaderSources::builtin()),
+            "built-in".to_string(),
+        ),
     };
-    for module in artrender::gpu::shaders::Module::ALL {
-        shaders.module_source(module)?;
+    if let ShaderSet::Wgsl(sources) = &shaders {
+        for module in artrender::gpu::shaders::Module::ALL {
+            sources.module_source(module)?;
+        }
     }
     let seed = args.seed.unwrap_or_else(|| {
         std::time::SystemTime::now()
@@ -396,8 +420,13 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     Ok(summary.passed)
 }
 
-fn export_shaders(dir: &std::path::Path) -> Result<()> {
-    for path in ShaderSources::builtin().export(dir)? {
+fn export_shaders(dir: &std::path::Path, glsl: bool) -> Result<()> {
+    let paths = if glsl {
+        GlslSources::solution().export(dir)?
+    } else {
+        ShaderSources::builtin().export(dir)?
+    };
+    for path in paths {
         println!("{}", path.display());
     }
     Ok(())
@@ -410,7 +439,9 @@ fn main() -> ExitCode {
         Command::Stages(args) => stages(args, cli.verbose).map(|()| true),
         Command::Edges(args) => edges(args, cli.verbose),
         Command::Verify(args) => verify(args, cli.verbose),
-        Command::Shaders(ShadersCommand::Export { dir }) => export_shaders(dir).map(|()| true),
+        Command::Shaders(ShadersCommand::Export { dir, glsl }) => {
+            export_shaders(dir, *glsl).map(|()| true)
+        }
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
     };
     match result {

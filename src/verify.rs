@@ -14,14 +14,16 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use crate::error::Result;
+use crate::glsl::kernel::GlslKernel;
+use crate::gpu::program::ShaderSet;
 use crate::gpu::render::Renderer;
-use crate::gpu::shaders::ShaderSources;
 use crate::gpu::{slug, Gpu};
 use crate::harness::capture::Capture;
 use crate::harness::failures;
 use crate::harness::kernels::Kernels;
 use crate::harness::properties::{
     edge_property, fragment_property, shading_property, Models, PropertyConfig, PropertyFailure,
+    ShadingRunner,
 };
 use crate::reference::mesh::Mesh;
 use crate::report::write_report;
@@ -37,8 +39,8 @@ pub struct VerifyOptions {
     pub models: Vec<(String, Mesh)>,
     /// The models (name, mesh) whole frames are checked on.
     pub frame_models: Vec<(String, Mesh)>,
-    /// The shaders under test.
-    pub shaders: ShaderSources,
+    /// The shaders under test: artrender's WGSL interface, or the course's GLSL.
+    pub shaders: ShaderSet,
     /// A description of where the shaders came from.
     pub shader_origin: String,
     /// The report folder.
@@ -244,9 +246,19 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
     };
     write_report(&opts.report, &summary)?;
-    let renderer = Renderer::new(gpu, &opts.shaders)?;
-    let capture = Capture::new(&renderer, &opts.shaders)?;
-    let kernels = Kernels::new(gpu, &opts.shaders)?;
+    let renderer = Renderer::from_set(gpu, &opts.shaders)?;
+    let capture = Capture::from_set(&renderer, &opts.shaders)?;
+    // The shading kernel: artrender's compute kernels, or the student's own fragment shaders
+    // drawn as a full-screen kernel (GLSL has no function boundary the harness could call).
+    let (kernels, glsl_kernel) = match &opts.shaders {
+        ShaderSet::Wgsl(s) => (Some(Kernels::new(gpu, s)?), None),
+        ShaderSet::Glsl(s) => (None, Some(GlslKernel::new(gpu, s)?)),
+    };
+    let shading: ShadingRunner = match (&kernels, &glsl_kernel) {
+        (Some(k), _) => k.into(),
+        (None, Some(g)) => g.into(),
+        (None, None) => return Err(crate::error::Error::Usage("no shading kernel".into())),
+    };
     let upload = |list: &[(String, Mesh)]| {
         let meshes: Vec<Mesh> = list.iter().map(|(_, m)| m.clone()).collect();
         Models::from_meshes(&renderer, &meshes)
@@ -278,7 +290,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
                 name,
                 "samples",
                 start,
-                shading_property(&kernels, &cfg).map(|n| (n, 0)),
+                shading_property(shading, &cfg).map(|n| (n, 0)),
             ),
             "fragments" => outcome(
                 name,
@@ -293,7 +305,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
                 whole_frames(&renderer, &frame_models, opts, &cfg),
             ),
             _ => {
-                let result = edge_property(&kernels, &capture, &models, &cfg).and_then(|s| {
+                let result = edge_property(kernels.as_ref(), &capture, &models, &cfg).and_then(|s| {
                     // Ambiguity is counted, not hidden: a run where too many decisions could go
                     // either way has not checked anything.
                     let share = s.ambiguous as f64 / s.vertices.max(1) as f64;

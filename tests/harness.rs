@@ -48,7 +48,8 @@ fn silhouettes(gpu: &Gpu) {
     let kernels = Kernels::new(gpu, &sources).expect("kernels");
     let models = Models::new(&renderer, &VIEW_MODELS);
     let cfg = config("edges", 10_000, 0, "tests/regressions/edges.txt", gpu);
-    let stats = edge_property(&kernels, &capture, &models, &cfg).unwrap_or_else(|f| panic!("{f}"));
+    let stats =
+        edge_property(Some(&kernels), &capture, &models, &cfg).unwrap_or_else(|f| panic!("{f}"));
     let share = stats.ambiguous as f64 / stats.vertices as f64;
     eprintln!(
         "edge-quad vertices checked: {} ({} silhouette, {} ambiguous = {:.4} %)",

@@ -52,7 +52,7 @@ fn edge_mutant(gpu: &Gpu, name: &str, sources: ShaderSources, needle: &str) {
     let kernels = Kernels::new(gpu, &sources).expect("kernels");
     let models = Models::new(&renderer, &VIEW_MODELS);
     expect_failure(
-        edge_property(&kernels, &capture, &models, &config(name, gpu)),
+        edge_property(Some(&kernels), &capture, &models, &config(name, gpu)),
         needle,
     );
 }

@@ -4,49 +4,11 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Command;
 
+use common::cli::{artrender, backends, failed_checks, temp_dir, verify};
 use serde_json::Value;
-
-fn artrender(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_artrender"))
-        .args(args)
-        .output()
-        .expect("run artrender")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("artrender-verify-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn verify(backend: &str, report: &Path, extra: &[&str]) -> (Output, Value) {
-    let mut args = vec![
-        "verify",
-        "--json",
-        "--backend",
-        backend,
-        "--report",
-        report.to_str().unwrap(),
-    ];
-    args.extend_from_slice(extra);
-    let out = artrender(&args);
-    let summary: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "{e}: stdout {:?} stderr {}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    });
-    let on_disk: Value =
-        serde_json::from_str(&std::fs::read_to_string(report.join("summary.json")).unwrap())
-            .unwrap();
-    assert_eq!(summary, on_disk, "summary.json holds the printed summary");
-    (out, summary)
-}
 
 /// The summary without timings (which differ between runs).
 fn without_times(mut v: Value) -> Value {
@@ -54,17 +16,6 @@ fn without_times(mut v: Value) -> Value {
         c.as_object_mut().unwrap().remove("seconds");
     }
     v
-}
-
-fn backends() -> Vec<&'static str> {
-    let mut b = Vec::new();
-    if common::required(artrender::gpu::BackendChoice::Vulkan) {
-        b.push("vulkan");
-    }
-    if common::required(artrender::gpu::BackendChoice::Gl) {
-        b.push("gl");
-    }
-    b
 }
 
 #[test]
@@ -159,15 +110,9 @@ fn wrong_shaders_exit_1_and_the_report_names_the_check() {
             ],
         );
         assert_eq!(out.status.code(), Some(1), "{name}: {s}");
-        let failed: Vec<&str> = s["checks"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter(|c| c["failures"] != 0)
-            .map(|c| c["name"].as_str().unwrap())
-            .collect();
+        let failed = failed_checks(&s);
         assert!(
-            failed.contains(&check),
+            failed.iter().any(|f| f == check),
             "{name}: {check} should fail, failed: {failed:?}"
         );
         let html = std::fs::read_to_string(report.join("index.html")).unwrap();

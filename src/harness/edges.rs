@@ -3,9 +3,9 @@
 //! ambiguous and accepts either answer; ambiguity is counted, so a run cannot pass vacuously.
 
 use crate::reference::bounds::{self, OutlineBounds};
-use crate::reference::cases::OutlineResult;
+use crate::reference::cases::{OutlineResult, SENTINEL_WORD};
 use crate::reference::edge_mesh::EdgeVertex;
-use crate::reference::interval::Interval;
+use crate::reference::interval::{dot, mat4_mul_vec4, vec, Interval};
 use crate::reference::scene::Frame;
 
 /// What one vertex's GPU result got wrong.
@@ -129,11 +129,96 @@ pub fn check_vertex(
     Ok(())
 }
 
+/// Bounds of the clip position of `p` under either association of proj · model_view · p: a
+/// shader may write `proj * (model_view * p)` or `proj * model_view * p`, which are equal but
+/// round differently, and both are correct.
+fn clip_either_order(frame: &Frame, p: [Interval; 3]) -> [Interval; 4] {
+    let v = [p[0], p[1], p[2], Interval::point(1.0)];
+    let right = OutlineBounds::clip_of(frame, p);
+    let pm: [[Interval; 4]; 4] = frame
+        .model_view
+        .map(|column| mat4_mul_vec4(&frame.proj, vec(column)));
+    std::array::from_fn(|i| right[i].hull(dot([pm[0][i], pm[1][i], pm[2][i], pm[3][i]], v)))
+}
+
+/// Checks one vertex from its clip-space position alone, for a vertex stage that exposes
+/// nothing else (the course's `outline.vert`). The position must follow from the vertex
+/// staying put or from its displacement; where the two are told apart, the one it follows is
+/// the stage's decision and must be the reference's. Returns that decision, or `None` where
+/// the two positions cannot be told apart (a zero displacement, or one within rounding).
+pub fn check_vertex_clip(
+    frame: &Frame,
+    v: &EdgeVertex,
+    clip: [f32; 4],
+    b: &OutlineBounds,
+) -> Result<Option<bool>, EdgeError> {
+    if clip.iter().any(|c| c.to_bits() == SENTINEL_WORD) {
+        return Err(EdgeError::Unwritten);
+    }
+    let stay = clip_either_order(frame, v.position.map(Interval::point));
+    let moved = clip_either_order(frame, b.displaced);
+    let inside = |bounds: &[Interval; 4]| bounds.iter().zip(clip).all(|(i, c)| i.contains(c));
+    let decided = match (inside(&stay), inside(&moved)) {
+        (true, true) => return Ok(None),
+        (true, false) => false,
+        (false, true) => true,
+        (false, false) => {
+            // Report against the position the reference expects.
+            let expected = if b.silhouette.unwrap_or(false) {
+                moved
+            } else {
+                stay
+            };
+            let axis = (0..4)
+                .find(|&a| !expected[a].contains(clip[a]))
+                .unwrap_or(0);
+            return Err(EdgeError::Clip {
+                axis,
+                gpu: clip[axis],
+                interval: expected[axis],
+            });
+        }
+    };
+    match b.silhouette {
+        Some(expected) if expected != decided => Err(EdgeError::Decision {
+            gpu: decided,
+            left_dot_e: b.left_dot_e,
+            right_dot_e: b.right_dot_e,
+        }),
+        _ => Ok(Some(decided)),
+    }
+}
+
 /// Checks every vertex of an edge mesh.
 pub fn check_edges(frame: &Frame, vertices: &[EdgeVertex], results: &[OutlineResult]) -> EdgeStats {
+    check_all(frame, vertices, results, false)
+}
+
+/// Checks every vertex of an edge mesh from the clip positions alone (see
+/// [`check_vertex_clip`]); the other fields of `results` are not read.
+pub fn check_edges_by_clip(
+    frame: &Frame,
+    vertices: &[EdgeVertex],
+    results: &[OutlineResult],
+) -> EdgeStats {
+    check_all(frame, vertices, results, true)
+}
+
+fn check_all(
+    frame: &Frame,
+    vertices: &[EdgeVertex],
+    results: &[OutlineResult],
+    by_clip: bool,
+) -> EdgeStats {
     let checked = vertices.len().min(results.len());
     let parts = crate::harness::par_chunks(&vertices[..checked], 4, 4096, |offset, chunk| {
-        check_quads(frame, offset, chunk, &results[offset..offset + chunk.len()])
+        check_quads(
+            frame,
+            offset,
+            chunk,
+            &results[offset..offset + chunk.len()],
+            by_clip,
+        )
     });
     let mut stats = EdgeStats::default();
     for p in parts {
@@ -155,6 +240,7 @@ fn check_quads(
     offset: usize,
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
+    by_clip: bool,
 ) -> EdgeStats {
     let mut stats = EdgeStats::default();
     for (e, (quad, res)) in vertices.chunks(4).zip(results.chunks(4)).enumerate() {
@@ -166,11 +252,17 @@ fn check_quads(
                 stats.ambiguous += 1;
                 any_amb = true;
             }
-            if r.silhouette == 1 {
+            let (on_silhouette, checked) = if by_clip {
+                let d = check_vertex_clip(frame, v, r.clip, &b);
+                (d == Ok(Some(true)), d.map(|_| ()))
+            } else {
+                (r.silhouette == 1, check_vertex(frame, v, r, &b))
+            };
+            if on_silhouette {
                 stats.silhouette += 1;
                 any_sil = true;
             }
-            if let Err(error) = check_vertex(frame, v, r, &b) {
+            if let Err(error) = checked {
                 stats.mismatches.push(EdgeMismatch {
                     vertex: offset + e * 4 + k,
                     error,

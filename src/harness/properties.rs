@@ -12,17 +12,21 @@ use serde_json::json;
 
 use crate::assets::models::builtin;
 use crate::assets::ramps::{builtin_ramp, RampRole};
+use crate::glsl::kernel::GlslKernel;
 use crate::gpu::render::{GpuModel, Renderer, Style};
+use crate::gpu::Gpu;
 use crate::harness::capture::Capture;
-use crate::harness::edges::{check_edges, EdgeStats};
+use crate::harness::edges::{check_edges, check_edges_by_clip, EdgeStats};
 use crate::harness::failures::{self, interval};
 use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
-    check_batch, check_shading, make_case, random_ramp, reference_result, UNIFORMS_PER_CASE,
+    check_batch, check_observed, make_case, random_ramp, reference_result, Observed,
+    UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
 use crate::reference::camera::Camera;
+use crate::reference::cases::{ShadingCase, ShadingResult};
 use crate::reference::edge_mesh::EdgeMesh;
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::Ramp;
@@ -150,9 +154,63 @@ fn uniforms() -> impl Strategy<Value = [f32; UNIFORMS_PER_CASE]> {
     proptest::array::uniform30(0.0f32..1.0)
 }
 
-/// Kernel property: every shading sample's every output lies in its interval. Returns the
-/// number of samples verified.
-pub fn shading_property(kernels: &Kernels, cfg: &PropertyConfig) -> Result<u64, PropertyFailure> {
+/// What shades the cases of [`shading_property`].
+#[derive(Clone, Copy, Debug)]
+pub enum ShadingRunner<'a> {
+    /// artrender's `k_shading` kernel: every output observed.
+    Kernel(&'a Kernels),
+    /// A student's `phong.frag` and `artsy.frag` drawn as a full-screen kernel: the colours.
+    Glsl(&'a GlslKernel),
+}
+
+impl<'a> From<&'a Kernels> for ShadingRunner<'a> {
+    fn from(k: &'a Kernels) -> Self {
+        ShadingRunner::Kernel(k)
+    }
+}
+
+impl<'a> From<&'a GlslKernel> for ShadingRunner<'a> {
+    fn from(k: &'a GlslKernel) -> Self {
+        ShadingRunner::Glsl(k)
+    }
+}
+
+impl ShadingRunner<'_> {
+    fn gpu(&self) -> &Gpu {
+        match self {
+            ShadingRunner::Kernel(k) => k.gpu(),
+            ShadingRunner::Glsl(k) => k.gpu(),
+        }
+    }
+
+    fn observed(&self) -> Observed {
+        match self {
+            ShadingRunner::Kernel(_) => Observed::All,
+            ShadingRunner::Glsl(_) => Observed::Colours,
+        }
+    }
+
+    fn run_shading(
+        &self,
+        cases: &[ShadingCase],
+        d: &Ramp,
+        s: &Ramp,
+    ) -> crate::error::Result<Vec<ShadingResult>> {
+        match self {
+            ShadingRunner::Kernel(k) => k.run_shading(cases, d, s),
+            ShadingRunner::Glsl(k) => k.run_shading(cases, d, s),
+        }
+    }
+}
+
+/// Kernel property: every shading sample's every observed output lies in its interval.
+/// Returns the number of samples verified.
+pub fn shading_property<'a>(
+    shader: impl Into<ShadingRunner<'a>>,
+    cfg: &PropertyConfig,
+) -> Result<u64, PropertyFailure> {
+    let kernels = shader.into();
+    let observed = kernels.observed();
     let gpu = kernels.gpu();
     let bits = sub_texel_bits(&gpu.info);
     let strategy = (
@@ -168,7 +226,7 @@ pub fn shading_property(kernels: &Kernels, cfg: &PropertyConfig) -> Result<u64, 
         let results = kernels
             .run_shading(&cases, &d, &s)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
-        if let Some((i, m)) = check_batch(&cases, &results, &d, &s, bits) {
+        if let Some((i, m)) = check_batch(&cases, &results, &d, &s, bits, observed) {
             return Err(TestCaseError::fail(format!(
                 "case {i} of {}: {m:?}",
                 cases.len()
@@ -185,10 +243,11 @@ pub fn shading_property(kernels: &Kernels, cfg: &PropertyConfig) -> Result<u64, 
             let (d, s) = ramp_pair(choice, seed);
             let cases: Vec<_> = batch.iter().map(make_case).collect();
             let results = kernels.run_shading(&cases, &d, &s).unwrap_or_default();
-            let failing = cases
-                .iter()
-                .zip(&results)
-                .find_map(|(c, r)| check_shading(c, r, &d, &s, bits).err().map(|m| (c, r, m)));
+            let failing = cases.iter().zip(&results).find_map(|(c, r)| {
+                check_observed(c, r, &d, &s, bits, observed)
+                    .err()
+                    .map(|m| (c, r, m))
+            });
             let record = failing.and_then(|(case, r, m)| {
                 failures::write_record_in(
                 &cfg.failures,
@@ -354,7 +413,7 @@ impl Models {
 /// and positions for every edge-quad vertex match the reference. Returns the counts over all
 /// views; the caller bounds the ambiguous share.
 pub fn edge_property(
-    kernels: &Kernels,
+    kernels: Option<&Kernels>,
     capture: &Capture,
     models: &Models,
     cfg: &PropertyConfig,
@@ -367,26 +426,42 @@ pub fn edge_property(
         let (edges, gpu_model) = &models.meshes[view.model % models.meshes.len()];
         let scene = view.scene();
         let frame = scene.frame(W as f32 / H as f32);
-        let kernel = kernels
-            .run_outline(&frame, &edges.vertices)
-            .map_err(|e| e.to_string())?;
-        let mut s = check_edges(&frame, &edges.vertices, &kernel);
-        if let Some(m) = s.mismatches.first() {
-            return Err(format!(
-                "kernel k_outline: vertex {} of {}: {:?}",
-                m.vertex,
-                edges.vertices.len(),
-                m.error
-            ));
+        if kernels.is_none() && !capture.can_capture_outline() {
+            return Err(
+                "nothing observes the outline: no kernel, and this adapter has no vertex-stage storage writes"
+                    .into(),
+            );
+        }
+        let mut s = EdgeStats::default();
+        if let Some(kernels) = kernels {
+            let kernel = kernels
+                .run_outline(&frame, &edges.vertices)
+                .map_err(|e| e.to_string())?;
+            s = check_edges(&frame, &edges.vertices, &kernel);
+            if let Some(m) = s.mismatches.first() {
+                return Err(format!(
+                    "kernel k_outline: vertex {} of {}: {:?}",
+                    m.vertex,
+                    edges.vertices.len(),
+                    m.error
+                ));
+            }
         }
         if capture.can_capture_outline() {
             let stage = capture
                 .outline(gpu_model, &scene, W, H)
                 .map_err(|e| e.to_string())?;
-            let v = check_edges(&frame, &edges.vertices, &stage);
+            let (v, name) = if capture.outline_decisions() {
+                (check_edges(&frame, &edges.vertices, &stage), "vs_outline")
+            } else {
+                (
+                    check_edges_by_clip(&frame, &edges.vertices, &stage),
+                    "outline.vert (gl_Position)",
+                )
+            };
             if let Some(m) = v.mismatches.first() {
                 return Err(format!(
-                    "vertex stage vs_outline: vertex {} of {}: {:?}",
+                    "vertex stage {name}: vertex {} of {}: {:?}",
                     m.vertex,
                     edges.vertices.len(),
                     m.error
@@ -414,7 +489,7 @@ pub fn edge_property(
                 &cfg.name,
                 &json!({
                     "check": cfg.name,
-                    "adapter": failures::adapter(&kernels.gpu().info),
+                    "adapter": failures::adapter(&capture.gpu().info),
                     "view": format!("{view:?}"),
                     "model_index": view.model % models.meshes.len(),
                     "error": message.to_string(),

@@ -180,6 +180,16 @@ pub struct ShadingMismatch {
     pub unwritten: bool,
 }
 
+/// Which outputs of a [`ShadingResult`] the GPU wrote.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Observed {
+    /// Every intermediate and both colours (artrender's `k_shading` kernel).
+    All,
+    /// The Phong and artsy colours only (a student's fragment shaders, which return nothing
+    /// else; see [`crate::glsl::kernel`]).
+    Colours,
+}
+
 /// Checks every output of one sample, in the order they are computed, and returns the first
 /// outside its interval: the earliest wrong value is the one nearest the cause.
 pub fn check_shading(
@@ -188,6 +198,18 @@ pub fn check_shading(
     diffuse: &Ramp,
     specular: &Ramp,
     sub_texel_bits: u32,
+) -> Result<(), ShadingMismatch> {
+    check_observed(case, gpu, diffuse, specular, sub_texel_bits, Observed::All)
+}
+
+/// [`check_shading`] of the outputs the GPU wrote.
+pub fn check_observed(
+    case: &ShadingCase,
+    gpu: &ShadingResult,
+    diffuse: &Ramp,
+    specular: &Ramp,
+    sub_texel_bits: u32,
+    observed: Observed,
 ) -> Result<(), ShadingMismatch> {
     let m = &case.shading;
     let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
@@ -216,7 +238,16 @@ pub fn check_shading(
         ("artsy.g", gpu.artsy[1], artsy_b[1]),
         ("artsy.b", gpu.artsy[2], artsy_b[2]),
     ];
-    let Some(k) = checks.iter().position(|(_, g, i)| !i.contains(*g)) else {
+    // The colours are the last six outputs.
+    let first = match observed {
+        Observed::All => 0,
+        Observed::Colours => checks.len() - 6,
+    };
+    let Some(k) = checks[first..]
+        .iter()
+        .position(|(_, g, i)| !i.contains(*g))
+        .map(|k| k + first)
+    else {
         return Ok(());
     };
     // Only a failure needs the reference's own f32 values, for the record.
@@ -253,6 +284,7 @@ pub fn check_batch(
     diffuse: &Ramp,
     specular: &Ramp,
     sub_texel_bits: u32,
+    observed: Observed,
 ) -> Option<(usize, ShadingMismatch)> {
     if results.len() < cases.len() {
         let missing = ShadingMismatch {
@@ -270,7 +302,7 @@ pub fn check_batch(
             .zip(&results[offset..])
             .enumerate()
             .find_map(|(i, (c, r))| {
-                check_shading(c, r, diffuse, specular, sub_texel_bits)
+                check_observed(c, r, diffuse, specular, sub_texel_bits, observed)
                     .err()
                     .map(|m| (offset + i, m))
             })

@@ -7,6 +7,8 @@
 
 #![allow(dead_code, unreachable_pub)]
 
+pub mod cli;
+
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::{adapters, BackendChoice, Gpu};
 

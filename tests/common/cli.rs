@@ -1,0 +1,73 @@
+//! Running the `artrender` binary from tests: `verify` with its JSON summary, temporary
+//! folders, and the backends the run must cover.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+/// Runs the binary with `args`.
+pub fn artrender(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_artrender"))
+        .args(args)
+        .output()
+        .expect("run artrender")
+}
+
+/// A fresh, empty folder under the system's temporary folder.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("artrender-verify-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `verify --json` on `backend` with `extra` arguments; returns the output and the printed
+/// summary, after checking that `summary.json` in the report holds the same.
+pub fn verify(backend: &str, report: &Path, extra: &[&str]) -> (Output, Value) {
+    let mut args = vec![
+        "verify",
+        "--json",
+        "--backend",
+        backend,
+        "--report",
+        report.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = artrender(&args);
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: stdout {:?} stderr {}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    let on_disk: Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary, on_disk, "summary.json holds the printed summary");
+    (out, summary)
+}
+
+/// The names of the checks that failed in a summary.
+pub fn failed_checks(summary: &Value) -> Vec<String> {
+    summary["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["failures"] != 0)
+        .map(|c| c["name"].as_str().unwrap().to_string())
+        .collect()
+}
+
+/// The backends a run must cover here (`ARTRENDER_TEST_BACKENDS`).
+pub fn backends() -> Vec<&'static str> {
+    let mut b = Vec::new();
+    if super::required(artrender::gpu::BackendChoice::Vulkan) {
+        b.push("vulkan");
+    }
+    if super::required(artrender::gpu::BackendChoice::Gl) {
+        b.push("gl");
+    }
+    b
+}

@@ -1,0 +1,232 @@
+//! `artrender verify --glsl`: the course's own six GLSL files, as students write them. The
+//! exported solution passes on every adapter; GLSL versions of the wrong variants exit 1 with
+//! the report naming the check that caught them; a file that does not compile, or is missing,
+//! exits 2 naming the student's file and line.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::cli::{artrender, backends, failed_checks, temp_dir, verify};
+
+/// Exports the GLSL solution into a fresh folder.
+fn exported(name: &str) -> PathBuf {
+    let dir = temp_dir(name).join("glsl");
+    let out = artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
+/// The exported solution with `from` replaced by `to` in `file`, as a student would edit it.
+fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
+    let dir = exported(name);
+    let path = dir.join(file);
+    let src = std::fs::read_to_string(&path).unwrap();
+    assert!(src.contains(from), "{file} lacks {from:?}");
+    std::fs::write(&path, src.replace(from, to)).unwrap();
+    dir
+}
+
+#[test]
+fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
+    let dir = exported("solution");
+    for backend in backends() {
+        let report = temp_dir(&format!("solution-{backend}"));
+        let (out, s) = verify(
+            backend,
+            &report,
+            &["--glsl", dir.to_str().unwrap(), "--seed", "11"],
+        );
+        assert_eq!(out.status.code(), Some(0), "{backend}: {s}");
+        assert_eq!(s["complete"], true);
+        assert!(s["shaders"].as_str().unwrap().starts_with("GLSL "), "{s}");
+        let checks = s["checks"].as_array().unwrap();
+        assert_eq!(checks.len(), 4);
+        for c in checks {
+            assert!(
+                c["checked"].as_u64().unwrap() > 0,
+                "{backend}: {c} checked nothing"
+            );
+        }
+    }
+}
+
+#[test]
+fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
+    let mutants = [
+        (
+            "unnormalised",
+            "phong.frag",
+            "vec3 n = normalize(normal_in_eye_space);",
+            "vec3 n = normal_in_eye_space;",
+            "shading-kernel",
+        ),
+        (
+            "unscaled-ramp",
+            "artsy.frag",
+            "vec2(0.5 * dot(n, l) + 0.5, 0.5)",
+            "vec2(dot(n, l), 0.5)",
+            "shading-kernel",
+        ),
+        (
+            "unclamped",
+            "phong.frag",
+            "float x = max(dot(h, n), 0.0);",
+            "float x = dot(h, n);",
+            "shading-kernel",
+        ),
+        (
+            "object-space",
+            "outline.vert",
+            "bool silhouette = (dot(left, e) > 0.0) != (dot(right, e) > 0.0);",
+            "bool silhouette = (dot(left_normal, -vertex) > 0.0) != (dot(right_normal, -vertex) > 0.0);",
+            "edges",
+        ),
+        (
+            "model-view-normals",
+            "outline.vert",
+            "vec3 left = (normal_matrix * vec4(left_normal, 0.0)).xyz;\n    vec3 right = (normal_matrix * vec4(right_normal, 0.0)).xyz;",
+            "vec3 left = (model_view_matrix * vec4(left_normal, 0.0)).xyz;\n    vec3 right = (model_view_matrix * vec4(right_normal, 0.0)).xyz;",
+            "edges",
+        ),
+        (
+            "eye-space-displacement",
+            "outline.vert",
+            "gl_Position = proj_matrix * (model_view_matrix * vec4(displaced, 1.0));",
+            "vec4 p = model_view_matrix * vec4(vertex, 1.0);\n    if (silhouette) p.xyz += thickness * normal;\n    gl_Position = proj_matrix * p;",
+            "edges",
+        ),
+        // The surface's normal matrix taken as the model-view matrix: only whole frames see the
+        // vertex stage of the surface (the fragment check starts from its outputs).
+        (
+            "model-view-surface-normals",
+            "phong.vert",
+            "normalize((normal_matrix * vec4(normal, 0.0)).xyz)",
+            "normalize((model_view_matrix * vec4(normal, 0.0)).xyz)",
+            "frames",
+        ),
+    ];
+    let backend = backends()[0];
+    for (name, file, from, to, check) in mutants {
+        let dir = planted(name, file, from, to);
+        let report = temp_dir(&format!("glsl-{name}-report"));
+        let (out, s) = verify(
+            backend,
+            &report,
+            &[
+                "--cases",
+                "20",
+                "--seed",
+                "3",
+                "--glsl",
+                dir.to_str().unwrap(),
+            ],
+        );
+        assert_eq!(out.status.code(), Some(1), "{name}: {s}");
+        let failed = failed_checks(&s);
+        assert!(
+            failed.iter().any(|f| f == check),
+            "{name}: {check} should fail, failed: {failed:?}"
+        );
+        let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+        assert!(
+            html.contains("FAILED") && html.contains(&format!("id=\"{check}\"")),
+            "{name}: report lacks {check}"
+        );
+    }
+}
+
+/// Runs `verify --glsl` on `dir` and returns its stderr, which must be one line, exit 2.
+fn refused(dir: &std::path::Path) -> String {
+    let out = artrender(&[
+        "verify",
+        "--glsl",
+        dir.to_str().unwrap(),
+        "--report",
+        temp_dir("refused-report").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    stderr
+}
+
+#[test]
+fn a_syntax_error_names_the_students_file_and_line() {
+    let dir = planted(
+        "glsl-syntax",
+        "phong.frag",
+        "vec3 v = normalize(-position_in_eye_space);",
+        "vec3 v = normalize(-position_in_eye_space)",
+    );
+    let src = std::fs::read_to_string(dir.join("phong.frag")).unwrap();
+    let line = src
+        .lines()
+        .position(|l| l.contains("vec3 v = normalize(-position_in_eye_space)"))
+        .unwrap()
+        + 1;
+    let stderr = refused(&dir);
+    // naga notices a missing semicolon at the start of the next statement.
+    assert!(
+        [line, line + 1]
+            .iter()
+            .any(|l| stderr.contains(&format!("phong.frag:{l}:"))),
+        "{stderr} should point at phong.frag line {line}"
+    );
+}
+
+#[test]
+fn an_unknown_function_names_its_line_and_column() {
+    let dir = planted(
+        "glsl-unknown",
+        "artsy.frag",
+        "vec3 v = normalize(-position_in_eye_space);",
+        "vec3 v = normalise(-position_in_eye_space);",
+    );
+    let src = std::fs::read_to_string(dir.join("artsy.frag")).unwrap();
+    let line = src.lines().position(|l| l.contains("normalise")).unwrap() + 1;
+    let stderr = refused(&dir);
+    assert!(
+        stderr.contains(&format!(
+            "artsy.frag:{line}:14: Unknown function 'normalise'"
+        )),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_uniform_the_course_app_does_not_set_is_named() {
+    let dir = planted(
+        "glsl-uniform",
+        "phong.frag",
+        "uniform float s;",
+        "uniform float shininess;",
+    );
+    let stderr = refused(&dir);
+    assert!(
+        stderr.contains("phong.frag:12:15: uniform `shininess` is not one the course app sets"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_missing_file_is_named() {
+    let dir = exported("glsl-missing");
+    std::fs::remove_file(dir.join("outline.vert")).unwrap();
+    let stderr = refused(&dir);
+    assert!(
+        stderr.contains("outline.vert: missing: verify --glsl needs all six course files"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn glsl_and_shader_cannot_be_given_together() {
+    let out = artrender(&["verify", "--glsl", "a", "--shader", "b"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
+}
