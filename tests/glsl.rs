@@ -7,7 +7,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::cli::{artrender, backends, failed_checks, temp_dir, verify};
+use common::cli::{artrender, assert_caught, backends, temp_dir, verify};
 
 /// Exports the GLSL solution into a fresh folder.
 fn exported(name: &str) -> PathBuf {
@@ -113,30 +113,7 @@ fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
     let backend = backends()[0];
     for (name, file, from, to, check) in mutants {
         let dir = planted(name, file, from, to);
-        let report = temp_dir(&format!("glsl-{name}-report"));
-        let (out, s) = verify(
-            backend,
-            &report,
-            &[
-                "--cases",
-                "20",
-                "--seed",
-                "3",
-                "--glsl",
-                dir.to_str().unwrap(),
-            ],
-        );
-        assert_eq!(out.status.code(), Some(1), "{name}: {s}");
-        let failed = failed_checks(&s);
-        assert!(
-            failed.iter().any(|f| f == check),
-            "{name}: {check} should fail, failed: {failed:?}"
-        );
-        let html = std::fs::read_to_string(report.join("index.html")).unwrap();
-        assert!(
-            html.contains("FAILED") && html.contains(&format!("id=\"{check}\"")),
-            "{name}: report lacks {check}"
-        );
+        assert_caught(backend, name, "--glsl", &dir, check);
     }
 }
 

@@ -6,6 +6,7 @@ use std::borrow::Cow;
 use crate::error::{Error, Result};
 use crate::glsl::translate::{translate, Mode, Stage, Translated};
 use crate::glsl::{GlslFile, GlslSources};
+use crate::gpu::shaders::error_chain;
 use crate::gpu::Gpu;
 
 /// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
@@ -61,17 +62,9 @@ pub fn compile_stage(
         naga::valid::Capabilities::all(),
     )
     .validate(&module)
-    .map_err(|e| {
-        let mut message = e.as_inner().to_string();
-        let mut source = std::error::Error::source(e.as_inner());
-        while let Some(s) = source {
-            message.push_str(&format!(": {s}"));
-            source = s.source();
-        }
-        Error::Shader {
-            location: locate(&origin, &t, e.location(&t.text)),
-            message,
-        }
+    .map_err(|e| Error::Shader {
+        location: locate(&origin, &t, e.location(&t.text)),
+        message: error_chain(e.as_inner()),
     })?;
     Ok(CompiledStage {
         module,

@@ -187,22 +187,9 @@ impl GlslSources {
 
     /// Writes the six files into `dir`, in the form [`GlslSources::from_dir`] takes.
     pub fn export(&self, dir: &Path) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        GlslFile::ALL
-            .iter()
-            .map(|f| {
-                let path = dir.join(f.file_name());
-                std::fs::write(&path, self.source(*f).as_bytes()).map_err(|source| {
-                    Error::Write {
-                        path: path.clone(),
-                        source,
-                    }
-                })?;
-                Ok(path)
-            })
-            .collect()
+        crate::gpu::shaders::write_files(
+            dir,
+            GlslFile::ALL.map(|f| (f.file_name(), self.source(f).to_string())),
+        )
     }
 }

@@ -184,6 +184,39 @@ fn name_calls(message: &str, module: &naga::Module) -> String {
     out
 }
 
+/// An error and its chain of sources, one line: `error: source: source`.
+pub(crate) fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        message.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    message
+}
+
+/// Writes `(name, text)` files into `dir` (created if missing); returns their paths.
+pub(crate) fn write_files<const N: usize>(
+    dir: &Path,
+    files: [(&str, String); N],
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    files
+        .iter()
+        .map(|(name, text)| {
+            let path = dir.join(name);
+            std::fs::write(&path, text.as_bytes()).map_err(|source| Error::Write {
+                path: path.clone(),
+                source,
+            })?;
+            Ok(path)
+        })
+        .collect()
+}
+
 /// One file's text and where it came from.
 #[derive(Clone, Debug)]
 struct Source {
@@ -298,23 +331,10 @@ impl ShaderSources {
     /// Writes every file of the current set into `dir`, in exactly the form
     /// [`ShaderSources::from_path`] takes.
     pub fn export(&self, dir: &Path) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        ShaderFile::ALL
-            .iter()
-            .map(|f| {
-                let path = dir.join(f.file_name());
-                std::fs::write(&path, self.source(*f).as_bytes()).map_err(|source| {
-                    Error::Write {
-                        path: path.clone(),
-                        source,
-                    }
-                })?;
-                Ok(path)
-            })
-            .collect()
+        write_files(
+            dir,
+            ShaderFile::ALL.map(|f| (f.file_name(), self.source(f).into_owned())),
+        )
     }
 
     /// The WGSL text of a module made of `files`.
@@ -382,15 +402,9 @@ impl ShaderSources {
                 Some(l) => self.locate(&starts, l.line_number, l.line_position),
                 None => format!("{module:?} module"),
             };
-            let mut message = e.as_inner().to_string();
-            let mut source = std::error::Error::source(e.as_inner());
-            while let Some(s) = source {
-                message.push_str(&format!(": {s}"));
-                source = s.source();
-            }
             Error::Shader {
                 location,
-                message: name_calls(&message, &parsed),
+                message: name_calls(&error_chain(e.as_inner()), &parsed),
             }
         })?;
         for entry in module.entry_points() {

@@ -60,6 +60,29 @@ pub fn failed_checks(summary: &Value) -> Vec<String> {
         .collect()
 }
 
+/// Runs `verify --cases 20 --seed 3 FLAG DIR` on `backend` and asserts that the shaders under
+/// test (the wrong variant `name`) exit 1, with `check` among the failed checks and in the
+/// report.
+pub fn assert_caught(backend: &str, name: &str, flag: &str, dir: &Path, check: &str) {
+    let report = temp_dir(&format!("{name}-report"));
+    let (out, s) = verify(
+        backend,
+        &report,
+        &["--cases", "20", "--seed", "3", flag, dir.to_str().unwrap()],
+    );
+    assert_eq!(out.status.code(), Some(1), "{name}: {s}");
+    let failed = failed_checks(&s);
+    assert!(
+        failed.iter().any(|f| f == check),
+        "{name}: {check} should fail, failed: {failed:?}"
+    );
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        html.contains("FAILED") && html.contains(&format!("id=\"{check}\"")),
+        "{name}: report lacks {check}"
+    );
+}
+
 /// The backends a run must cover here (`ARTRENDER_TEST_BACKENDS`).
 pub fn backends() -> Vec<&'static str> {
     let mut b = Vec::new();
