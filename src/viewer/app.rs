@@ -77,11 +77,39 @@ pub(crate) struct App {
     frame_time: f64,
     /// How long the last frame took to draw and present, in seconds.
     draw_time: f64,
+    /// What the panel shows of the two.
+    readout: Readout,
     /// When an idle window next wakes to poll files (`None`: it redraws continuously).
     wake_at: Option<Instant>,
     /// Frames drawn and the time between their starts, for `-v`'s closing line.
     frames: (u64, f64),
     outcome: Option<Result<bool>>,
+}
+
+/// The frame time and draw time the panel shows, refreshed twice a second: between refreshes
+/// the panel's output stays the same while the view turns, so egui need not paint it again
+/// (see [`crate::viewer::display`]), and the figures stay readable.
+#[derive(Debug, Default)]
+struct Readout {
+    shown: (f64, f64),
+    at: Option<Instant>,
+}
+
+impl Readout {
+    /// How often the figures are refreshed.
+    const PERIOD: Duration = Duration::from_millis(500);
+
+    /// The figures to show at `now`, given the current ones.
+    fn show(&mut self, now: Instant, frame_time: f64, draw_time: f64) -> (f64, f64) {
+        if self
+            .at
+            .is_none_or(|at| now.duration_since(at) >= Self::PERIOD)
+        {
+            self.shown = (frame_time, draw_time);
+            self.at = Some(now);
+        }
+        self.shown
+    }
 }
 
 /// Runs the viewer until its window closes or its script ends it.
@@ -112,6 +140,7 @@ pub fn run(setup: Setup) -> Result<bool> {
         last_frame: None,
         frame_time: 0.0,
         draw_time: 0.0,
+        readout: Readout::default(),
         wake_at: None,
         frames: (0, 0.0),
         outcome: None,
@@ -247,10 +276,13 @@ impl App {
         self.state.tick(self.now());
         let mut raw = gfx.egui_state.take_egui_input(&gfx.display.window);
         raw.events.append(&mut self.egui_events);
+        let (frame_time, draw_time) =
+            self.readout
+                .show(Instant::now(), self.frame_time, self.draw_time);
         let info = Info {
             adapter: gfx.gpu.describe(),
-            frame_time: self.frame_time,
-            draw_time: self.draw_time,
+            frame_time,
+            draw_time,
             animating: follows,
             errors: self.errors.list(),
             notice: self.notice.clone(),

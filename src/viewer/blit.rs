@@ -1,10 +1,24 @@
-//! Copying the 3D frame into the window's surface texel for texel.
+//! Copying the 3D frame into the window's surface texel for texel, with the egui layer over it.
 //!
 //! The frame is RGBA8 and the surface is usually BGRA8, so a texture copy cannot do it. A
-//! full-window triangle whose fragments `textureLoad` the texel under them, with no sampler
-//! and no blending, writes each pixel's bytes unchanged (an 8-bit unorm value read as a float
-//! and written back to 8-bit unorm is exact). On a software adapter this costs about a third of
-//! what painting the frame as an egui image did.
+//! full-window triangle whose fragments `textureLoad` the texels under them, with no sampler
+//! and no blending, writes each pixel of the frame unchanged where the panel does not cover it
+//! (an 8-bit unorm value read as a float and written back to 8-bit unorm is exact, and the
+//! layer is 0 there), and the panel, premultiplied as egui paints it, over it elsewhere. On a
+//! software adapter this costs about a third of what painting the frame as an egui image did.
+
+fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
 
 /// The blit pipeline for one target format.
 #[derive(Debug)]
@@ -15,6 +29,8 @@ pub struct Blit {
 
 const SHADER: &str = r"
 @group(0) @binding(0) var frame: texture_2d<f32>;
+// egui's output painted over transparent black: premultiplied colour and coverage.
+@group(0) @binding(1) var ui: texture_2d<f32>;
 
 @vertex
 fn vs_blit(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
@@ -25,7 +41,9 @@ fn vs_blit(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
 
 @fragment
 fn fs_blit(@builtin(position) p: vec4f) -> @location(0) vec4f {
-    return textureLoad(frame, vec2i(p.xy), 0);
+    let f = textureLoad(frame, vec2i(p.xy), 0);
+    let u = textureLoad(ui, vec2i(p.xy), 0);
+    return vec4f(u.rgb + f.rgb * (1.0 - u.a), 1.0);
 }
 ";
 
@@ -34,16 +52,7 @@ impl Blit {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Blit {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("blit"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
+            entries: &[texture_entry(0), texture_entry(1)],
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("blit"),
@@ -82,19 +91,30 @@ impl Blit {
         Blit { layout, pipeline }
     }
 
-    /// The bind group reading `frame`.
-    pub fn bind(&self, device: &wgpu::Device, frame: &wgpu::TextureView) -> wgpu::BindGroup {
+    /// The bind group reading `frame` and the egui layer `ui` (of the same size).
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        frame: &wgpu::TextureView,
+        ui: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("blit"),
             layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(frame),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(frame),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(ui),
+                },
+            ],
         })
     }
 
-    /// Draws the frame bound in `group` over the pass's target (the same size as the frame).
+    /// Draws the frame and layer bound in `group` into the pass's target (of their size).
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, group: &wgpu::BindGroup) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, group, &[]);

@@ -4,8 +4,10 @@
 //! The 3D view goes into an RGBA8 unorm texture (the renderer's [`COLOR_FORMAT`], the course's
 //! linear framebuffer) the size of the window, drawn by [`Renderer::draw`]. Each frame it is
 //! copied texel for texel ([`Blit`]) into a **non-sRGB** view of the surface, so each window
-//! pixel is the frame's byte unchanged, and egui (without dithering) paints its panel over it.
-//! Screenshots and captures read the texture back.
+//! pixel is the frame's byte unchanged, with the egui layer (painted without dithering) over it.
+//! egui paints into its own layer only when its output changes: on a software adapter painting
+//! the panel costs more than the 3D view of a small model, and while the view turns the panel
+//! stays the same. Screenshots and captures read the frame back.
 
 use std::sync::Arc;
 
@@ -43,6 +45,8 @@ pub struct Frame {
     pub color: wgpu::Texture,
     color_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
+    /// egui's layer: its output painted over transparent black.
+    ui_view: wgpu::TextureView,
     blit_group: wgpu::BindGroup,
     /// Width and height in pixels.
     pub size: (u32, u32),
@@ -59,6 +63,8 @@ pub struct Display {
     egui: egui_wgpu::Renderer,
     blit: Blit,
     frame: Option<Frame>,
+    /// The egui output the layer holds (shapes, pixels per point), while it is current.
+    painted: Option<(Vec<egui::epaint::ClippedShape>, f32)>,
 }
 
 impl Display {
@@ -107,6 +113,7 @@ impl Display {
             egui,
             blit: Blit::new(&gpu.device, view_format),
             frame: None,
+            painted: None,
         })
     }
 
@@ -152,8 +159,17 @@ impl Display {
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let color_view = color.create_view(&Default::default());
+        let ui = target(
+            &gpu.device,
+            extent,
+            self.view_format,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let ui_view = ui.create_view(&Default::default());
+        self.painted = None;
         self.frame = Some(Frame {
-            blit_group: self.blit.bind(&gpu.device, &color_view),
+            blit_group: self.blit.bind(&gpu.device, &color_view, &ui_view),
+            ui_view,
             color,
             color_view,
             depth_view: depth.create_view(&Default::default()),
@@ -201,9 +217,10 @@ impl Display {
             .ok_or_else(|| Error::Gpu("readback size mismatch".into()))
     }
 
-    /// Paints egui's output over the frame into the surface, submits `encoder` with it and
-    /// presents. A surface that is not ready (hidden, resized meanwhile) skips the present; the
-    /// 3D work is submitted all the same, so captures never depend on the window being seen.
+    /// Paints egui's output into its layer if it changed, composes the frame and the layer
+    /// into the surface, submits `encoder` with it and presents. A surface that is not ready
+    /// (hidden, resized meanwhile) skips the present; the 3D work is submitted all the same, so
+    /// captures never depend on the window being seen.
     pub fn present(
         &mut self,
         gpu: &Gpu,
@@ -211,20 +228,53 @@ impl Display {
         ctx: &egui::Context,
         output: egui::FullOutput,
     ) -> Result<()> {
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [self.config.width, self.config.height],
-            pixels_per_point: output.pixels_per_point,
-        };
-        for (id, deltas) in &output.textures_delta.set {
-            for delta in deltas {
-                self.egui
-                    .update_texture(&gpu.device, &gpu.queue, *id, delta);
+        self.ensure_frame(gpu);
+        let frame = self.frame.as_ref().expect("made by ensure_frame");
+        let ppp = output.pixels_per_point;
+        let current = output.textures_delta.is_empty()
+            && self
+                .painted
+                .as_ref()
+                .is_some_and(|(shapes, p)| *p == ppp && *shapes == output.shapes);
+        let mut extra = Vec::new();
+        if !current {
+            let screen = egui_wgpu::ScreenDescriptor {
+                size_in_pixels: [self.config.width, self.config.height],
+                pixels_per_point: ppp,
+            };
+            for (id, deltas) in &output.textures_delta.set {
+                for delta in deltas {
+                    self.egui
+                        .update_texture(&gpu.device, &gpu.queue, *id, delta);
+                }
             }
+            let shapes = output.shapes.clone();
+            let jobs = ctx.tessellate(output.shapes, ppp);
+            extra = self
+                .egui
+                .update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &screen);
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &frame.ui_view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            self.egui.render(&mut pass, &jobs, &screen);
+            drop(pass);
+            self.painted = Some((shapes, ppp));
         }
-        let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
-        let extra = self
-            .egui
-            .update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &screen);
         let surface_texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t) => Some(t),
             wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
@@ -243,29 +293,24 @@ impl Display {
                 format: Some(self.view_format),
                 ..Default::default()
             });
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            // The blit below covers every pixel.
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
-            if let Some(frame) = self.frame.as_ref().filter(|f| f.size == self.size()) {
-                self.blit.draw(&mut pass, &frame.blit_group);
-            }
-            self.egui.render(&mut pass, &jobs, &screen);
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("compose"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        // The blit covers every pixel.
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.blit.draw(&mut pass, &frame.blit_group);
         }
         gpu.queue
             .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
