@@ -17,6 +17,7 @@ use std::time::{Duration, Instant};
 
 use artrender::assets::models::builtin;
 use artrender::assets::ramps::{builtin_ramp, ramp_image, RampRole};
+use artrender::glsl::{GlslFile, GlslSources};
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::{BackendChoice, Gpu};
@@ -451,6 +452,49 @@ fn check_reload(backend: BackendChoice) {
     s.passed();
 }
 
+/// The course's GLSL in the window: the exported solution draws the toon bands; a broken
+/// `artsy.frag` is reported at its own line while the last good pipelines keep drawing; a
+/// fixed one is picked up.
+fn check_glsl_reload(backend: BackendChoice) {
+    let dir = session_dir("glsl", backend);
+    let glsl = dir.join("glsl");
+    GlslSources::solution().export(&glsl).unwrap();
+    let artsy = GlslFile::ArtsyFrag.solution();
+    let body = "color = vec4(c, 1.0);";
+    assert!(artsy.contains(body));
+    std::fs::write(
+        dir.join("broken.frag"),
+        artsy.replace(body, "color = vec4(c, 1.0)"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("green.frag"),
+        artsy.replace(body, "color = vec4(0.0, 1.0, 0.0, 1.0);"),
+    )
+    .unwrap();
+    let s = run_viewer(
+        &dir,
+        backend,
+        &["--glsl", "glsl"],
+        "wait 3\nclick \"Artsy Shading\"\nwait 1\nexpect-no-error\ncapture toon.png\n\
+         copy broken.frag glsl/artsy.frag\nsleep 700\nexpect-error \"artsy.frag:\"\n\
+         wait 2\ncapture broken.png\ncopy green.frag glsl/artsy.frag\nsleep 700\n\
+         expect-no-error\ncapture green.png\nquit\n",
+    );
+    assert_toon(&s.image("toon.png"), "the GLSL solution");
+    let line = artsy.lines().position(|l| l.contains(body)).unwrap() + 1;
+    // naga notices the missing semicolon at the closing brace on the next line.
+    assert!(
+        s.stderr.contains(&format!("artsy.frag:{}:", line + 1)),
+        "the broken artsy.frag not reported at its line {line}:\n{}",
+        s.stderr
+    );
+    assert!(s.image("broken.png") == s.image("toon.png"));
+    let green = shares(&s.image("green.png"), &[[0.0, 255.0, 0.0]]);
+    assert!(green[0] > 0.99, "after the shader reload: {green:?}");
+    s.passed();
+}
+
 /// `$name::vulkan` and `$name::gl`; a backend left out of `ARTRENDER_TEST_BACKENDS` is noted
 /// and passes, as in the other GPU tests.
 macro_rules! window_test {
@@ -480,3 +524,4 @@ fn run_on(backend: BackendChoice, check: fn(BackendChoice)) {
 window_test!(scripted_session, super::check_session);
 window_test!(resize_and_drop, super::check_resize_and_drop);
 window_test!(reload, super::check_reload);
+window_test!(glsl_reload, super::check_glsl_reload);

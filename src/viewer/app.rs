@@ -15,8 +15,8 @@ use winit::window::WindowId;
 
 use crate::assets::ramps::RampRole;
 use crate::error::{Error, Result};
+use crate::gpu::program::ShaderSet;
 use crate::gpu::render::FrameRequest;
-use crate::gpu::shaders::ShaderSources;
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::Ramp;
 use crate::stages::save_png;
@@ -49,7 +49,7 @@ pub struct Setup {
     /// The specular ramp.
     pub specular: Ramp,
     /// The shaders.
-    pub shaders: ShaderSources,
+    pub shaders: ShaderSet,
     /// The script, if any.
     pub script: Option<Script>,
 }
@@ -124,11 +124,8 @@ pub fn run(setup: Setup) -> Result<bool> {
         ramps: RampSettings::new(&setup.args.diffuse_ramp, &setup.args.specular_ramp),
         diffuse_watch: ramp_watch(&setup.args.diffuse_ramp, RampRole::Diffuse),
         specular_watch: ramp_watch(&setup.args.specular_ramp, RampRole::Specular),
-        shader_watch: setup
-            .args
-            .shaders
-            .as_ref()
-            .map(|d| Watch::new(Target::ShaderDir(d.clone()))),
+        shader_watch: crate::viewer::shader_dir(&setup.args)
+            .map(|d| Watch::new(Target::ShaderDir(d.to_path_buf()))),
         errors: Errors::default(),
         notice: String::new(),
         runner: setup.script.clone().map(Runner::new),

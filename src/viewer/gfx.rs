@@ -80,7 +80,7 @@ pub(crate) fn open(
                 display.view_format
             );
         }
-        let renderer = Renderer::new(&gpu, &setup.shaders)?;
+        let renderer = Renderer::from_set(&gpu, &setup.shaders)?;
         let mut models = HashMap::new();
         models.insert(setup.catalog.initial(), renderer.upload_model(&setup.first));
         let ramps = renderer.upload_ramps(&setup.diffuse, &setup.specular);

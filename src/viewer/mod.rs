@@ -25,10 +25,12 @@ pub mod state;
 pub mod ui;
 pub mod watch;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::assets::ramps::{resolve_ramp, RampRole};
 use crate::error::{Error, Result};
+use crate::glsl::GlslSources;
+use crate::gpu::program::ShaderSet;
 use crate::gpu::shaders::ShaderSources;
 use crate::gpu::BackendChoice;
 
@@ -43,8 +45,12 @@ pub struct ViewerArgs {
     pub models_dir: Option<PathBuf>,
     /// A folder of .wgsl files named as in `shaders export` (files it lacks stay built in),
     /// reloaded when they change.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "glsl")]
     pub shaders: Option<PathBuf>,
+    /// A folder of the course's six GLSL files (as `verify --glsl` takes), reloaded when they
+    /// change.
+    #[arg(long, value_name = "DIR")]
+    pub glsl: Option<PathBuf>,
     /// Diffuse ramp: standard, toon, coolwarm, or a PNG path (reloaded when it changes).
     #[arg(long, default_value = "toon")]
     pub diffuse_ramp: String,
@@ -63,16 +69,19 @@ pub struct ViewerArgs {
     pub backend: BackendChoice,
 }
 
-/// Opens the viewer and runs it until the window closes or the script quits.
-///
-/// Every file named on the command line is read first, so a bad model, ramp, shader or script
-/// fails alone, before a window opens. Returns `Ok(false)` when a script step failed.
-pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
-    let catalog = catalog::Catalog::new(&args.models, args.models_dir.as_deref())?;
-    // The first model is loaded now so that a malformed file is reported before any window.
-    let first = catalog.load(catalog.initial())?;
-    let diffuse = resolve_ramp(RampRole::Diffuse, &args.diffuse_ramp)?;
-    let specular = resolve_ramp(RampRole::Specular, &args.specular_ramp)?;
+/// The folder of shaders the viewer watches: `--shaders` or `--glsl`.
+pub(crate) fn shader_dir(args: &ViewerArgs) -> Option<&Path> {
+    args.shaders.as_deref().or(args.glsl.as_deref())
+}
+
+/// The shaders `args` name, read and checked (every file compiled with naga, no GPU): the
+/// built-in WGSL, a `--shaders` folder, or the course's GLSL of a `--glsl` folder.
+pub(crate) fn load_shaders(args: &ViewerArgs) -> Result<ShaderSet> {
+    if let Some(dir) = &args.glsl {
+        let glsl = GlslSources::from_dir(dir)?;
+        glsl.check()?;
+        return Ok(ShaderSet::Glsl(glsl));
+    }
     let shaders = match &args.shaders {
         Some(dir) => ShaderSources::from_path(dir)?,
         None => ShaderSources::builtin(),
@@ -85,6 +94,20 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
     ] {
         shaders.module_source(module)?;
     }
+    Ok(ShaderSet::Wgsl(shaders))
+}
+
+/// Opens the viewer and runs it until the window closes or the script quits.
+///
+/// Every file named on the command line is read first, so a bad model, ramp, shader or script
+/// fails alone, before a window opens. Returns `Ok(false)` when a script step failed.
+pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
+    let catalog = catalog::Catalog::new(&args.models, args.models_dir.as_deref())?;
+    // The first model is loaded now so that a malformed file is reported before any window.
+    let first = catalog.load(catalog.initial())?;
+    let diffuse = resolve_ramp(RampRole::Diffuse, &args.diffuse_ramp)?;
+    let specular = resolve_ramp(RampRole::Specular, &args.specular_ramp)?;
+    let shaders = load_shaders(args)?;
     let script = match &args.script {
         Some(path) => Some(script::Script::load(path)?),
         None => None,

@@ -17,13 +17,13 @@ fn stamp(path: &Path) -> Stamp {
     Some((meta.modified().ok()?, meta.len()))
 }
 
-/// What is watched: one file, or the `.wgsl` files of a folder (files added or removed count as
-/// changes too).
+/// What is watched: one file, or the shader files (`.wgsl`, `.vert`, `.frag`) of a folder (files
+/// added or removed count as changes too).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Target {
     /// A single file.
     File(PathBuf),
-    /// The `.wgsl` files of a folder.
+    /// The shader files of a folder.
     ShaderDir(PathBuf),
 }
 
@@ -36,7 +36,10 @@ impl Target {
                     .map(|entries| {
                         entries
                             .filter_map(|e| e.ok().map(|e| e.path()))
-                            .filter(|p| p.extension().is_some_and(|x| x == "wgsl"))
+                            .filter(|p| {
+                                p.extension()
+                                    .is_some_and(|x| x == "wgsl" || x == "vert" || x == "frag")
+                            })
                             .collect()
                     })
                     .unwrap_or_default();

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use crate::assets::ramps::{builtin_ramp, load_ramp, resolve_ramp, RampRole};
 use crate::gpu::render::Renderer;
-use crate::gpu::shaders::ShaderSources;
 use crate::viewer::app::App;
 use crate::viewer::gfx::Gfx;
 use crate::viewer::watch::{Target, Watch};
+use crate::viewer::{load_shaders, shader_dir};
 
 /// Problems the window shows, by where they came from; each is replaced by the next attempt.
 #[derive(Debug, Default)]
@@ -104,10 +104,10 @@ impl App {
 
     /// Reloads what changed on disk; what no longer loads is shown and the last good one kept.
     pub(super) fn poll_files(&mut self, gfx: &mut Gfx) {
-        if let Some(dir) = self.setup.args.shaders.clone() {
+        if let Some(dir) = shader_dir(&self.setup.args).map(Path::to_path_buf) {
             if self.shader_watch.as_mut().is_some_and(Watch::changed) {
-                let rebuilt = ShaderSources::from_path(&dir)
-                    .and_then(|s| Renderer::new(&gfx.gpu, &s).map(|r| (s, r)));
+                let rebuilt = load_shaders(&self.setup.args)
+                    .and_then(|s| Renderer::from_set(&gfx.gpu, &s).map(|r| (s, r)));
                 match rebuilt {
                     Ok((sources, renderer)) => {
                         gfx.renderer = renderer;
