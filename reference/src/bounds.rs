@@ -5,6 +5,7 @@
 //! every widening here comes from a rule of the WGSL specification, the sampler's sub-texel
 //! precision, or the texel format, and says which.
 
+use crate::ball::{self, Ball};
 use crate::edge_mesh::EdgeVertex;
 use crate::interval::{self as iv, Interval, F32_UNIT_ROUNDOFF};
 use crate::ramp::{filter_position, Ramp};
@@ -198,6 +199,202 @@ pub fn artsy(m: &Shading, diffuse: [Interval; 3], specular: [Interval; 3]) -> [I
             &[channel(m.ks, c), channel(m.is, c), specular[c]],
         ])
     })
+}
+
+/// A ramp prepared for many [`sample_ramp`] lookups with one sub-texel precision: the texels
+/// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing. Every lookup
+/// gives exactly `sample_ramp`'s intervals (a test checks that).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RampBounds {
+    texels: Vec<[f64; 3]>,
+    width: usize,
+    slack: f64,
+}
+
+/// `x.floor()` for an f32, without the libm call baseline x86-64 makes of it.
+#[inline]
+fn floor_f32(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        // |x| < 2²³: the truncation is exact, and one below it where it rounded up.
+        let t = x as i32 as f32;
+        if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
+/// `x.floor()` and `x.ceil()` for an f64, without the libm calls.
+#[inline]
+fn floor_ceil_f64(x: f64) -> (f64, f64) {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        // |x| < 2⁵²: the truncation is exact.
+        let t = x as i64 as f64;
+        let floor = if t > x { t - 1.0 } else { t };
+        let ceil = if t < x { t + 1.0 } else { t };
+        (floor, ceil)
+    } else {
+        (x.floor(), x.ceil())
+    }
+}
+
+impl RampBounds {
+    /// `ramp` for a sampler with `sub_texel_bits` of sub-texel precision.
+    pub fn new(ramp: &Ramp, sub_texel_bits: u32) -> RampBounds {
+        RampBounds {
+            texels: (0..ramp.width() as i64)
+                .map(|i| {
+                    let t = ramp.texel(i);
+                    [t.x as f64, t.y as f64, t.z as f64]
+                })
+                .collect(),
+            width: ramp.width(),
+            slack: (-(sub_texel_bits as f64)).exp2(),
+        }
+    }
+
+    #[inline]
+    fn texel(&self, i: i64) -> [f64; 3] {
+        self.texels[i.clamp(0, self.width as i64 - 1) as usize]
+    }
+
+    /// The filter at texel position x, as [`sample_ramp`] evaluates it (through the f32
+    /// coordinate and [`filter_position`]).
+    #[inline]
+    fn at(&self, x: f64) -> [f64; 3] {
+        let w = self.width as f64;
+        let u = ((x + 0.5) / w) as f32;
+        let xf = u * self.width as f32 - 0.5;
+        let left = floor_f32(xf);
+        let t = (xf - left) as f64;
+        let left = left as i64;
+        let (a, b) = (self.texel(left), self.texel(left + 1));
+        let s = 1.0 - t;
+        [
+            a[0] * s + b[0] * t,
+            a[1] * s + b[1] * t,
+            a[2] * s + b[2] * t,
+        ]
+    }
+
+    /// [`sample_ramp`] of this ramp at `u`.
+    #[inline]
+    pub fn sample(&self, u: Interval) -> [Interval; 3] {
+        let w = self.width as f64;
+        let x_lo = u.lo * w - 0.5 - self.slack;
+        let x_hi = u.hi * w - 0.5 + self.slack;
+        let a = self.at(x_lo);
+        let b = self.at(x_hi);
+        let mut lo = [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2])];
+        let mut hi = [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2])];
+        let first = floor_ceil_f64(x_lo).1.max(0.0) as i64;
+        let last = floor_ceil_f64(x_hi).0.min(w - 1.0) as i64;
+        for i in first..=last {
+            let t = self.texel(i);
+            for c in 0..3 {
+                lo[c] = lo[c].min(t[c]);
+                hi[c] = hi[c].max(t[c]);
+            }
+        }
+        let out = |c: usize| {
+            Interval::new(lo[c], hi[c])
+                .widen(UNORM8_FILTER_THRESHOLD)
+                .round_out()
+        };
+        [out(0), out(1), out(2)]
+    }
+}
+
+/// The interval of every output of one shading sample (the outputs of `k_shading`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleBounds {
+    /// `lighting_terms(..).n_dot_l`.
+    pub n_dot_l: Interval,
+    /// `lighting_terms(..).h_dot_n`.
+    pub h_dot_n: Interval,
+    /// `specular_intensity(h_dot_n, s)`, which is also `specular_ramp_coord(h_dot_n, s)`.
+    pub specular: Interval,
+    /// `diffuse_ramp_coord(n_dot_l)`.
+    pub diffuse_coord: Interval,
+    /// `blinn_phong(..)`, per channel.
+    pub phong: [Interval; 3],
+    /// `artsy(..)`, per channel.
+    pub artsy: [Interval; 3],
+}
+
+/// ka·Ia + kd·Id·diffuse + ks·Is·specular per channel, as [`blinn_phong`] and [`artsy`] bound
+/// it ([`sum_of_products`] of three terms of at most three factors: γ₄), in ball arithmetic.
+/// The products of two f32 material factors are exact in f64.
+#[inline]
+fn colour_sum(m: &Shading, diffuse: [Ball; 3], specular: [Ball; 3]) -> [Interval; 3] {
+    let g = ball::gamma(4) + ball::F64_SLACK;
+    let channel = |c: usize| {
+        let ambient = m.ka[c] as f64 * m.ia[c] as f64;
+        let kd = m.kd[c] as f64 * m.id[c] as f64;
+        let ks = m.ks[c] as f64 * m.is[c] as f64;
+        let (d, s) = (diffuse[c], specular[c]);
+        let abs = ambient.abs() + kd.abs() * d.mag() + ks.abs() * s.mag();
+        Ball {
+            mid: ambient + kd * d.mid + ks * s.mid,
+            rad: kd.abs() * d.rad + ks.abs() * s.rad + g * abs,
+        }
+        .round()
+        .interval()
+    };
+    [channel(0), channel(1), channel(2)]
+}
+
+/// Every output bound of one shading sample with exact inputs, as [`lighting_terms`],
+/// [`specular_intensity`], [`diffuse_ramp_coord`], [`blinn_phong`], [`sample_ramp`] and
+/// [`artsy`] give them, with the smooth parts in midpoint-radius arithmetic ([`crate::ball`]):
+/// the same WGSL rules, several times fewer operations. Preconditions as for
+/// [`lighting_terms`].
+pub fn shading_sample(
+    position_eye: [f32; 3],
+    normal_eye: [f32; 3],
+    light_eye: [f32; 3],
+    m: &Shading,
+    diffuse_ramp: &RampBounds,
+    specular_ramp: &RampBounds,
+) -> SampleBounds {
+    let p = ball::vec(position_eye);
+    let n = ball::normalize(ball::vec(normal_eye));
+    let l = ball::normalize(ball::sub(ball::vec(light_eye), p));
+    let v = ball::normalize(ball::neg(p));
+    let h = ball::normalize(ball::add(l, v));
+    let n_dot_l = ball::dot(n, l);
+    let h_dot_n = ball::dot(h, n);
+    let specular = specular_intensity(h_dot_n.interval(), m.shininess);
+    // diffuse_ramp_coord: 0.5·n_dot_l + 0.5, two terms of at most two factors (γ₂), as
+    // [`diffuse_ramp_coord`]; the product by 0.5 is exact in f64.
+    let diffuse_coord = Ball {
+        mid: 0.5 * n_dot_l.mid + 0.5,
+        rad: 0.5 * n_dot_l.rad + (ball::gamma(2) + ball::F64_SLACK) * (0.5 * n_dot_l.mag() + 0.5),
+    }
+    .round()
+    .interval();
+    let spec_ball = Ball::from_interval(specular);
+    let phong = colour_sum(m, [n_dot_l.max0(); 3], [spec_ball; 3]);
+    let balls = |i: [Interval; 3]| {
+        [
+            Ball::from_interval(i[0]),
+            Ball::from_interval(i[1]),
+            Ball::from_interval(i[2]),
+        ]
+    };
+    let d = balls(diffuse_ramp.sample(diffuse_coord));
+    let s = balls(specular_ramp.sample(specular));
+    SampleBounds {
+        n_dot_l: n_dot_l.interval(),
+        h_dot_n: h_dot_n.interval(),
+        specular,
+        diffuse_coord,
+        phong,
+        artsy: colour_sum(m, d, s),
+    }
 }
 
 /// Bounds of everything the outline vertex stage computes for one vertex.

@@ -180,8 +180,85 @@ pub struct ShadingMismatch {
     pub unwritten: bool,
 }
 
+/// Judges shading samples against one pair of ramps: the ramps prepared for the bounds once,
+/// then any number of [`ShadingJudge::check`]s.
+#[derive(Clone, Debug)]
+pub struct ShadingJudge<'a> {
+    diffuse: &'a Ramp,
+    specular: &'a Ramp,
+    diffuse_bounds: bounds::RampBounds,
+    specular_bounds: bounds::RampBounds,
+}
+
+impl<'a> ShadingJudge<'a> {
+    /// A judge for these ramps on a sampler with `sub_texel_bits` of sub-texel precision.
+    pub fn new(diffuse: &'a Ramp, specular: &'a Ramp, sub_texel_bits: u32) -> Self {
+        ShadingJudge {
+            diffuse,
+            specular,
+            diffuse_bounds: bounds::RampBounds::new(diffuse, sub_texel_bits),
+            specular_bounds: bounds::RampBounds::new(specular, sub_texel_bits),
+        }
+    }
+
+    /// Checks every output of one sample, in the order they are computed, and returns the
+    /// first outside its interval: the earliest wrong value is the one nearest the cause.
+    pub fn check(&self, case: &ShadingCase, gpu: &ShadingResult) -> Result<(), ShadingMismatch> {
+        let m = &case.shading;
+        let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+        let b = bounds::shading_sample(
+            xyz(case.position_eye),
+            xyz(case.normal_eye),
+            xyz(m.light_in_eye_space),
+            m,
+            &self.diffuse_bounds,
+            &self.specular_bounds,
+        );
+        let checks: [(&'static str, f32, Interval); 11] = [
+            ("n_dot_l", gpu.n_dot_l, b.n_dot_l),
+            ("h_dot_n", gpu.h_dot_n, b.h_dot_n),
+            ("specular", gpu.specular, b.specular),
+            ("diffuse_coord", gpu.diffuse_coord, b.diffuse_coord),
+            ("specular_coord", gpu.specular_coord, b.specular),
+            ("phong.r", gpu.phong[0], b.phong[0]),
+            ("phong.g", gpu.phong[1], b.phong[1]),
+            ("phong.b", gpu.phong[2], b.phong[2]),
+            ("artsy.r", gpu.artsy[0], b.artsy[0]),
+            ("artsy.g", gpu.artsy[1], b.artsy[1]),
+            ("artsy.b", gpu.artsy[2], b.artsy[2]),
+        ];
+        let Some(k) = checks.iter().position(|(_, g, i)| !i.contains(*g)) else {
+            return Ok(());
+        };
+        // Only a failure needs the reference's own f32 values, for the record.
+        let r = reference_result(case, self.diffuse, self.specular);
+        let nominal = [
+            r.n_dot_l,
+            r.h_dot_n,
+            r.specular,
+            r.diffuse_coord,
+            r.specular_coord,
+            r.phong[0],
+            r.phong[1],
+            r.phong[2],
+            r.artsy[0],
+            r.artsy[1],
+            r.artsy[2],
+        ];
+        let (field, g, i) = checks[k];
+        Err(ShadingMismatch {
+            field: field.to_string(),
+            gpu: g,
+            reference: nominal[k],
+            interval: i,
+            ulps: ulps_outside(i, g),
+            unwritten: g.to_bits() == crate::reference::cases::SENTINEL_WORD,
+        })
+    }
+}
+
 /// Checks every output of one sample, in the order they are computed, and returns the first
-/// outside its interval: the earliest wrong value is the one nearest the cause.
+/// outside its interval (a [`ShadingJudge`] for one sample; make one judge for many).
 pub fn check_shading(
     case: &ShadingCase,
     gpu: &ShadingResult,
@@ -189,60 +266,7 @@ pub fn check_shading(
     specular: &Ramp,
     sub_texel_bits: u32,
 ) -> Result<(), ShadingMismatch> {
-    let m = &case.shading;
-    let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
-    let (p, n, l) = (
-        xyz(case.position_eye),
-        xyz(case.normal_eye),
-        xyz(m.light_in_eye_space),
-    );
-    let tb = bounds::lighting_terms(p, n, l);
-    let spec_b = bounds::specular_intensity(tb.h_dot_n, m.shininess);
-    let d_coord_b = bounds::diffuse_ramp_coord(tb.n_dot_l);
-    let phong_b = bounds::blinn_phong(tb, m, spec_b);
-    let d_b = bounds::sample_ramp(diffuse, d_coord_b, sub_texel_bits);
-    let s_b = bounds::sample_ramp(specular, spec_b, sub_texel_bits);
-    let artsy_b = bounds::artsy(m, d_b, s_b);
-    let checks: [(&'static str, f32, Interval); 11] = [
-        ("n_dot_l", gpu.n_dot_l, tb.n_dot_l),
-        ("h_dot_n", gpu.h_dot_n, tb.h_dot_n),
-        ("specular", gpu.specular, spec_b),
-        ("diffuse_coord", gpu.diffuse_coord, d_coord_b),
-        ("specular_coord", gpu.specular_coord, spec_b),
-        ("phong.r", gpu.phong[0], phong_b[0]),
-        ("phong.g", gpu.phong[1], phong_b[1]),
-        ("phong.b", gpu.phong[2], phong_b[2]),
-        ("artsy.r", gpu.artsy[0], artsy_b[0]),
-        ("artsy.g", gpu.artsy[1], artsy_b[1]),
-        ("artsy.b", gpu.artsy[2], artsy_b[2]),
-    ];
-    let Some(k) = checks.iter().position(|(_, g, i)| !i.contains(*g)) else {
-        return Ok(());
-    };
-    // Only a failure needs the reference's own f32 values, for the record.
-    let r = reference_result(case, diffuse, specular);
-    let nominal = [
-        r.n_dot_l,
-        r.h_dot_n,
-        r.specular,
-        r.diffuse_coord,
-        r.specular_coord,
-        r.phong[0],
-        r.phong[1],
-        r.phong[2],
-        r.artsy[0],
-        r.artsy[1],
-        r.artsy[2],
-    ];
-    let (field, g, i) = checks[k];
-    Err(ShadingMismatch {
-        field: field.to_string(),
-        gpu: g,
-        reference: nominal[k],
-        interval: i,
-        ulps: ulps_outside(i, g),
-        unwritten: g.to_bits() == crate::reference::cases::SENTINEL_WORD,
-    })
+    ShadingJudge::new(diffuse, specular, sub_texel_bits).check(case, gpu)
 }
 
 /// Checks a batch on every core and returns the first failing case (lowest index) with its
@@ -265,15 +289,12 @@ pub fn check_batch(
         };
         return Some((results.len(), missing));
     }
+    let judge = ShadingJudge::new(diffuse, specular, sub_texel_bits);
     super::par_chunks(cases, 1, 4096, |offset, cs| {
         cs.iter()
             .zip(&results[offset..])
             .enumerate()
-            .find_map(|(i, (c, r))| {
-                check_shading(c, r, diffuse, specular, sub_texel_bits)
-                    .err()
-                    .map(|m| (offset + i, m))
-            })
+            .find_map(|(i, (c, r))| judge.check(c, r).err().map(|m| (offset + i, m)))
     })
     .into_iter()
     .flatten()
@@ -294,6 +315,90 @@ mod tests {
             assert!((l - p).length() >= 0.04);
             assert!(((l - p).normalize() + (-p).normalize()).length() >= 0.04);
             assert!((1.0..=1000.0).contains(&c.shading.shininess));
+        }
+    }
+
+    /// The ball bounds of `check` hold every interval of the interval-arithmetic bounds
+    /// functions (to within f64 rounding of the ends), and are at most 1 % wider.
+    #[test]
+    fn sample_bounds_hold_the_interval_bounds() {
+        let d = random_ramp(4, 256);
+        let s = random_ramp(5, 7);
+        let (db, sb) = (
+            bounds::RampBounds::new(&d, 8),
+            bounds::RampBounds::new(&s, 8),
+        );
+        let (mut widest, mut narrowest) = (0f64, f64::INFINITY);
+        for c in random_cases(6, 200_000) {
+            let m = &c.shading;
+            let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+            let (p, n, l) = (
+                xyz(c.position_eye),
+                xyz(c.normal_eye),
+                xyz(m.light_in_eye_space),
+            );
+            let t = bounds::lighting_terms(p, n, l);
+            let spec = bounds::specular_intensity(t.h_dot_n, m.shininess);
+            let coord = bounds::diffuse_ramp_coord(t.n_dot_l);
+            let phong = bounds::blinn_phong(t, m, spec);
+            let artsy = bounds::artsy(
+                m,
+                bounds::sample_ramp(&d, coord, 8),
+                bounds::sample_ramp(&s, spec, 8),
+            );
+            let b = bounds::shading_sample(p, n, l, m, &db, &sb);
+            let pairs = [
+                (b.n_dot_l, t.n_dot_l),
+                (b.h_dot_n, t.h_dot_n),
+                (b.specular, spec),
+                (b.diffuse_coord, coord),
+                (b.phong[0], phong[0]),
+                (b.phong[1], phong[1]),
+                (b.phong[2], phong[2]),
+                (b.artsy[0], artsy[0]),
+                (b.artsy[1], artsy[1]),
+                (b.artsy[2], artsy[2]),
+            ];
+            for (new, old) in pairs {
+                let fuzz = old.mag() * 1e-14;
+                assert!(
+                    new.lo <= old.lo + fuzz && new.hi >= old.hi - fuzz,
+                    "{new:?} does not hold {old:?} for {c:?}"
+                );
+                if old.width() > 0.0 {
+                    let ratio = new.width() / old.width();
+                    widest = widest.max(ratio);
+                    narrowest = narrowest.min(ratio);
+                }
+            }
+        }
+        assert!(narrowest >= 0.999, "{narrowest}");
+        // Measured: 1 to 1.0007.
+        assert!(widest <= 1.01, "{widest}");
+    }
+
+    #[test]
+    fn prepared_ramps_sample_exactly_as_sample_ramp() {
+        for (seed, width) in [(1, 1), (2, 2), (3, 7), (4, 256), (5, 300)] {
+            let r = random_ramp(seed, width);
+            for bits in [4, 8] {
+                let prepared = bounds::RampBounds::new(&r, bits);
+                let mut rng = Rng::new(seed);
+                for _ in 0..20_000 {
+                    let a = rng.unit() * 1.4 - 0.2;
+                    let w = if rng.unit() < 0.5 {
+                        0.0
+                    } else {
+                        rng.unit() * 0.3
+                    };
+                    let u = Interval::new(a as f64, a as f64 + w as f64);
+                    assert_eq!(
+                        prepared.sample(u),
+                        bounds::sample_ramp(&r, u, bits),
+                        "{u:?}"
+                    );
+                }
+            }
         }
     }
 
