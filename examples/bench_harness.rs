@@ -10,7 +10,7 @@ use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::edges::check_edges;
 use artrender::harness::kernels::Kernels;
-use artrender::harness::shading::{check_batch, random_cases};
+use artrender::harness::shading::{check_batch, fill_random_cases, random_cases};
 use artrender::harness::sub_texel_bits;
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::scene::Scene;
@@ -44,6 +44,28 @@ fn main() {
             (t1 - t0).as_secs_f64(),
             (t2 - t1).as_secs_f64(),
             (t3 - t2).as_secs_f64()
+        );
+    }
+    for round in 0..3 {
+        // The same cases and checks, streamed: chunks generated, run and checked while the
+        // device runs the next, in pooled buffers.
+        let t0 = Instant::now();
+        let failure = kernels
+            .stream_shading(
+                N,
+                &d,
+                &s,
+                |first, out| fill_random_cases(round, first, out),
+                |first, cases, results| {
+                    check_batch(cases, results, &d, &s, bits).map(|(i, m)| (first + i, m))
+                },
+            )
+            .expect("dispatch");
+        let total = t0.elapsed().as_secs_f64();
+        assert!(failure.is_none(), "{failure:?}");
+        println!(
+            "shading, streamed: {N} samples in {total:.3} s = {:.2} M/s",
+            N as f64 / total / 1e6
         );
     }
     let mesh = builtin("blob").unwrap();

@@ -278,29 +278,69 @@ pub fn length(v: [Ball; 3]) -> Ball {
     dot(v, v).sqrt()
 }
 
-/// `normalize(v)` = v / length(v), each component a division (2.5 ULP), as [`Ball::div`] but
-/// with the two reciprocals of the length shared by the three components. `v` must be bounded
-/// away from zero.
+/// `normalize(v)` = v / length(v) with length(v) = 1 / inverseSqrt(dot(v, v)): the three
+/// rules in turn (inverseSqrt 2 ULP, the division giving the length 2.5 ULP, each component's
+/// division 2.5 ULP), as [`Ball::inverse_sqrt`], [`Ball::sqrt`] and [`Ball::div`] give them,
+/// but with one square root and two divisions in all instead of one and seven. `v` must be
+/// bounded away from zero.
+///
+/// With m ± r the squared length, s = √m and i = 1/s:
+/// - inverseSqrt: midpoint i, radius i·r·m / (2(m − r)²) (as [`Ball::inverse_sqrt`], whose
+///   ε/(2(1 − ε)²) this is with ε = r/m), then 2 ULP and rounding: i ± ρᵢ;
+/// - length = 1 / (i ± ρᵢ): midpoint s (1/i within two f64 roundings), radius
+///   s·ρᵢ / (i − ρᵢ) ≤ s²·ρᵢ·(1 + 2δ) with δ = ρᵢ·s ≤ ½, since 1/(1 − δ) ≤ 1 + 2δ there;
+///   then 2.5 ULP and rounding: s ± ρₗ;
+/// - component c ± ρ over the length: midpoint c·i, radius (ρ + |c·i|·ρₗ) / (s − ρₗ) ≤
+///   (ρ + |c·i|·ρₗ)·i·(1 + 2δ') with δ' = ρₗ·i ≤ ½; then 2.5 ULP and rounding.
+///
+/// Outside those conditions (an argument wider than a quarter of its midpoint), the three
+/// operations are done one by one.
 #[inline]
 pub fn normalize(v: [Ball; 3]) -> [Ball; 3] {
-    let len = length(v);
-    debug_assert!(len.mid > len.rad, "normalize of {v:?}");
-    if len.rad > 0.5 * len.mid {
-        return [v[0].div(len), v[1].div(len), v[2].div(len)];
+    let d = dot(v, v);
+    debug_assert!(d.mid > d.rad, "normalize of {v:?}");
+    if d.rad > 0.25 * d.mid {
+        return normalize_wide(v);
     }
-    let recip = 1.0 / len.mid;
-    let recip_lo = 1.0 / (len.mid - len.rad);
+    let s = d.mid.sqrt();
+    let i = 1.0 / s;
+    let gap = d.mid - d.rad;
+    let isq = Ball {
+        mid: i,
+        rad: i * (0.5 * d.rad * d.mid) / (gap * gap),
+    }
+    .widen_ulps(2.0)
+    .round();
+    let delta = isq.rad * s;
+    let len = Ball {
+        mid: s,
+        rad: s * s * isq.rad * (1.0 + 2.0 * delta),
+    }
+    .widen_ulps(2.5)
+    .round();
+    let delta_len = len.rad * i;
+    if delta > 0.5 || delta_len > 0.5 {
+        return normalize_wide(v);
+    }
+    let over = i * (1.0 + 2.0 * delta_len);
     let component = |c: Ball| {
-        // c.mid / len.mid in two roundings instead of one: within F64_SLACK.
-        let q = c.mid * recip;
+        let q = c.mid * i;
         Ball {
             mid: q,
-            rad: (c.rad + q.abs() * len.rad) * recip_lo,
+            rad: (c.rad + q.abs() * len.rad) * over,
         }
         .widen_ulps(2.5)
         .round()
     };
     [component(v[0]), component(v[1]), component(v[2])]
+}
+
+/// [`normalize`] one operation at a time, for wide arguments.
+#[cold]
+#[inline(never)]
+fn normalize_wide(v: [Ball; 3]) -> [Ball; 3] {
+    let len = length(v);
+    [v[0].div(len), v[1].div(len), v[2].div(len)]
 }
 
 /// Component-wise `a + b`.
@@ -356,6 +396,23 @@ mod tests {
         assert!(q.contains(1.0 / 1.75) && q.contains(1.0 / 0.25));
         let s = wide.inverse_sqrt().interval();
         assert!(s.contains(1.0 / 1.75f32.sqrt()) && s.contains(2.0));
+    }
+
+    /// The fused normalize holds what the operations one at a time give.
+    #[test]
+    fn fused_normalize_holds_the_stepwise_one() {
+        for v in [[0.3f32, -0.5, 0.9], [1e-3, 2e-3, -4e-3], [30.0, 0.0, 1e-6]] {
+            for rad in [0.0, 1e-7, 1e-4] {
+                let b = vec(v).map(|c| Ball { mid: c.mid, rad });
+                let (fused, stepwise) = (normalize(b), normalize_wide(b));
+                for k in 0..3 {
+                    let (f, s) = (fused[k].interval(), stepwise[k].interval());
+                    assert!(f.lo <= s.lo + 1e-15 && f.hi >= s.hi - 1e-15, "{f:?} {s:?}");
+                    // Wider only by second-order terms (5 % at a radius a tenth of the value).
+                    assert!(f.width() <= 1.1 * s.width() + 1e-30, "{f:?} {s:?}");
+                }
+            }
+        }
     }
 
     /// The balls of the operations agree with the intervals of the same operations to first

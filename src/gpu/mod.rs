@@ -95,7 +95,13 @@ impl Gpu {
     /// the harness uses where they are offered.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Gpu> {
         let info = adapter.get_info();
-        let wanted = wgpu::Features::VERTEX_WRITABLE_STORAGE;
+        let mut wanted = wgpu::Features::VERTEX_WRITABLE_STORAGE;
+        if info.device_type == wgpu::DeviceType::Cpu {
+            // A software adapter's buffers are host memory: mapping the storage buffers
+            // themselves saves the harness a staging copy each way (wgpu warns against this
+            // on discrete GPUs, where mapped storage is slow).
+            wanted |= wgpu::Features::MAPPABLE_PRIMARY_BUFFERS;
+        }
         let desc = wgpu::DeviceDescriptor {
             label: Some("artrender"),
             required_features: adapter.features() & wanted,

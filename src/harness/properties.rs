@@ -165,10 +165,16 @@ pub fn shading_property(kernels: &Kernels, cfg: &PropertyConfig) -> Result<u64, 
     let result = runner(cfg).run(&strategy, |(batch, choice, seed)| {
         let (d, s) = ramp_pair(choice, seed);
         let cases: Vec<_> = batch.iter().map(make_case).collect();
-        let results = kernels
-            .run_shading(&cases, &d, &s)
+        let failure = kernels
+            .stream_shading(
+                cases.len(),
+                &d,
+                &s,
+                |first, out| out.copy_from_slice(&cases[first..first + out.len()]),
+                |first, c, r| check_batch(c, r, &d, &s, bits).map(|(i, m)| (first + i, m)),
+            )
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
-        if let Some((i, m)) = check_batch(&cases, &results, &d, &s, bits) {
+        if let Some((i, m)) = failure {
             return Err(TestCaseError::fail(format!(
                 "case {i} of {}: {m:?}",
                 cases.len()

@@ -111,20 +111,30 @@ impl Rng {
 /// cases are the same however many threads make them.
 pub fn random_cases(seed: u64, count: usize) -> Vec<ShadingCase> {
     let mut cases = vec![ShadingCase::zeroed(); count];
+    fill_random_cases(seed, 0, &mut cases);
+    cases
+}
+
+/// Cases `first .. first + out.len()` of [`random_cases`]`(seed, ..)` into `out`, on every
+/// core.
+pub fn fill_random_cases(seed: u64, first: usize, out: &mut [ShadingCase]) {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let per = count.div_ceil(threads).max(65_536);
+    let per = out.len().div_ceil(threads).max(16_384);
+    let fill = |start: usize, chunk: &mut [ShadingCase]| {
+        let step = (start * UNIFORMS_PER_CASE) as u64;
+        let mut rng = Rng::new(seed.wrapping_add(step.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
+        for c in chunk {
+            *c = make_case(&std::array::from_fn(|_| rng.unit()));
+        }
+    };
+    if out.len() <= per {
+        return fill(first, out);
+    }
     std::thread::scope(|scope| {
-        for (k, chunk) in cases.chunks_mut(per).enumerate() {
-            scope.spawn(move || {
-                let step = (k * per * UNIFORMS_PER_CASE) as u64;
-                let mut rng = Rng::new(seed.wrapping_add(step.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
-                for c in chunk {
-                    *c = make_case(&std::array::from_fn(|_| rng.unit()));
-                }
-            });
+        for (k, chunk) in out.chunks_mut(per).enumerate() {
+            scope.spawn(move || fill(first + k * per, chunk));
         }
     });
-    cases
 }
 
 /// A random smooth-ish colour ramp: random texel values, so any coordinate mistake changes the
@@ -400,6 +410,14 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn filled_cases_are_the_random_cases() {
+        let all = random_cases(9, 100_000);
+        let mut part = vec![ShadingCase::zeroed(); 40_000];
+        fill_random_cases(9, 51_234, &mut part);
+        assert_eq!(part[..], all[51_234..91_234]);
     }
 
     #[test]
