@@ -367,6 +367,18 @@ pub fn shading_sample(
     let h = ball::normalize(ball::add(l, v));
     let n_dot_l = ball::dot(n, l);
     let h_dot_n = ball::dot(h, n);
+    sample_from_terms(n_dot_l, h_dot_n, m, diffuse_ramp, specular_ramp)
+}
+
+/// The rest of [`shading_sample`] from the balls of the lighting terms (which
+/// [`crate::ball4::lighting_terms`] gives four samples at a time).
+pub fn sample_from_terms(
+    n_dot_l: Ball,
+    h_dot_n: Ball,
+    m: &Shading,
+    diffuse_ramp: &RampBounds,
+    specular_ramp: &RampBounds,
+) -> SampleBounds {
     let specular = specular_intensity(h_dot_n.interval(), m.shininess);
     // diffuse_ramp_coord: 0.5·n_dot_l + 0.5, two terms of at most two factors (γ₂), as
     // [`diffuse_ramp_coord`]; the product by 0.5 is exact in f64.

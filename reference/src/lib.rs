@@ -14,6 +14,7 @@
 //! The crate has no GPU dependency: it is the side of the comparison that is trusted.
 
 pub mod ball;
+pub mod ball4;
 pub mod blinn_phong;
 pub mod bounds;
 pub mod camera;

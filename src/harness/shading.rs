@@ -267,6 +267,67 @@ impl<'a> ShadingJudge<'a> {
     }
 }
 
+impl ShadingJudge<'_> {
+    /// The index of the first case of `cases` whose result in `results` lies outside its
+    /// interval, with its mismatch. Four cases at a time share the lighting terms' arithmetic
+    /// ([`crate::reference::ball4`]); a failure is reported by [`ShadingJudge::check`].
+    pub fn first_failure(
+        &self,
+        cases: &[ShadingCase],
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        use crate::reference::ball4::{self, LANES};
+        let quads = cases.len().min(results.len()) / LANES;
+        for q in 0..quads {
+            let base = q * LANES;
+            let c = &cases[base..base + LANES];
+            let lanes = |f: &dyn Fn(&ShadingCase) -> [f32; 4]| {
+                [0, 1, 2].map(|i| [f(&c[0])[i], f(&c[1])[i], f(&c[2])[i], f(&c[3])[i]])
+            };
+            let (n_dot_l, h_dot_n, ok) = ball4::lighting_terms(
+                lanes(&|c| c.position_eye),
+                lanes(&|c| c.normal_eye),
+                lanes(&|c| c.shading.light_in_eye_space),
+            );
+            for k in 0..LANES {
+                let (case, gpu) = (&c[k], &results[base + k]);
+                let passed = ok[k]
+                    && self.passes(
+                        gpu,
+                        &bounds::sample_from_terms(
+                            n_dot_l.lane(k),
+                            h_dot_n.lane(k),
+                            &case.shading,
+                            &self.diffuse_bounds,
+                            &self.specular_bounds,
+                        ),
+                    );
+                // A lane on a path the four cannot share, or a failure, gets the one-sample
+                // check, which also makes the mismatch record.
+                if !passed {
+                    if let Err(m) = self.check(case, gpu) {
+                        return Some((base + k, m));
+                    }
+                }
+            }
+        }
+        (quads * LANES..cases.len().min(results.len()))
+            .find_map(|i| self.check(&cases[i], &results[i]).err().map(|m| (i, m)))
+    }
+
+    /// Whether every output lies inside its interval.
+    #[inline]
+    fn passes(&self, gpu: &ShadingResult, b: &bounds::SampleBounds) -> bool {
+        b.n_dot_l.contains(gpu.n_dot_l)
+            && b.h_dot_n.contains(gpu.h_dot_n)
+            && b.specular.contains(gpu.specular)
+            && b.diffuse_coord.contains(gpu.diffuse_coord)
+            && b.specular.contains(gpu.specular_coord)
+            && (0..3).all(|c| b.phong[c].contains(gpu.phong[c]))
+            && (0..3).all(|c| b.artsy[c].contains(gpu.artsy[c]))
+    }
+}
+
 /// Checks every output of one sample, in the order they are computed, and returns the first
 /// outside its interval (a [`ShadingJudge`] for one sample; make one judge for many).
 pub fn check_shading(
@@ -300,11 +361,10 @@ pub fn check_batch(
         return Some((results.len(), missing));
     }
     let judge = ShadingJudge::new(diffuse, specular, sub_texel_bits);
-    super::par_chunks(cases, 1, 4096, |offset, cs| {
-        cs.iter()
-            .zip(&results[offset..])
-            .enumerate()
-            .find_map(|(i, (c, r))| judge.check(c, r).err().map(|m| (offset + i, m)))
+    super::par_chunks(cases, 4, 4096, |offset, cs| {
+        judge
+            .first_failure(cs, &results[offset..offset + cs.len()])
+            .map(|(i, m)| (offset + i, m))
     })
     .into_iter()
     .flatten()

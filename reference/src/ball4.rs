@@ -1,0 +1,245 @@
+//! [`crate::ball`] arithmetic on four independent samples at once, for the lighting terms of the
+//! shading checks: the same formulas in the same order, lane by lane, so every lane's ball is
+//! bit for bit the ball [`crate::ball`] gives (a test checks that). Four independent chains of
+//! square roots and divisions keep the CPU's units busy where one chain waits on each result,
+//! and the compiler packs the lanes into vector registers.
+//!
+//! The fast path of [`crate::ball::normalize`] has conditions (an argument within a quarter of
+//! its midpoint, and so on); a lane that fails one is reported in the mask of
+//! [`lighting_terms`], and the caller computes that sample with [`crate::ball`] alone.
+
+use crate::ball::{gamma, Ball, F64_SLACK};
+use crate::interval::{F32_MIN_NORMAL, F32_UNIT_ROUNDOFF};
+
+/// Lanes per [`Ball4`].
+pub const LANES: usize = 4;
+
+type F4 = [f64; LANES];
+
+/// Four balls: lane k holds every real within `rad[k]` of `mid[k]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ball4 {
+    /// The midpoints.
+    pub mid: F4,
+    /// The radii.
+    pub rad: F4,
+}
+
+#[inline(always)]
+fn map(f: impl Fn(usize) -> f64) -> F4 {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// As [`crate::ball`]'s branchless ULP.
+#[inline(always)]
+fn ulp(mag: f64) -> f64 {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    const TWO_POW_MINUS_23: f64 = 1.0 / (1u64 << 23) as f64;
+    f64::from_bits(mag.max(F32_MIN_NORMAL).to_bits() & EXPONENT) * TWO_POW_MINUS_23
+}
+
+impl Ball4 {
+    /// Exact f32 inputs.
+    #[inline(always)]
+    pub fn point(x: [f32; LANES]) -> Ball4 {
+        Ball4 {
+            mid: map(|k| x[k] as f64),
+            rad: [0.0; LANES],
+        }
+    }
+
+    /// Lane `k` as a [`Ball`].
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> Ball {
+        Ball {
+            mid: self.mid[k],
+            rad: self.rad[k],
+        }
+    }
+
+    #[inline(always)]
+    fn mag(&self) -> F4 {
+        map(|k| self.mid[k].abs() + self.rad[k])
+    }
+
+    /// As [`Ball::round`].
+    #[inline(always)]
+    fn round(self) -> Ball4 {
+        const ROUNDING: f64 = F32_UNIT_ROUNDOFF + F64_SLACK;
+        let mag = self.mag();
+        Ball4 {
+            mid: self.mid,
+            rad: map(|k| self.rad[k] + mag[k] * ROUNDING + F32_MIN_NORMAL),
+        }
+    }
+
+    /// As [`Ball::widen_ulps`].
+    #[inline(always)]
+    fn widen_ulps(self, n: f64) -> Ball4 {
+        let mag = self.mag();
+        Ball4 {
+            mid: self.mid,
+            rad: map(|k| self.rad[k] + n * ulp(mag[k] * (1.0 + F64_SLACK))),
+        }
+    }
+
+    /// As [`Ball::neg`].
+    #[inline(always)]
+    fn neg(self) -> Ball4 {
+        Ball4 {
+            mid: map(|k| -self.mid[k]),
+            rad: self.rad,
+        }
+    }
+
+    /// As [`Ball::add`].
+    #[inline(always)]
+    fn add(self, o: Ball4) -> Ball4 {
+        Ball4 {
+            mid: map(|k| self.mid[k] + o.mid[k]),
+            rad: map(|k| self.rad[k] + o.rad[k]),
+        }
+        .round()
+    }
+
+    /// As [`Ball::sub`].
+    #[inline(always)]
+    fn sub(self, o: Ball4) -> Ball4 {
+        Ball4 {
+            mid: map(|k| self.mid[k] - o.mid[k]),
+            rad: map(|k| self.rad[k] + o.rad[k]),
+        }
+        .round()
+    }
+}
+
+type V4 = [Ball4; 3];
+
+/// As [`crate::ball::dot`].
+#[inline(always)]
+fn dot(a: &V4, b: &V4) -> Ball4 {
+    let g = gamma(3) + F64_SLACK;
+    let term = |i: usize, k: usize| {
+        let (x, y) = (a[i], b[i]);
+        (
+            x.mid[k] * y.mid[k],
+            x.mid[k].abs() * y.rad[k] + y.mid[k].abs() * x.rad[k] + x.rad[k] * y.rad[k],
+            (x.mid[k].abs() + x.rad[k]) * (y.mid[k].abs() + y.rad[k]),
+        )
+    };
+    let mut mid = [0.0; LANES];
+    let mut rad = [0.0; LANES];
+    for k in 0..LANES {
+        let (p0, p1, p2) = (term(0, k), term(1, k), term(2, k));
+        let abs = p0.2 + p1.2 + p2.2;
+        mid[k] = p0.0 + p1.0 + p2.0;
+        rad[k] = p0.1 + p1.1 + p2.1 + g * abs;
+    }
+    Ball4 { mid, rad }.round()
+}
+
+/// As [`crate::ball::normalize`]'s fast path; `ok[k]` is false where lane k needs the wide path.
+#[inline(always)]
+fn normalize(v: &V4, ok: &mut [bool; LANES]) -> V4 {
+    let d = dot(v, v);
+    let s = map(|k| d.mid[k].sqrt());
+    let i = map(|k| 1.0 / s[k]);
+    let isq = Ball4 {
+        mid: i,
+        rad: map(|k| {
+            let gap = d.mid[k] - d.rad[k];
+            i[k] * (0.5 * d.rad[k] * d.mid[k]) / (gap * gap)
+        }),
+    }
+    .widen_ulps(2.0)
+    .round();
+    let delta = map(|k| isq.rad[k] * s[k]);
+    let len = Ball4 {
+        mid: s,
+        rad: map(|k| s[k] * s[k] * isq.rad[k] * (1.0 + 2.0 * delta[k])),
+    }
+    .widen_ulps(2.5)
+    .round();
+    let delta_len = map(|k| len.rad[k] * i[k]);
+    for k in 0..LANES {
+        // The conditions of the fast path, as in `ball::normalize` (NaN fails them too).
+        let fast = d.mid[k] > d.rad[k]
+            && d.rad[k] <= 0.25 * d.mid[k]
+            && delta[k] <= 0.5
+            && delta_len[k] <= 0.5;
+        ok[k] &= fast;
+    }
+    let over = map(|k| i[k] * (1.0 + 2.0 * delta_len[k]));
+    let component = |c: Ball4| {
+        let q = map(|k| c.mid[k] * i[k]);
+        Ball4 {
+            mid: q,
+            rad: map(|k| (c.rad[k] + q[k].abs() * len.rad[k]) * over[k]),
+        }
+        .widen_ulps(2.5)
+        .round()
+    };
+    [component(v[0]), component(v[1]), component(v[2])]
+}
+
+/// The balls of `lighting_terms(p, n, l)`, n·l and h·n, for four samples, as
+/// [`crate::bounds::shading_sample`] computes them. Lanes whose mask entry is false took a
+/// branch the lanes cannot (a normalisation's wide path): their balls are meaningless and must
+/// be computed one sample at a time.
+#[inline(never)]
+pub fn lighting_terms(
+    position_eye: [[f32; LANES]; 3],
+    normal_eye: [[f32; LANES]; 3],
+    light_eye: [[f32; LANES]; 3],
+) -> (Ball4, Ball4, [bool; LANES]) {
+    let mut ok = [true; LANES];
+    let p = position_eye.map(Ball4::point);
+    let n = normalize(&normal_eye.map(Ball4::point), &mut ok);
+    let light = light_eye.map(Ball4::point);
+    let l = normalize(&[0, 1, 2].map(|c| light[c].sub(p[c])), &mut ok);
+    let v = normalize(&p.map(Ball4::neg), &mut ok);
+    let h = normalize(&[0, 1, 2].map(|c| l[c].add(v[c])), &mut ok);
+    (dot(&n, &l), dot(&h, &n), ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ball;
+
+    /// Every lane is bit for bit the scalar ball, and a lane on the wide path is flagged.
+    #[test]
+    fn lanes_equal_the_scalar_balls() {
+        let p = [
+            [0.1f32, -1.0, 0.5, 2.0],
+            [-0.2, 0.3, 0.0, -1.5],
+            [-2.8, -5.0, -1.5, -19.0],
+        ];
+        let n = [
+            [0.3f32, 1.0, 0.0, 1e-20],
+            [0.5, 0.0, 0.0, 0.0],
+            [0.9, 0.0, 3.9, 0.0],
+        ];
+        let l = [
+            [3.0f32, 0.0, 0.6, -20.0],
+            [3.0, 1.0, 0.0, 2.0],
+            [0.0, -4.9, -1.4, 30.0],
+        ];
+        let (nl, hn, ok) = lighting_terms(p, n, l);
+        for k in 0..LANES {
+            let get = |v: [[f32; LANES]; 3]| [v[0][k], v[1][k], v[2][k]];
+            if ok[k] {
+                let pk = ball::vec(get(p));
+                let nk = ball::normalize(ball::vec(get(n)));
+                let lk = ball::normalize(ball::sub(ball::vec(get(l)), pk));
+                let vk = ball::normalize(ball::neg(pk));
+                let hk = ball::normalize(ball::add(lk, vk));
+                assert_eq!(nl.lane(k), ball::dot(nk, lk), "lane {k}");
+                assert_eq!(hn.lane(k), ball::dot(hk, nk), "lane {k}");
+            }
+        }
+        // A normal of length 1e-20 squares to below f32's range: its squared length's ball
+        // reaches 0 and the lane must be flagged.
+        assert_eq!(ok, [true, true, true, false]);
+    }
+}
