@@ -47,6 +47,11 @@ fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 /// small beside it.
 const STREAM_CHUNK: usize = 1 << 16;
 
+/// Chunks of [`Kernels::stream_shading`] in flight at once: one the device runs, one being
+/// judged, one being filled (on lavapipe with two cores, three gave 2.6 to 3.0 M samples/s
+/// where two gave 1.8 to 2.0; four no more than three).
+const STREAM_SLOTS: usize = 3;
+
 /// One in-flight chunk's buffers: the cases are made in `host`; with mappable storage they are
 /// copied into the cases buffer and the results read from the results buffer, otherwise they
 /// go up through `staging` and the results come back through `readback`.
@@ -229,7 +234,7 @@ impl Kernels {
     /// at a time, returning the first verdict `judge` gives (`None`: it gave none).
     ///
     /// `fill(first, cases)` writes cases `first .. first + cases.len()`; `judge(first, cases,
-    /// results)` sees them with their results, read where they lie in the mapped buffer. Two
+    /// results)` sees them with their results, read where they lie in the mapped buffer. Three
     /// chunks are in flight, so the device runs one while the caller fills the next and judges
     /// the last; the buffers are pooled, so after the first call nothing is allocated. On a
     /// device with mappable storage buffers (software adapters) the cases are written straight
@@ -252,11 +257,12 @@ impl Kernels {
             .max(1);
         let direct = self.gpu.has(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS);
         let sentinel = self.sentinel((chunk * size_of::<ShadingResult>()) as u64)?;
-        let mut slots: Vec<StreamSlot> =
-            (0..2).map(|k| self.stream_slot(k, chunk, direct)).collect();
+        let mut slots: Vec<StreamSlot> = (0..STREAM_SLOTS)
+            .map(|k| self.stream_slot(k, chunk, direct))
+            .collect();
         let mut inflight = std::collections::VecDeque::new();
         let mut next = 0;
-        let mut free = vec![0usize, 1];
+        let mut free: Vec<usize> = (0..STREAM_SLOTS).rev().collect();
         loop {
             while let (Some(k), true) = (free.last().copied(), next < count) {
                 free.pop();
@@ -350,7 +356,7 @@ impl Kernels {
     /// The buffers of one in-flight chunk of [`Kernels::stream_shading`], pooled.
     fn stream_slot(&self, k: usize, chunk: usize, direct: bool) -> StreamSlot {
         use wgpu::BufferUsages as U;
-        const ROLES: [[&str; 4]; 2] = [
+        const ROLES: [[&str; 4]; STREAM_SLOTS] = [
             [
                 "stream cases 0",
                 "stream results 0",
@@ -362,6 +368,12 @@ impl Kernels {
                 "stream results 1",
                 "stream staging 1",
                 "stream readback 1",
+            ],
+            [
+                "stream cases 2",
+                "stream results 2",
+                "stream staging 2",
+                "stream readback 2",
             ],
         ];
         let [cases, results, staging, readback] = ROLES[k];
