@@ -42,9 +42,9 @@ fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// Cases per chunk of [`Kernels::stream_shading`]: 10 MiB of cases, small enough that two
-/// chunks in flight stay in the caches' reach, large enough that a dispatch's fixed cost is
-/// small beside it.
+/// Cases per chunk of [`Kernels::stream_shading`]: 10 MiB of cases, small enough that the
+/// chunks in flight stay within the caches' reach, large enough that a dispatch's fixed cost is
+/// small beside it (2¹⁷ and 2¹⁸ measured no faster on lavapipe, 2¹⁴ slower).
 const STREAM_CHUNK: usize = 1 << 16;
 
 /// Chunks of [`Kernels::stream_shading`] in flight at once: one the device runs, one being
@@ -237,8 +237,9 @@ impl Kernels {
     /// results)` sees them with their results, read where they lie in the mapped buffer. Three
     /// chunks are in flight, so the device runs one while the caller fills the next and judges
     /// the last; the buffers are pooled, so after the first call nothing is allocated. On a
-    /// device with mappable storage buffers (software adapters) the cases are written straight
-    /// into the kernel's input and the results read from its output: no staging copies.
+    /// device with mappable storage buffers (software adapters) the cases are copied straight
+    /// into the kernel's input and the results read from its output: no staging copies. A
+    /// verdict returns at once, with later chunks possibly still running on the device.
     pub fn stream_shading<T>(
         &self,
         count: usize,
