@@ -22,7 +22,7 @@ use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
     check_batch, check_observed, make_case, random_ramp, reference_result, Observed,
-    UNIFORMS_PER_CASE,
+    ShadingMismatch, UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
 use crate::reference::camera::Camera;
@@ -190,6 +190,7 @@ impl ShadingRunner<'_> {
         }
     }
 
+    /// The results of `cases`, all at once (for a failure's record).
     fn run_shading(
         &self,
         cases: &[ShadingCase],
@@ -199,6 +200,31 @@ impl ShadingRunner<'_> {
         match self {
             ShadingRunner::Kernel(k) => k.run_shading(cases, d, s),
             ShadingRunner::Glsl(k) => k.run_shading(cases, d, s),
+        }
+    }
+
+    /// Shades `cases` and returns the first failing one (index, mismatch): artrender's kernel
+    /// streamed in overlapping chunks, a student's fragment shaders in one batch.
+    fn first_failure(
+        &self,
+        cases: &[ShadingCase],
+        d: &Ramp,
+        s: &Ramp,
+        bits: u32,
+    ) -> crate::error::Result<Option<(usize, ShadingMismatch)>> {
+        let observed = self.observed();
+        match self {
+            ShadingRunner::Kernel(k) => k.stream_shading(
+                cases.len(),
+                d,
+                s,
+                |first, out| out.copy_from_slice(&cases[first..first + out.len()]),
+                |first, c, r| check_batch(c, r, d, s, bits, observed).map(|(i, m)| (first + i, m)),
+            ),
+            ShadingRunner::Glsl(k) => {
+                let results = k.run_shading(cases, d, s)?;
+                Ok(check_batch(cases, &results, d, s, bits, observed))
+            }
         }
     }
 }
@@ -223,10 +249,10 @@ pub fn shading_property<'a>(
     let result = runner(cfg).run(&strategy, |(batch, choice, seed)| {
         let (d, s) = ramp_pair(choice, seed);
         let cases: Vec<_> = batch.iter().map(make_case).collect();
-        let results = kernels
-            .run_shading(&cases, &d, &s)
+        let failure = kernels
+            .first_failure(&cases, &d, &s, bits)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
-        if let Some((i, m)) = check_batch(&cases, &results, &d, &s, bits, observed) {
+        if let Some((i, m)) = failure {
             return Err(TestCaseError::fail(format!(
                 "case {i} of {}: {m:?}",
                 cases.len()
