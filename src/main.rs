@@ -81,14 +81,8 @@ struct VerifyArgs {
     /// properties, every built-in model for whole frames).
     #[arg(long = "model")]
     models: Vec<String>,
-    /// Shaders under test: a folder of .wgsl files named as in `shaders export`, or one file;
-    /// files it lacks stay built in.
-    #[arg(long, conflicts_with = "glsl")]
-    shader: Option<PathBuf>,
-    /// The course's own GLSL shaders under test: a folder holding phong.vert, phong.frag,
-    /// artsy.vert, artsy.frag, outline.vert and outline.frag, in the course's dialect.
-    #[arg(long, value_name = "DIR")]
-    glsl: Option<PathBuf>,
+    #[command(flatten)]
+    shaders: ShaderArgs,
     /// Report folder.
     #[arg(long, default_value = "target/artrender-report")]
     report: PathBuf,
@@ -111,6 +105,38 @@ struct EdgesArgs {
     view: ViewArgs,
     #[command(flatten)]
     gpu: GpuArgs,
+}
+
+#[derive(Args, Debug)]
+struct ShaderArgs {
+    /// Shaders: a folder of .wgsl files named as in `shaders export`, or one file; files it
+    /// lacks stay built in.
+    #[arg(long, conflicts_with = "glsl")]
+    shader: Option<PathBuf>,
+    /// The course's own GLSL shaders: a folder holding phong.vert, phong.frag, artsy.vert,
+    /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
+    #[arg(long, value_name = "DIR")]
+    glsl: Option<PathBuf>,
+}
+
+impl ShaderArgs {
+    /// The shader set these arguments name, read and checked with naga (no GPU), and a
+    /// description of where it came from.
+    fn load(&self) -> Result<(ShaderSet, String)> {
+        if let Some(dir) = &self.glsl {
+            let glsl = GlslSources::from_dir(dir)?;
+            glsl.check()?;
+            return Ok((ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display())));
+        }
+        let (sources, origin) = match &self.shader {
+            Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),
+            None => (ShaderSources::builtin(), "built-in".to_string()),
+        };
+        for module in artrender::gpu::shaders::Module::ALL {
+            sources.module_source(module)?;
+        }
+        Ok((ShaderSet::Wgsl(sources), origin))
+    }
 }
 
 #[derive(Args, Debug)]
@@ -159,6 +185,8 @@ struct RenderArgs {
     #[command(flatten)]
     view: ViewArgs,
     #[command(flatten)]
+    shaders: ShaderArgs,
+    #[command(flatten)]
     gpu: GpuArgs,
     /// Output PNG file.
     #[arg(short, long)]
@@ -175,6 +203,8 @@ struct StagesArgs {
     model: String,
     #[command(flatten)]
     view: ViewArgs,
+    #[command(flatten)]
+    shaders: ShaderArgs,
     #[command(flatten)]
     gpu: GpuArgs,
 }
@@ -205,10 +235,11 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
         )));
     }
     check_writable(&args.output)?;
+    let (shaders, _) = args.shaders.load()?;
     let mut scene = scene(&args.view);
     scene.thickness = args.thickness;
     let gpu = open_gpu(&args.gpu, verbose)?;
-    let renderer = Renderer::new(&gpu, &ShaderSources::builtin())?;
+    let renderer = Renderer::from_set(&gpu, &shaders)?;
     let model = renderer.upload_model(&mesh);
     let ramps = renderer.upload_ramps(&diffuse, &specular);
     let img = renderer.render(
@@ -231,9 +262,10 @@ fn stages(args: &StagesArgs, verbose: bool) -> Result<()> {
         path: args.output.clone(),
         source,
     })?;
+    let (shaders, _) = args.shaders.load()?;
     let scene = scene(&args.view);
     let gpu = open_gpu(&args.gpu, verbose)?;
-    let renderer = Renderer::new(&gpu, &ShaderSources::builtin())?;
+    let renderer = Renderer::from_set(&gpu, &shaders)?;
     let model = renderer.upload_model(&mesh);
     for stage in &STAGES {
         let img = render_stage(
@@ -353,26 +385,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         let m = load(&args.models)?;
         (m.clone(), m)
     };
-    let (shaders, shader_origin) = match (&args.shader, &args.glsl) {
-        (_, Some(dir)) => {
-            let glsl = GlslSources::from_dir(dir)?;
-            glsl.check()?;
-            (ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display()))
-        }
-        (Some(p), None) => (
-            ShaderSet::Wgsl(ShaderSources::from_path(p)?),
-            p.display().to_string(),
-        ),
-        (None, None) => (
-            ShaderSet::Wgsl(ShaderSources::builtin()),
-            "built-in".to_string(),
-        ),
-    };
-    if let ShaderSet::Wgsl(sources) = &shaders {
-        for module in artrender::gpu::shaders::Module::ALL {
-            sources.module_source(module)?;
-        }
-    }
+    let (shaders, shader_origin) = args.shaders.load()?;
     let seed = args.seed.unwrap_or_else(|| {
         std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)

@@ -207,3 +207,48 @@ fn glsl_and_shader_cannot_be_given_together() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
 }
+
+#[test]
+fn stages_and_render_draw_the_students_shaders() {
+    let dir = exported("glsl-stages");
+    let out_dir = temp_dir("glsl-stages-out");
+    let out = artrender(&[
+        "stages",
+        "--glsl",
+        dir.to_str().unwrap(),
+        "--width",
+        "128",
+        "--height",
+        "96",
+        "-o",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for stage in artrender::stages::STAGES {
+        let img = image::open(out_dir.join(stage.file)).unwrap();
+        assert_eq!((img.width(), img.height()), (128, 96), "{}", stage.file);
+    }
+    // A broken file is refused before any GPU work, naming it.
+    let broken = planted(
+        "glsl-render-broken",
+        "outline.vert",
+        "uniform float thickness;",
+        "uniform float thickness",
+    );
+    let png = out_dir.join("never.png");
+    let out = artrender(&[
+        "render",
+        "--glsl",
+        broken.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("outline.vert:"), "{stderr}");
+    assert!(!png.exists(), "nothing half-written");
+}
