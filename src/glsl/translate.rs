@@ -25,6 +25,10 @@
 
 use std::fmt;
 
+mod lex;
+
+use lex::{blank_directives, parse_statement, statements, strip_comments, tokens, Decl, Statement};
+
 /// The stage a file is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -167,267 +171,6 @@ const ATTRIBUTES: [(&str, u32); 4] = [
 /// Varyings with a fixed location: the ones the fragment-capture pass reads.
 const FIXED_VARYINGS: [(&str, u32); 2] = [("position_in_eye_space", 0), ("normal_in_eye_space", 1)];
 
-/// One `in`, `out` or `uniform` declaration of a single variable.
-#[derive(Clone, Debug)]
-struct Decl {
-    storage: &'static str,
-    interpolation: Option<String>,
-    location: Option<u32>,
-    ty: String,
-    name: String,
-    line: u32,
-    column: u32,
-}
-
-/// A top-level statement: its byte range and what it declares.
-struct Statement {
-    start: usize,
-    end: usize,
-    decls: Vec<Decl>,
-}
-
-/// Comments replaced by spaces (newlines kept), so byte offsets and lines stay the same.
-fn strip_comments(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'/' && b.get(i + 1) == Some(&b'/') {
-            while i < b.len() && b[i] != b'\n' {
-                out.push(b' ');
-                i += 1;
-            }
-        } else if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
-            out.extend_from_slice(b"  ");
-            i += 2;
-            while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
-                out.push(if b[i] == b'\n' { b'\n' } else { b' ' });
-                i += 1;
-            }
-            if i < b.len() {
-                out.extend_from_slice(b"  ");
-                i += 2;
-            }
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    // Only ASCII bytes were replaced, each by one ASCII byte, and only outside multi-byte
-    // characters' continuation bytes (comment text is replaced whole), so this stays UTF-8.
-    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
-}
-
-/// (line, column), 1-based, of a byte offset.
-fn position(text: &str, offset: usize) -> (u32, u32) {
-    let before = &text[..offset];
-    let line = before.matches('\n').count() as u32 + 1;
-    let column = before.rfind('\n').map_or(offset, |n| offset - n - 1) as u32 + 1;
-    (line, column)
-}
-
-/// A token: an identifier or number, or one punctuation character.
-#[derive(Clone, Debug)]
-struct Token<'a> {
-    text: &'a str,
-    at: usize,
-}
-
-fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
-    let b = code.as_bytes();
-    let mut out = Vec::new();
-    let mut i = start;
-    while i < end {
-        let c = b[i];
-        if c.is_ascii_whitespace() {
-            i += 1;
-        } else if c.is_ascii_alphanumeric() || c == b'_' || c == b'.' {
-            let s = i;
-            while i < end && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.') {
-                i += 1;
-            }
-            out.push(Token {
-                text: &code[s..i],
-                at: s,
-            });
-        } else {
-            let len = code[i..].chars().next().map_or(1, char::len_utf8);
-            out.push(Token {
-                text: &code[i..i + len],
-                at: i,
-            });
-            i += len;
-        }
-    }
-    out
-}
-
-/// Splits the code (comments and preprocessor lines blanked) into top-level statements: up to
-/// a `;` outside braces, or a function definition's closing brace.
-fn statements(code: &str) -> Vec<(usize, usize)> {
-    let b = code.as_bytes();
-    let mut out = Vec::new();
-    let mut start: Option<usize> = None;
-    let mut depth = 0usize;
-    let mut function = false;
-    let mut parens = false;
-    for (i, &c) in b.iter().enumerate() {
-        if start.is_none() {
-            if c.is_ascii_whitespace() {
-                continue;
-            }
-            start = Some(i);
-            function = false;
-            parens = false;
-        }
-        match c {
-            b'(' if depth == 0 => parens = true,
-            b'{' => {
-                if depth == 0 && parens {
-                    function = true;
-                }
-                depth += 1;
-            }
-            b'}' => {
-                depth = depth.saturating_sub(1);
-                if depth == 0 && function {
-                    out.push((start.take().unwrap_or(i), i + 1));
-                }
-            }
-            b';' if depth == 0 => out.push((start.take().unwrap_or(i), i + 1)),
-            _ => {}
-        }
-    }
-    if let Some(s) = start {
-        out.push((s, b.len()));
-    }
-    out
-}
-
-const INTERPOLATION: [&str; 4] = ["flat", "smooth", "noperspective", "centroid"];
-const PRECISION: [&str; 4] = ["highp", "mediump", "lowp", "invariant"];
-
-/// Parses one statement's declarations of `in`, `out` or `uniform` variables (none for any
-/// other statement).
-fn parse_statement(code: &str, start: usize, end: usize) -> Result<Vec<Decl>, TranslateError> {
-    let toks = tokens(code, start, end);
-    let err = |at: usize, message: String| {
-        let (line, column) = position(code, at);
-        TranslateError {
-            line,
-            column,
-            message,
-        }
-    };
-    let mut i = 0;
-    let mut location = None;
-    let mut interpolation = None;
-    let mut storage = None;
-    while i < toks.len() {
-        let t = toks[i].text;
-        if t == "layout" && toks.get(i + 1).is_some_and(|t| t.text == "(") {
-            let close = toks[i..]
-                .iter()
-                .position(|t| t.text == ")")
-                .map(|p| p + i)
-                .ok_or_else(|| err(toks[i].at, "unclosed layout(".into()))?;
-            let inner = &toks[i + 2..close];
-            for (k, t) in inner.iter().enumerate() {
-                if t.text == "location" && inner.get(k + 1).is_some_and(|t| t.text == "=") {
-                    location = inner.get(k + 2).and_then(|t| t.text.parse::<u32>().ok());
-                }
-            }
-            i = close + 1;
-        } else if INTERPOLATION.contains(&t) {
-            interpolation = Some(t.to_string());
-            i += 1;
-        } else if PRECISION.contains(&t) {
-            i += 1;
-        } else {
-            storage = match t {
-                "uniform" => Some("uniform"),
-                "in" => Some("in"),
-                "out" => Some("out"),
-                _ => None,
-            };
-            i += 1;
-            break;
-        }
-    }
-    let Some(storage) = storage else {
-        return Ok(Vec::new());
-    };
-    while toks.get(i).is_some_and(|t| PRECISION.contains(&t.text)) {
-        i += 1;
-    }
-    let Some(ty) = toks.get(i) else {
-        return Err(err(toks[0].at, format!("`{storage}` without a type")));
-    };
-    if toks.iter().any(|t| t.text == "{") {
-        return Err(err(
-            ty.at,
-            format!(
-                "`{storage}` blocks are not part of the course's dialect: declare each variable on its own (the translation gathers uniforms into blocks)"
-            ),
-        ));
-    }
-    i += 1;
-    let mut decls = Vec::new();
-    loop {
-        let Some(name) = toks.get(i) else {
-            return Err(err(
-                ty.at,
-                format!("`{storage} {}` without a name", ty.text),
-            ));
-        };
-        if !name
-            .text
-            .starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-        {
-            return Err(err(
-                name.at,
-                format!("expected a name after `{}`, found `{}`", ty.text, name.text),
-            ));
-        }
-        let (line, column) = position(code, name.at);
-        decls.push(Decl {
-            storage,
-            interpolation: interpolation.clone(),
-            location,
-            ty: ty.text.to_string(),
-            name: name.text.to_string(),
-            line,
-            column,
-        });
-        match toks.get(i + 1).map(|t| t.text) {
-            Some(",") => i += 2,
-            Some(";") | None => break,
-            Some("[") => {
-                return Err(err(
-                    toks[i + 1].at,
-                    format!("`{}`: arrays are not supported here", name.text),
-                ))
-            }
-            Some("=") => {
-                return Err(err(
-                    toks[i + 1].at,
-                    format!(
-                        "`{}`: a {storage} variable cannot have an initialiser",
-                        name.text
-                    ),
-                ))
-            }
-            Some(other) => {
-                return Err(err(
-                    toks[i + 1].at,
-                    format!("unexpected `{other}` after `{}`", name.text),
-                ))
-            }
-        }
-    }
-    Ok(decls)
-}
-
 /// The declarations a replacement for `statement` writes, on one line.
 fn declare(decls: &[Decl], render: impl Fn(&Decl) -> String) -> String {
     decls.iter().map(render).collect::<Vec<_>>().join(" ")
@@ -447,45 +190,7 @@ pub fn translate(
         column: 1,
         message,
     };
-    // The #version line comes first; every preprocessor line is blanked for the statement scan.
-    let mut blanked = String::with_capacity(code.len());
-    let mut version_line = None;
-    let mut seen_code = false;
-    for (k, line) in code.split_inclusive('\n').enumerate() {
-        let n = k as u32 + 1;
-        let trimmed = line.trim_start();
-        if let Some(directive) = trimmed.strip_prefix('#') {
-            let words: Vec<&str> = directive.split_whitespace().collect();
-            if words.first() == Some(&"version") {
-                if seen_code || version_line.is_some() {
-                    return Err(at(n, "#version must come first, once".into()));
-                }
-                let v: u32 = words.get(1).and_then(|v| v.parse().ok()).unwrap_or(0);
-                if !(330..=460).contains(&v) {
-                    return Err(at(
-                        n,
-                        format!(
-                            "#version {}: the course's dialect is #version 330 (330 to 460 are taken)",
-                            words.get(1).unwrap_or(&"")
-                        ),
-                    ));
-                }
-                version_line = Some(n);
-            }
-            blanked.extend(line.chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
-        } else {
-            if !trimmed.is_empty() {
-                seen_code = true;
-            }
-            blanked.push_str(line);
-        }
-    }
-    let Some(head) = version_line else {
-        return Err(at(
-            1,
-            "no #version line (the course's files start with #version 330)".into(),
-        ));
-    };
+    let (blanked, head) = blank_directives(&code)?;
 
     let mut stmts = Vec::new();
     for (s, e) in statements(&blanked) {
@@ -733,7 +438,66 @@ pub fn translate(
         ));
     }
 
-    let appended = match (stage, mode) {
+    let appended = appended_main(
+        stage,
+        mode,
+        &inputs,
+        &uniforms,
+        outputs_decl.first().copied(),
+    )?;
+
+    // Apply: the #version line rewritten and the prelude after it, statements replaced in
+    // place, the appended main at the end.
+    let mut body = String::with_capacity(source.len() + 512);
+    let mut last = 0;
+    for (s, e, r) in &replacements {
+        body.push_str(&source[last..*s]);
+        body.push_str(r);
+        last = *e;
+    }
+    body.push_str(&source[last..]);
+    let lines = source.matches('\n').count() as u32 + u32::from(!source.ends_with('\n'));
+    let mut text = String::with_capacity(body.len() + 1024);
+    for (k, line) in body.split_inclusive('\n').enumerate() {
+        if k as u32 + 1 == head {
+            text.push_str("#version 450\n");
+            for p in &prelude {
+                text.push_str(p);
+                text.push('\n');
+            }
+        } else {
+            text.push_str(line);
+        }
+    }
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    text.push_str(&appended);
+    Ok(Translated {
+        text,
+        head,
+        inserted: prelude.len() as u32,
+        lines,
+        outputs,
+    })
+}
+
+/// The `main` appended in [`Mode::Capture`] and [`Mode::Kernel`], which calls the student's
+/// (renamed `artrender_student_main` by the prelude) and writes what the harness reads.
+fn appended_main(
+    stage: Stage,
+    mode: Mode,
+    inputs: &[&Decl],
+    uniforms: &[&Decl],
+    output: Option<&Decl>,
+) -> Result<String, TranslateError> {
+    let at = |line: u32, message: String| TranslateError {
+        line,
+        column: 1,
+        message,
+    };
+    let colour = output.map_or("color", |d| d.name.as_str());
+    Ok(match (stage, mode) {
         (_, Mode::Render) => String::new(),
         (Stage::Fragment, Mode::Capture) => {
             for (name, _) in FIXED_VARYINGS {
@@ -767,7 +531,7 @@ pub fn translate(
                  \x20   artrender_position = floatBitsToUint(vec4(position_in_eye_space, 1.0));\n\
                  \x20   artrender_normal = floatBitsToUint(vec4(normal_in_eye_space, 1.0));\n\
                  }}\n",
-                outputs_decl[0].name
+                colour
             )
         }
         (Stage::Vertex, Mode::Capture) => "#undef main\n\
@@ -819,45 +583,10 @@ pub fn translate(
                  \x20   artrender_color = floatBitsToUint({});\n\
                  }}\n",
                 sets.concat(),
-                outputs_decl[0].name
+                colour
             )
         }
         (Stage::Vertex, Mode::Kernel { .. }) => unreachable!("refused above"),
-    };
-
-    // Apply: the #version line rewritten and the prelude after it, statements replaced in
-    // place, the appended main at the end.
-    let mut body = String::with_capacity(source.len() + 512);
-    let mut last = 0;
-    for (s, e, r) in &replacements {
-        body.push_str(&source[last..*s]);
-        body.push_str(r);
-        last = *e;
-    }
-    body.push_str(&source[last..]);
-    let lines = source.matches('\n').count() as u32 + u32::from(!source.ends_with('\n'));
-    let mut text = String::with_capacity(body.len() + 1024);
-    for (k, line) in body.split_inclusive('\n').enumerate() {
-        if k as u32 + 1 == head {
-            text.push_str("#version 450\n");
-            for p in &prelude {
-                text.push_str(p);
-                text.push('\n');
-            }
-        } else {
-            text.push_str(line);
-        }
-    }
-    if !text.ends_with('\n') {
-        text.push('\n');
-    }
-    text.push_str(&appended);
-    Ok(Translated {
-        text,
-        head,
-        inserted: prelude.len() as u32,
-        lines,
-        outputs,
     })
 }
 
@@ -869,178 +598,4 @@ fn slot_of(name: &str) -> &'static UniformSlot {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    const VERT: &str = "#version 330\n\
-        layout(location = 0) in vec3 vertex;\n\
-        in vec3 normal; // no location: the course app's\n\
-        uniform mat4 model_view_matrix, normal_matrix, proj_matrix;\n\
-        out vec3 position_in_eye_space;\n\
-        out vec3 extra, normal_in_eye_space;\n\
-        void main() { gl_Position = proj_matrix * model_view_matrix * vec4(vertex, 1.0); }\n";
-
-    fn vert() -> Translated {
-        translate(VERT, Stage::Vertex, Mode::Render, &[]).unwrap()
-    }
-
-    #[test]
-    fn every_line_of_the_student_keeps_its_number() {
-        let t = vert();
-        let lines: Vec<&str> = t.text.lines().collect();
-        assert_eq!(lines[0], "#version 450");
-        for (k, original) in VERT.lines().enumerate().skip(1) {
-            let n = k as u32 + 1;
-            let at = (1..=lines.len() as u32)
-                .find(|l| t.original_line(*l) == Some(n))
-                .unwrap();
-            if original.contains("main") {
-                assert_eq!(lines[at as usize - 1], original, "line {n} is unchanged");
-            }
-        }
-        // The inserted lines map to no line of the student's.
-        assert_eq!(t.original_line(2), None);
-        assert_eq!(t.original_line(1), Some(1));
-    }
-
-    #[test]
-    fn loose_uniforms_become_a_block_in_the_layout_of_frame() {
-        let t = vert();
-        assert!(t.text.contains(
-            "layout(set = 0, binding = 0, std140) uniform ArtrenderFrame { mat4 model_view_matrix; mat4 normal_matrix; mat4 proj_matrix; float artrender_unused_thickness; };"
-        ), "{}", t.text);
-        assert!(!t.text.contains("uniform mat4 model_view_matrix,"));
-        assert!(
-            !t.text.contains("ArtrenderShading"),
-            "no Shading block without its uniforms"
-        );
-    }
-
-    #[test]
-    fn locations_are_assigned_by_name() {
-        let t = vert();
-        assert!(t.text.contains("layout(location = 1) in vec3 normal;"));
-        assert!(t.text.contains("layout(location = 0) in vec3 vertex;"));
-        assert!(t
-            .text
-            .contains("layout(location = 0) out vec3 position_in_eye_space;"));
-        assert!(t.text.contains(
-            "layout(location = 2) out vec3 extra; layout(location = 1) out vec3 normal_in_eye_space;"
-        ));
-        assert_eq!(
-            t.outputs,
-            [
-                ("position_in_eye_space".to_string(), 0),
-                ("extra".to_string(), 2),
-                ("normal_in_eye_space".to_string(), 1)
-            ]
-        );
-        let frag = "#version 330\nin vec3 extra;\nout vec4 color;\nvoid main() { color = vec4(extra, 1.0); }\n";
-        let f = translate(frag, Stage::Fragment, Mode::Render, &t.outputs).unwrap();
-        assert!(f.text.contains("layout(location = 2) in vec3 extra;"));
-        assert!(f.text.contains("layout(location = 0) out vec4 color;"));
-    }
-
-    #[test]
-    fn a_combined_sampler_is_split_and_its_name_kept() {
-        let frag = "#version 330\n/* ramps */ uniform sampler2D diffuse_ramp;\nuniform float s;\nout vec4 color;\nvoid main() { color = texture(diffuse_ramp, vec2(s, 0.5)); }\n";
-        let t = translate(frag, Stage::Fragment, Mode::Render, &[]).unwrap();
-        assert!(t.text.contains(
-            "layout(set = 1, binding = 0) uniform texture2D artrender_diffuse_ramp_texture;"
-        ));
-        assert!(t.text.contains(
-            "#define diffuse_ramp sampler2D(artrender_diffuse_ramp_texture, artrender_ramp_sampler)"
-        ));
-        assert!(t.text.contains("float s;"), "s goes into the Shading block");
-        assert!(!t.text.contains("uniform sampler2D"));
-    }
-
-    #[test]
-    fn the_course_dialect_is_enforced_with_the_students_line() {
-        let bad = |src: &str, stage: Stage| translate(src, stage, Mode::Render, &[]).unwrap_err();
-        let e = bad(
-            "#version 330\n\nuniform vec4 light;\nvoid main() {}\n",
-            Stage::Fragment,
-        );
-        assert_eq!((e.line, e.column), (3, 14));
-        assert!(
-            e.message.contains("`light` is not one the course app sets"),
-            "{e}"
-        );
-        let e = bad(
-            "#version 330\nuniform mat3 normal_matrix;\nvoid main() {}\n",
-            Stage::Vertex,
-        );
-        assert_eq!(e.line, 2);
-        assert!(
-            e.message.contains("the course app sets it as `mat4`"),
-            "{e}"
-        );
-        let e = bad(
-            "#version 330\nin vec3 n;\nout vec4 color;\nvoid main() {}\n",
-            Stage::Fragment,
-        );
-        assert!(
-            e.message
-                .contains("`n` is not an output of the vertex shader"),
-            "{e}"
-        );
-        let e = bad(
-            "#version 330\nin vec3 texcoord;\nvoid main() {}\n",
-            Stage::Vertex,
-        );
-        assert!(
-            e.message.contains("not one of the course app's attributes"),
-            "{e}"
-        );
-        let e = bad("void main() {}\n", Stage::Vertex);
-        assert!(e.message.contains("no #version"), "{e}");
-        let e = bad("#version 120\nvoid main() {}\n", Stage::Vertex);
-        assert!(e.message.contains("#version 330"), "{e}");
-        let e = bad(
-            "#version 330\nout vec4 a;\nout vec4 b;\nvoid main() {}\n",
-            Stage::Fragment,
-        );
-        assert_eq!(e.line, 3);
-        let e = bad(
-            "#version 330\nuniform Block { float s; };\nvoid main() {}\n",
-            Stage::Vertex,
-        );
-        assert!(
-            e.message
-                .contains("blocks are not part of the course's dialect"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn capture_and_kernel_modes_wrap_the_students_main() {
-        let frag = PHONG_FRAG;
-        let c = translate(frag, Stage::Fragment, Mode::Capture, &vert().outputs).unwrap();
-        assert!(c.text.contains("#define main artrender_student_main"));
-        assert!(c.text.contains("artrender_color = floatBitsToUint(color);"));
-        assert!(
-            c.text.contains("\nvec4 color;"),
-            "the output becomes a plain variable"
-        );
-        let k = translate(frag, Stage::Fragment, Mode::Kernel { width: 64 }, &[]).unwrap();
-        assert!(k
-            .text
-            .contains("[uint(gl_FragCoord.y) * 64u + uint(gl_FragCoord.x)]"));
-        assert!(k.text.contains("    Ia = c.ia;"));
-        assert!(k.text.contains("    light_in_eye_space = c.light.xyz;"));
-        assert!(k.text.contains("    s = c.shininess;"));
-        assert!(!k.text.contains("ArtrenderShading"));
-    }
-
-    /// The course's declarations of phong.frag, as students receive them.
-    const PHONG_FRAG: &str = "#version 330\n\
-        in vec3 position_in_eye_space;\n\
-        in vec3 normal_in_eye_space;\n\
-        uniform vec3 light_in_eye_space;\n\
-        uniform vec4 Ia, Id, Is;\n\
-        uniform vec4 ka, kd, ks;\n\
-        uniform float s;\n\
-        out vec4 color;\n\
-        void main() { color = ka * Ia; }\n";
-}
+mod tests;

@@ -1,0 +1,318 @@
+//! Reading the course's GLSL just far enough to translate it: comments blanked, top-level
+//! statements split, and the `in`, `out` and `uniform` declarations parsed.
+
+use super::TranslateError;
+
+/// One `in`, `out` or `uniform` declaration of a single variable.
+#[derive(Clone, Debug)]
+pub(super) struct Decl {
+    pub(super) storage: &'static str,
+    pub(super) interpolation: Option<String>,
+    pub(super) location: Option<u32>,
+    pub(super) ty: String,
+    pub(super) name: String,
+    pub(super) line: u32,
+    pub(super) column: u32,
+}
+
+/// A top-level statement: its byte range and what it declares.
+pub(super) struct Statement {
+    pub(super) start: usize,
+    pub(super) end: usize,
+    pub(super) decls: Vec<Decl>,
+}
+
+/// Comments replaced by spaces (newlines kept), so byte offsets and lines stay the same.
+pub(super) fn strip_comments(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'/' && b.get(i + 1) == Some(&b'/') {
+            while i < b.len() && b[i] != b'\n' {
+                out.push(b' ');
+                i += 1;
+            }
+        } else if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
+            out.extend_from_slice(b"  ");
+            i += 2;
+            while i < b.len() && !(b[i] == b'*' && b.get(i + 1) == Some(&b'/')) {
+                out.push(if b[i] == b'\n' { b'\n' } else { b' ' });
+                i += 1;
+            }
+            if i < b.len() {
+                out.extend_from_slice(b"  ");
+                i += 2;
+            }
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    // Only ASCII bytes were replaced, each by one ASCII byte, and only outside multi-byte
+    // characters' continuation bytes (comment text is replaced whole), so this stays UTF-8.
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// (line, column), 1-based, of a byte offset.
+pub(super) fn position(text: &str, offset: usize) -> (u32, u32) {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() as u32 + 1;
+    let column = before.rfind('\n').map_or(offset, |n| offset - n - 1) as u32 + 1;
+    (line, column)
+}
+
+/// A token: an identifier or number, or one punctuation character.
+#[derive(Clone, Debug)]
+pub(super) struct Token<'a> {
+    pub(super) text: &'a str,
+    pub(super) at: usize,
+}
+
+pub(super) fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut i = start;
+    while i < end {
+        let c = b[i];
+        if c.is_ascii_whitespace() {
+            i += 1;
+        } else if c.is_ascii_alphanumeric() || c == b'_' || c == b'.' {
+            let s = i;
+            while i < end && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.') {
+                i += 1;
+            }
+            out.push(Token {
+                text: &code[s..i],
+                at: s,
+            });
+        } else {
+            let len = code[i..].chars().next().map_or(1, char::len_utf8);
+            out.push(Token {
+                text: &code[i..i + len],
+                at: i,
+            });
+            i += len;
+        }
+    }
+    out
+}
+
+/// Splits the code (comments and preprocessor lines blanked) into top-level statements: up to
+/// a `;` outside braces, or a function definition's closing brace.
+pub(super) fn statements(code: &str) -> Vec<(usize, usize)> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    let mut depth = 0usize;
+    let mut function = false;
+    let mut parens = false;
+    for (i, &c) in b.iter().enumerate() {
+        if start.is_none() {
+            if c.is_ascii_whitespace() {
+                continue;
+            }
+            start = Some(i);
+            function = false;
+            parens = false;
+        }
+        match c {
+            b'(' if depth == 0 => parens = true,
+            b'{' => {
+                if depth == 0 && parens {
+                    function = true;
+                }
+                depth += 1;
+            }
+            b'}' => {
+                depth = depth.saturating_sub(1);
+                if depth == 0 && function {
+                    out.push((start.take().unwrap_or(i), i + 1));
+                }
+            }
+            b';' if depth == 0 => out.push((start.take().unwrap_or(i), i + 1)),
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((s, b.len()));
+    }
+    out
+}
+
+pub(super) const INTERPOLATION: [&str; 4] = ["flat", "smooth", "noperspective", "centroid"];
+pub(super) const PRECISION: [&str; 4] = ["highp", "mediump", "lowp", "invariant"];
+
+/// Parses one statement's declarations of `in`, `out` or `uniform` variables (none for any
+/// other statement).
+pub(super) fn parse_statement(
+    code: &str,
+    start: usize,
+    end: usize,
+) -> Result<Vec<Decl>, TranslateError> {
+    let toks = tokens(code, start, end);
+    let err = |at: usize, message: String| {
+        let (line, column) = position(code, at);
+        TranslateError {
+            line,
+            column,
+            message,
+        }
+    };
+    let mut i = 0;
+    let mut location = None;
+    let mut interpolation = None;
+    let mut storage = None;
+    while i < toks.len() {
+        let t = toks[i].text;
+        if t == "layout" && toks.get(i + 1).is_some_and(|t| t.text == "(") {
+            let close = toks[i..]
+                .iter()
+                .position(|t| t.text == ")")
+                .map(|p| p + i)
+                .ok_or_else(|| err(toks[i].at, "unclosed layout(".into()))?;
+            let inner = &toks[i + 2..close];
+            for (k, t) in inner.iter().enumerate() {
+                if t.text == "location" && inner.get(k + 1).is_some_and(|t| t.text == "=") {
+                    location = inner.get(k + 2).and_then(|t| t.text.parse::<u32>().ok());
+                }
+            }
+            i = close + 1;
+        } else if INTERPOLATION.contains(&t) {
+            interpolation = Some(t.to_string());
+            i += 1;
+        } else if PRECISION.contains(&t) {
+            i += 1;
+        } else {
+            storage = match t {
+                "uniform" => Some("uniform"),
+                "in" => Some("in"),
+                "out" => Some("out"),
+                _ => None,
+            };
+            i += 1;
+            break;
+        }
+    }
+    let Some(storage) = storage else {
+        return Ok(Vec::new());
+    };
+    while toks.get(i).is_some_and(|t| PRECISION.contains(&t.text)) {
+        i += 1;
+    }
+    let Some(ty) = toks.get(i) else {
+        return Err(err(toks[0].at, format!("`{storage}` without a type")));
+    };
+    if toks.iter().any(|t| t.text == "{") {
+        return Err(err(
+            ty.at,
+            format!(
+                "`{storage}` blocks are not part of the course's dialect: declare each variable on its own (the translation gathers uniforms into blocks)"
+            ),
+        ));
+    }
+    i += 1;
+    let mut decls = Vec::new();
+    loop {
+        let Some(name) = toks.get(i) else {
+            return Err(err(
+                ty.at,
+                format!("`{storage} {}` without a name", ty.text),
+            ));
+        };
+        if !name
+            .text
+            .starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        {
+            return Err(err(
+                name.at,
+                format!("expected a name after `{}`, found `{}`", ty.text, name.text),
+            ));
+        }
+        let (line, column) = position(code, name.at);
+        decls.push(Decl {
+            storage,
+            interpolation: interpolation.clone(),
+            location,
+            ty: ty.text.to_string(),
+            name: name.text.to_string(),
+            line,
+            column,
+        });
+        match toks.get(i + 1).map(|t| t.text) {
+            Some(",") => i += 2,
+            Some(";") | None => break,
+            Some("[") => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!("`{}`: arrays are not supported here", name.text),
+                ))
+            }
+            Some("=") => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!(
+                        "`{}`: a {storage} variable cannot have an initialiser",
+                        name.text
+                    ),
+                ))
+            }
+            Some(other) => {
+                return Err(err(
+                    toks[i + 1].at,
+                    format!("unexpected `{other}` after `{}`", name.text),
+                ))
+            }
+        }
+    }
+    Ok(decls)
+}
+
+/// The code (comments already blanked) with every preprocessor line blanked too, for the
+/// statement scan, and the line of `#version`, which must come first, once, and be 330 to 460.
+pub(super) fn blank_directives(code: &str) -> Result<(String, u32), TranslateError> {
+    let at = |line: u32, message: String| TranslateError {
+        line,
+        column: 1,
+        message,
+    };
+    let mut blanked = String::with_capacity(code.len());
+    let mut version_line = None;
+    let mut seen_code = false;
+    for (k, line) in code.split_inclusive('\n').enumerate() {
+        let n = k as u32 + 1;
+        let trimmed = line.trim_start();
+        if let Some(directive) = trimmed.strip_prefix('#') {
+            let words: Vec<&str> = directive.split_whitespace().collect();
+            if words.first() == Some(&"version") {
+                if seen_code || version_line.is_some() {
+                    return Err(at(n, "#version must come first, once".into()));
+                }
+                let v: u32 = words.get(1).and_then(|v| v.parse().ok()).unwrap_or(0);
+                if !(330..=460).contains(&v) {
+                    return Err(at(
+                        n,
+                        format!(
+                            "#version {}: the course's dialect is #version 330 (330 to 460 are taken)",
+                            words.get(1).unwrap_or(&"")
+                        ),
+                    ));
+                }
+                version_line = Some(n);
+            }
+            blanked.extend(line.chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+        } else {
+            if !trimmed.is_empty() {
+                seen_code = true;
+            }
+            blanked.push_str(line);
+        }
+    }
+    let Some(head) = version_line else {
+        return Err(at(
+            1,
+            "no #version line (the course's files start with #version 330)".into(),
+        ));
+    };
+    Ok((blanked, head))
+}
