@@ -192,13 +192,18 @@ pub fn lighting_terms(
     normal_eye: [[f32; LANES]; 3],
     light_eye: [[f32; LANES]; 3],
 ) -> (Ball4, Ball4, [bool; LANES]) {
+    // Arrays written out: `array::map` left a closure call per component here.
     let mut ok = [true; LANES];
-    let p = position_eye.map(Ball4::point);
-    let n = normalize(&normal_eye.map(Ball4::point), &mut ok);
-    let light = light_eye.map(Ball4::point);
-    let l = normalize(&[0, 1, 2].map(|c| light[c].sub(p[c])), &mut ok);
-    let v = normalize(&p.map(Ball4::neg), &mut ok);
-    let h = normalize(&[0, 1, 2].map(|c| l[c].add(v[c])), &mut ok);
+    let point = |v: [[f32; LANES]; 3]| [Ball4::point(v[0]), Ball4::point(v[1]), Ball4::point(v[2])];
+    let p = point(position_eye);
+    let n = normalize(&point(normal_eye), &mut ok);
+    let light = point(light_eye);
+    let l = normalize(
+        &[light[0].sub(p[0]), light[1].sub(p[1]), light[2].sub(p[2])],
+        &mut ok,
+    );
+    let v = normalize(&[p[0].neg(), p[1].neg(), p[2].neg()], &mut ok);
+    let h = normalize(&[l[0].add(v[0]), l[1].add(v[1]), l[2].add(v[2])], &mut ok);
     (dot(&n, &l), dot(&h, &n), ok)
 }
 

@@ -202,14 +202,30 @@ pub fn artsy(m: &Shading, diffuse: [Interval; 3], specular: [Interval; 3]) -> [I
 }
 
 /// A ramp prepared for many [`sample_ramp`] lookups with one sub-texel precision: the texels
-/// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing. Every lookup
-/// gives exactly `sample_ramp`'s intervals (a test checks that).
+/// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing, and the runs
+/// of equal texels (the flat bands of a toon ramp), so a lookup that can only reach texels of one
+/// run is one table read.
+///
+/// A lookup gives `sample_ramp`'s intervals exactly where it reaches two different texel
+/// values; within a run, the run's value ± [`UNORM8_FILTER_THRESHOLD`] and 2⁻⁵⁰ of the value
+/// more, which holds `sample_ramp`'s interval there (the same value, from the filter's weights
+/// summed in f64). Tests check both.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RampBounds {
     texels: Vec<[f64; 3]>,
     width: usize,
     slack: f64,
+    /// `run_end[j]`: the last index k ≥ j with texels j..=k all equal.
+    run_end: Vec<usize>,
+    /// `flat[j]`: the lookup's intervals where every texel it reaches equals texel j.
+    flat: Vec<[Interval; 3]>,
 }
+
+/// The widest ramp whose lookups take the run table: up to 2¹⁶ texels, a texel position within
+/// two texels of the ramp moves by less than 0.02 texel through the f32 coordinate of
+/// [`sample_ramp`] (three f32 roundings of 2⁻²⁴ of at most 2¹⁶ + 3), so the texels a filter at x
+/// reads lie within floor(x) − 1 ..= floor(x) + 2.
+const RUN_TABLE_MAX_WIDTH: usize = 1 << 16;
 
 /// `x.floor()` for an f32, without the libm call baseline x86-64 makes of it.
 #[inline]
@@ -244,15 +260,41 @@ fn floor_ceil_f64(x: f64) -> (f64, f64) {
 impl RampBounds {
     /// `ramp` for a sampler with `sub_texel_bits` of sub-texel precision.
     pub fn new(ramp: &Ramp, sub_texel_bits: u32) -> RampBounds {
-        RampBounds {
-            texels: (0..ramp.width() as i64)
-                .map(|i| {
-                    let t = ramp.texel(i);
-                    [t.x as f64, t.y as f64, t.z as f64]
+        let texels: Vec<[f64; 3]> = (0..ramp.width() as i64)
+            .map(|i| {
+                let t = ramp.texel(i);
+                [t.x as f64, t.y as f64, t.z as f64]
+            })
+            .collect();
+        let width = texels.len();
+        let mut run_end: Vec<usize> = (0..width).collect();
+        if width <= RUN_TABLE_MAX_WIDTH {
+            for j in (0..width.saturating_sub(1)).rev() {
+                if texels[j] == texels[j + 1] {
+                    run_end[j] = run_end[j + 1];
+                }
+            }
+        }
+        // `sample_ramp` sums a·(1 − t) + a·t in f64 for a filter between two equal texels a:
+        // two products and a sum, each rounded by 2⁻⁵³ of at most a, so its ends lie within
+        // 2⁻⁵⁰·a of a; the run's interval holds that too.
+        const F64_FILTER_SUM: f64 = 1.0 / (1u64 << 50) as f64;
+        let flat = texels
+            .iter()
+            .map(|t| {
+                t.map(|v| {
+                    Interval::new(v, v)
+                        .widen(UNORM8_FILTER_THRESHOLD + v.abs() * F64_FILTER_SUM)
+                        .round_out()
                 })
-                .collect(),
-            width: ramp.width(),
+            })
+            .collect();
+        RampBounds {
+            texels,
+            width,
             slack: (-(sub_texel_bits as f64)).exp2(),
+            run_end,
+            flat,
         }
     }
 
@@ -286,6 +328,19 @@ impl RampBounds {
         let w = self.width as f64;
         let x_lo = u.lo * w - 0.5 - self.slack;
         let x_hi = u.hi * w - 0.5 + self.slack;
+        // Within two texels of the ramp (and no wider than RUN_TABLE_MAX_WIDTH, else every run
+        // is one texel long), the filters at both ends and the texel centres between read only
+        // texels floor(x_lo) − 1 ..= floor(x_hi) + 2, clamped to the edge as `texel` clamps:
+        // if those are one run, every value the filter takes there is that run's texel.
+        if x_lo >= -2.0 && x_hi <= w + 1.0 {
+            // x + 4 > 0 truncates to floor(x) + 4 (x_hi ≥ x_lo ≥ −2).
+            let last_index = self.width - 1;
+            let first = ((x_lo + 4.0) as usize).saturating_sub(5).min(last_index);
+            let last = ((x_hi + 4.0) as usize - 2).min(last_index);
+            if self.run_end[first] >= last {
+                return self.flat[first];
+            }
+        }
         let a = self.at(x_lo);
         let b = self.at(x_hi);
         let mut lo = [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2])];

@@ -308,13 +308,12 @@ impl ShadingJudge<'_> {
         for q in 0..quads {
             let base = q * LANES;
             let c = &cases[base..base + LANES];
-            let lanes = |f: &dyn Fn(&ShadingCase) -> [f32; 4]| {
-                [0, 1, 2].map(|i| [f(&c[0])[i], f(&c[1])[i], f(&c[2])[i], f(&c[3])[i]])
-            };
+            let lanes =
+                |v: [[f32; 4]; LANES]| [0, 1, 2].map(|i| [v[0][i], v[1][i], v[2][i], v[3][i]]);
             let (n_dot_l, h_dot_n, ok) = ball4::lighting_terms(
-                lanes(&|c| c.position_eye),
-                lanes(&|c| c.normal_eye),
-                lanes(&|c| c.shading.light_in_eye_space),
+                lanes([0, 1, 2, 3].map(|k| c[k].position_eye)),
+                lanes([0, 1, 2, 3].map(|k| c[k].normal_eye)),
+                lanes([0, 1, 2, 3].map(|k| c[k].shading.light_in_eye_space)),
             );
             for k in 0..LANES {
                 let (case, gpu) = (&c[k], &results[base + k]);
@@ -345,15 +344,20 @@ impl ShadingJudge<'_> {
     /// Whether every observed output lies inside its interval.
     #[inline]
     fn passes(&self, gpu: &ShadingResult, b: &bounds::SampleBounds) -> bool {
-        let intermediates = self.observed == Observed::Colours
-            || (b.n_dot_l.contains(gpu.n_dot_l)
-                && b.h_dot_n.contains(gpu.h_dot_n)
-                && b.specular.contains(gpu.specular)
-                && b.diffuse_coord.contains(gpu.diffuse_coord)
-                && b.specular.contains(gpu.specular_coord));
-        intermediates
-            && (0..3).all(|c| b.phong[c].contains(gpu.phong[c]))
-            && (0..3).all(|c| b.artsy[c].contains(gpu.artsy[c]))
+        // Every comparison made, without branches between them (nearly every sample passes).
+        let intermediates = (self.observed == Observed::Colours)
+            | (b.n_dot_l.contains(gpu.n_dot_l)
+                & b.h_dot_n.contains(gpu.h_dot_n)
+                & b.specular.contains(gpu.specular)
+                & b.diffuse_coord.contains(gpu.diffuse_coord)
+                & b.specular.contains(gpu.specular_coord));
+        let colours = b.phong[0].contains(gpu.phong[0])
+            & b.phong[1].contains(gpu.phong[1])
+            & b.phong[2].contains(gpu.phong[2])
+            & b.artsy[0].contains(gpu.artsy[0])
+            & b.artsy[1].contains(gpu.artsy[1])
+            & b.artsy[2].contains(gpu.artsy[2]);
+        intermediates & colours
     }
 }
 
@@ -436,53 +440,57 @@ mod tests {
     /// functions (to within f64 rounding of the ends), and are at most 1 % wider.
     #[test]
     fn sample_bounds_hold_the_interval_bounds() {
-        let d = random_ramp(4, 256);
-        let s = random_ramp(5, 7);
-        let (db, sb) = (
-            bounds::RampBounds::new(&d, 8),
-            bounds::RampBounds::new(&s, 8),
+        use crate::assets::ramps::{builtin_ramp, RampRole};
+        // Random texels, and the toon ramps' flat bands (the run table's lookups).
+        let random = (random_ramp(4, 256), random_ramp(5, 7));
+        let toon = (
+            builtin_ramp(RampRole::Diffuse, "toon").unwrap(),
+            builtin_ramp(RampRole::Specular, "toon").unwrap(),
         );
         let (mut widest, mut narrowest) = (0f64, f64::INFINITY);
-        for c in random_cases(6, 200_000) {
-            let m = &c.shading;
-            let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
-            let (p, n, l) = (
-                xyz(c.position_eye),
-                xyz(c.normal_eye),
-                xyz(m.light_in_eye_space),
-            );
-            let t = bounds::lighting_terms(p, n, l);
-            let spec = bounds::specular_intensity(t.h_dot_n, m.shininess);
-            let coord = bounds::diffuse_ramp_coord(t.n_dot_l);
-            let phong = bounds::blinn_phong(t, m, spec);
-            let artsy = bounds::artsy(
-                m,
-                bounds::sample_ramp(&d, coord, 8),
-                bounds::sample_ramp(&s, spec, 8),
-            );
-            let b = bounds::shading_sample(p, n, l, m, &db, &sb);
-            let pairs = [
-                (b.n_dot_l, t.n_dot_l),
-                (b.h_dot_n, t.h_dot_n),
-                (b.specular, spec),
-                (b.diffuse_coord, coord),
-                (b.phong[0], phong[0]),
-                (b.phong[1], phong[1]),
-                (b.phong[2], phong[2]),
-                (b.artsy[0], artsy[0]),
-                (b.artsy[1], artsy[1]),
-                (b.artsy[2], artsy[2]),
-            ];
-            for (new, old) in pairs {
-                let fuzz = old.mag() * 1e-14;
-                assert!(
-                    new.lo <= old.lo + fuzz && new.hi >= old.hi - fuzz,
-                    "{new:?} does not hold {old:?} for {c:?}"
+        for (seed, (d, s)) in [(6, &random), (7, &toon)] {
+            let (db, sb) = (bounds::RampBounds::new(d, 8), bounds::RampBounds::new(s, 8));
+            for c in random_cases(seed, 100_000) {
+                let m = &c.shading;
+                let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+                let (p, n, l) = (
+                    xyz(c.position_eye),
+                    xyz(c.normal_eye),
+                    xyz(m.light_in_eye_space),
                 );
-                if old.width() > 0.0 {
-                    let ratio = new.width() / old.width();
-                    widest = widest.max(ratio);
-                    narrowest = narrowest.min(ratio);
+                let t = bounds::lighting_terms(p, n, l);
+                let spec = bounds::specular_intensity(t.h_dot_n, m.shininess);
+                let coord = bounds::diffuse_ramp_coord(t.n_dot_l);
+                let phong = bounds::blinn_phong(t, m, spec);
+                let artsy = bounds::artsy(
+                    m,
+                    bounds::sample_ramp(d, coord, 8),
+                    bounds::sample_ramp(s, spec, 8),
+                );
+                let b = bounds::shading_sample(p, n, l, m, &db, &sb);
+                let pairs = [
+                    (b.n_dot_l, t.n_dot_l),
+                    (b.h_dot_n, t.h_dot_n),
+                    (b.specular, spec),
+                    (b.diffuse_coord, coord),
+                    (b.phong[0], phong[0]),
+                    (b.phong[1], phong[1]),
+                    (b.phong[2], phong[2]),
+                    (b.artsy[0], artsy[0]),
+                    (b.artsy[1], artsy[1]),
+                    (b.artsy[2], artsy[2]),
+                ];
+                for (new, old) in pairs {
+                    let fuzz = old.mag() * 1e-14;
+                    assert!(
+                        new.lo <= old.lo + fuzz && new.hi >= old.hi - fuzz,
+                        "{new:?} does not hold {old:?} for {c:?}"
+                    );
+                    if old.width() > 0.0 {
+                        let ratio = new.width() / old.width();
+                        widest = widest.max(ratio);
+                        narrowest = narrowest.min(ratio);
+                    }
                 }
             }
         }
@@ -491,29 +499,55 @@ mod tests {
         assert!(widest <= 1.01, "{widest}");
     }
 
+    /// Prepared ramps give `sample_ramp`'s intervals: exactly where a lookup reaches different
+    /// texels, and where it stays in a run of equal texels (the run table) an interval holding
+    /// `sample_ramp`'s and wider by no more than 2⁻⁴⁸.
     #[test]
-    fn prepared_ramps_sample_exactly_as_sample_ramp() {
-        for (seed, width) in [(1, 1), (2, 2), (3, 7), (4, 256), (5, 300)] {
-            let r = random_ramp(seed, width);
+    fn prepared_ramps_sample_as_sample_ramp() {
+        use crate::assets::ramps::{builtin_ramp, RampRole, DIFFUSE_RAMPS, SPECULAR_RAMPS};
+        let mut ramps: Vec<(u64, Ramp)> = [(1, 1), (2, 2), (3, 7), (4, 256), (5, 300)]
+            .map(|(seed, width)| (seed, random_ramp(seed, width)))
+            .into();
+        for name in DIFFUSE_RAMPS {
+            ramps.push((6, builtin_ramp(RampRole::Diffuse, name).unwrap()));
+        }
+        for name in SPECULAR_RAMPS {
+            ramps.push((7, builtin_ramp(RampRole::Specular, name).unwrap()));
+        }
+        ramps.push((
+            8,
+            Ramp::grey((0..64).map(|i| if i < 30 { 10 } else { 200 })),
+        ));
+        ramps.push((9, Ramp::grey([40; 5])));
+        let (mut exact, mut in_runs) = (0, 0);
+        for (seed, r) in &ramps {
             for bits in [4, 8] {
-                let prepared = bounds::RampBounds::new(&r, bits);
-                let mut rng = Rng::new(seed);
+                let prepared = bounds::RampBounds::new(r, bits);
+                let mut rng = Rng::new(*seed);
                 for _ in 0..20_000 {
                     let a = rng.unit() * 1.4 - 0.2;
-                    let w = if rng.unit() < 0.5 {
-                        0.0
-                    } else {
-                        rng.unit() * 0.3
+                    let w = match rng.unit() {
+                        x if x < 0.4 => 0.0,
+                        x if x < 0.7 => rng.unit() * 1e-3,
+                        _ => rng.unit() * 0.3,
                     };
                     let u = Interval::new(a as f64, a as f64 + w as f64);
-                    assert_eq!(
-                        prepared.sample(u),
-                        bounds::sample_ramp(&r, u, bits),
-                        "{u:?}"
-                    );
+                    let (new, old) = (prepared.sample(u), bounds::sample_ramp(r, u, bits));
+                    if new == old {
+                        exact += 1;
+                        continue;
+                    }
+                    in_runs += 1;
+                    for c in 0..3 {
+                        let (n, o) = (new[c], old[c]);
+                        assert!(n.lo <= o.lo && n.hi >= o.hi, "{n:?} {o:?} at {u:?}");
+                        let slack = o.mag() / (1u64 << 48) as f64;
+                        assert!(o.lo - n.lo <= slack && n.hi - o.hi <= slack, "{n:?} {o:?}");
+                    }
                 }
             }
         }
+        assert!(exact > 100_000 && in_runs > 100_000, "{exact} {in_runs}");
     }
 
     #[test]
