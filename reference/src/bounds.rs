@@ -95,6 +95,63 @@ pub fn specular_intensity(h_dot_n: Interval, s: f32) -> Interval {
     }
 }
 
+/// How narrow an interval takes the one-call path of [`pow_narrow`]: a width at most 2⁻¹⁰ of
+/// its lower end (the tangent bounds are then wider than the ends' values by at most 2⁻¹¹ of the
+/// width).
+const POW_NARROW: f64 = 1.0 / 1024.0;
+
+/// The relative slack for the f64 operations of one tangent bound in [`pow_narrow`] (the libm
+/// call and at most four roundings of 2⁻⁵³ each): 2⁻⁴⁸.
+const TANGENT_SLACK: f64 = 1.0 / (1u64 << 48) as f64;
+
+/// `pow(x, s)` as [`Interval::pow`] bounds it, for positive `x`, with one f64 `log2` and one
+/// `exp2` where it takes two of each: the upper ends from tangents, which lie above.
+///
+/// - log2 is concave, so log2(hi) ≤ log2(lo) + (hi − lo) / (lo·ln 2);
+/// - exp2(b) = exp2(a)·e^d with d = (b − a)·ln 2, and e^d ≤ 1 + d + d² for 0 ≤ d ≤ 1 (the
+///   series' tail from d² on is at most d²·(e − 2)).
+///
+/// The WGSL rules are then applied as [`Interval::log2`] and [`Interval::exp2`] apply them
+/// ([`Interval::log2_of`], [`Interval::exp2_of`]). An interval wider than [`POW_NARROW`] (or an
+/// exponent interval whose d exceeds it) takes [`Interval::pow`]'s two calls.
+fn pow_narrow(x: Interval, s: f32) -> Interval {
+    use std::f64::consts::LN_2;
+    let width = x.hi - x.lo;
+    if !(x.lo > 0.0 && width <= POW_NARROW * x.lo) {
+        return x.pow(Interval::point(s));
+    }
+    let a = x.lo.log2();
+    let c = width / (x.lo * LN_2);
+    let log = x.log2_of(Interval::new(a, a + c + (a.abs() + c) * TANGENT_SLACK));
+    let t = Interval::point(s).mul(log);
+    let d = (t.hi - t.lo) * LN_2;
+    if !(d <= POW_NARROW) {
+        return t.exp2();
+    }
+    let e = t.lo.exp2();
+    t.exp2_of(Interval::new(
+        e,
+        e * (1.0 + d + d * d) * (1.0 + TANGENT_SLACK),
+    ))
+}
+
+/// [`specular_intensity`] with [`pow_narrow`]: the same interval where the base is wide, an
+/// interval holding it (wider by second-order terms of the width) where it is narrow.
+pub fn specular_intensity_narrow(h_dot_n: Interval, s: f32) -> Interval {
+    let x = h_dot_n.max(Interval::point(0.0));
+    if x.hi <= 0.0 {
+        return Interval::point(0.0);
+    }
+    let smallest = f64::from(f32::from_bits(1));
+    let positive = Interval::new(x.lo.max(smallest), x.hi);
+    let p = pow_narrow(positive, s);
+    if x.lo <= iv::F32_MIN_NORMAL {
+        p.hull(Interval::point(0.0))
+    } else {
+        p
+    }
+}
+
 /// γₙ = n·u / (1 − n·u).
 fn gamma(n: usize) -> f64 {
     let nu = n as f64 * F32_UNIT_ROUNDOFF;
@@ -434,7 +491,7 @@ pub fn sample_from_terms(
     diffuse_ramp: &RampBounds,
     specular_ramp: &RampBounds,
 ) -> SampleBounds {
-    let specular = specular_intensity(h_dot_n.interval(), m.shininess);
+    let specular = specular_intensity_narrow(h_dot_n.interval(), m.shininess);
     // diffuse_ramp_coord: 0.5·n_dot_l + 0.5, two terms of at most two factors (γ₂), as
     // [`diffuse_ramp_coord`]; the product by 0.5 is exact in f64.
     let diffuse_coord = Ball {
@@ -557,6 +614,46 @@ mod tests {
         );
         let zero = [Interval::new(-1e-3, 1e-3); 3];
         assert_eq!(try_lighting_terms_iv(iv::vec(p), zero, iv::vec(l)), None);
+    }
+
+    /// The tangent bounds of `pow_narrow` hold `Interval::pow`'s interval on many random
+    /// narrow and wide bases and exponents, and are wider by a hair at most.
+    #[test]
+    fn narrow_pow_holds_the_interval_pow() {
+        let mut state = 0x1234_5678_9abc_def0u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut narrow, mut widest) = (0, 0f64);
+        for _ in 0..200_000 {
+            let lo = match unit() {
+                u if u < 0.3 => 1.0 - unit() * 1e-3,
+                u if u < 0.6 => unit(),
+                u if u < 0.9 => unit() * 1.05,
+                _ => (unit() * 2.0 - 1.0) * 1e-3,
+            };
+            let width = match unit() {
+                u if u < 0.4 => lo.abs() * unit() * 1e-6,
+                u if u < 0.8 => lo.abs() * unit() * 2e-3,
+                _ => unit(),
+            };
+            let h = Interval::new(lo, lo + width);
+            let s = (1.0 + unit() * 999.0) as f32;
+            let (new, old) = (specular_intensity_narrow(h, s), specular_intensity(h, s));
+            assert!(
+                new.lo <= old.lo && new.hi >= old.hi,
+                "{new:?} {old:?} {h:?} {s}"
+            );
+            if new != old {
+                narrow += 1;
+                widest = widest.max(new.width() / old.width());
+            }
+        }
+        assert!(narrow > 50_000, "{narrow}");
+        assert!(widest <= 1.001, "{widest}");
     }
 
     #[test]

@@ -194,15 +194,24 @@ impl Interval {
 
     /// `exp2(self)`, 3 + 2·|x| ULP.
     pub fn exp2(self) -> Interval {
-        Interval::new(self.lo.exp2(), self.hi.exp2())
-            .widen_ulps(3.0 + 2.0 * self.mag())
-            .round_out()
+        self.exp2_of(Interval::new(self.lo.exp2(), self.hi.exp2()))
+    }
+
+    /// [`Interval::exp2`] from `exact`, an interval holding exp2 of every point inside (which
+    /// `exp2` takes from the two ends): the same widening.
+    pub fn exp2_of(self, exact: Interval) -> Interval {
+        exact.widen_ulps(3.0 + 2.0 * self.mag()).round_out()
     }
 
     /// `log2(self)`: absolute error 2⁻²¹ on [0.5, 2], 3 ULP elsewhere. `self` must be positive.
     pub fn log2(self) -> Interval {
         debug_assert!(self.lo > 0.0, "log2 of {self:?}");
-        let exact = Interval::new(self.lo.log2(), self.hi.log2());
+        self.log2_of(Interval::new(self.lo.log2(), self.hi.log2()))
+    }
+
+    /// [`Interval::log2`] from `exact`, an interval holding log2 of every point inside (which
+    /// `log2` takes from the two ends): the same widening.
+    pub fn log2_of(self, exact: Interval) -> Interval {
         let inside = self.lo >= 0.5 && self.hi <= 2.0;
         let outside = self.hi < 0.5 || self.lo > 2.0;
         let widened = if inside {
