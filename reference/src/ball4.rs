@@ -115,27 +115,26 @@ impl Ball4 {
 
 type V4 = [Ball4; 3];
 
-/// As [`crate::ball::dot`].
+/// As [`crate::ball::dot`]: the same operations in the same order, written lane-wise (each
+/// quantity a whole [`F4`]) so that the compiler packs the lanes; a loop over lanes with a tuple
+/// per term stayed scalar.
 #[inline(always)]
 fn dot(a: &V4, b: &V4) -> Ball4 {
     let g = gamma(3) + F64_SLACK;
-    let term = |i: usize, k: usize| {
+    let term = |i: usize| {
         let (x, y) = (a[i], b[i]);
         (
-            x.mid[k] * y.mid[k],
-            x.mid[k].abs() * y.rad[k] + y.mid[k].abs() * x.rad[k] + x.rad[k] * y.rad[k],
-            (x.mid[k].abs() + x.rad[k]) * (y.mid[k].abs() + y.rad[k]),
+            map(|k| x.mid[k] * y.mid[k]),
+            map(|k| x.mid[k].abs() * y.rad[k] + y.mid[k].abs() * x.rad[k] + x.rad[k] * y.rad[k]),
+            map(|k| (x.mid[k].abs() + x.rad[k]) * (y.mid[k].abs() + y.rad[k])),
         )
     };
-    let mut mid = [0.0; LANES];
-    let mut rad = [0.0; LANES];
-    for k in 0..LANES {
-        let (p0, p1, p2) = (term(0, k), term(1, k), term(2, k));
-        let abs = p0.2 + p1.2 + p2.2;
-        mid[k] = p0.0 + p1.0 + p2.0;
-        rad[k] = p0.1 + p1.1 + p2.1 + g * abs;
+    let (p0, p1, p2) = (term(0), term(1), term(2));
+    Ball4 {
+        mid: map(|k| p0.0[k] + p1.0[k] + p2.0[k]),
+        rad: map(|k| p0.1[k] + p1.1[k] + p2.1[k] + g * (p0.2[k] + p1.2[k] + p2.2[k])),
     }
-    Ball4 { mid, rad }.round()
+    .round()
 }
 
 /// As [`crate::ball::normalize`]'s fast path; `ok[k]` is false where lane k needs the wide path.
@@ -246,5 +245,36 @@ mod tests {
         // A normal of length 1e-20 squares to below f32's range: its squared length's ball
         // reaches 0 and the lane must be flagged.
         assert_eq!(ok, [true, true, true, false]);
+    }
+
+    /// Bit for bit the scalar balls on many random quads, at scales from 1e-3 to 1e3.
+    #[test]
+    fn random_lanes_equal_the_scalar_balls() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        let mut checked = 0;
+        for _ in 0..20_000 {
+            let scale = 10f32.powf(unit() * 3.0);
+            let mut v = || [0; 3].map(|_| [0; LANES].map(|_| unit() * scale));
+            let (p, n, l) = (v(), v(), v());
+            let (nl, hn, ok) = lighting_terms(p, n, l);
+            for k in (0..LANES).filter(|&k| ok[k]) {
+                let get = |v: [[f32; LANES]; 3]| ball::vec([v[0][k], v[1][k], v[2][k]]);
+                let pk = get(p);
+                let nk = ball::normalize(get(n));
+                let lk = ball::normalize(ball::sub(get(l), pk));
+                let vk = ball::normalize(ball::neg(pk));
+                let hk = ball::normalize(ball::add(lk, vk));
+                assert_eq!(nl.lane(k), ball::dot(nk, lk));
+                assert_eq!(hn.lane(k), ball::dot(hk, nk));
+                checked += 1;
+            }
+        }
+        assert!(checked > 70_000, "{checked}");
     }
 }
