@@ -276,6 +276,8 @@ pub struct RampBounds {
     run_end: Vec<usize>,
     /// `flat[j]`: the lookup's intervals where every texel it reaches equals texel j.
     flat: Vec<[Interval; 3]>,
+    /// `flat[j]` as balls ([`Ball::from_interval`]), for [`RampBounds::sample_balls`].
+    flat_balls: Vec<[Ball; 3]>,
 }
 
 /// The widest ramp whose lookups take the run table: up to 2¹⁶ texels, a texel position within
@@ -345,13 +347,15 @@ impl RampBounds {
                         .round_out()
                 })
             })
-            .collect();
+            .collect::<Vec<[Interval; 3]>>();
+        let flat_balls = flat.iter().map(|i| i.map(Ball::from_interval)).collect();
         RampBounds {
             texels,
             width,
             slack: (-(sub_texel_bits as f64)).exp2(),
             run_end,
             flat,
+            flat_balls,
         }
     }
 
@@ -379,9 +383,9 @@ impl RampBounds {
         ]
     }
 
-    /// [`sample_ramp`] of this ramp at `u`.
+    /// The texel whose run holds every texel a lookup at `u` can reach, if one does.
     #[inline]
-    pub fn sample(&self, u: Interval) -> [Interval; 3] {
+    fn run(&self, u: Interval) -> Option<usize> {
         let w = self.width as f64;
         let x_lo = u.lo * w - 0.5 - self.slack;
         let x_hi = u.hi * w - 0.5 + self.slack;
@@ -395,9 +399,30 @@ impl RampBounds {
             let first = ((x_lo + 4.0) as usize).saturating_sub(5).min(last_index);
             let last = ((x_hi + 4.0) as usize - 2).min(last_index);
             if self.run_end[first] >= last {
-                return self.flat[first];
+                return Some(first);
             }
         }
+        None
+    }
+
+    /// [`RampBounds::sample`] as balls ([`Ball::from_interval`] of each channel's interval).
+    #[inline]
+    pub fn sample_balls(&self, u: Interval) -> [Ball; 3] {
+        match self.run(u) {
+            Some(j) => self.flat_balls[j],
+            None => self.sample(u).map(Ball::from_interval),
+        }
+    }
+
+    /// [`sample_ramp`] of this ramp at `u`.
+    #[inline]
+    pub fn sample(&self, u: Interval) -> [Interval; 3] {
+        if let Some(j) = self.run(u) {
+            return self.flat[j];
+        }
+        let w = self.width as f64;
+        let x_lo = u.lo * w - 0.5 - self.slack;
+        let x_hi = u.hi * w - 0.5 + self.slack;
         let a = self.at(x_lo);
         let b = self.at(x_hi);
         let mut lo = [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2])];
@@ -484,6 +509,7 @@ pub fn shading_sample(
 
 /// The rest of [`shading_sample`] from the balls of the lighting terms (which
 /// [`crate::ball4::lighting_terms`] gives four samples at a time).
+#[inline]
 pub fn sample_from_terms(
     n_dot_l: Ball,
     h_dot_n: Ball,
@@ -502,15 +528,8 @@ pub fn sample_from_terms(
     .interval();
     let spec_ball = Ball::from_interval(specular);
     let phong = colour_sum(m, [n_dot_l.max0(); 3], [spec_ball; 3]);
-    let balls = |i: [Interval; 3]| {
-        [
-            Ball::from_interval(i[0]),
-            Ball::from_interval(i[1]),
-            Ball::from_interval(i[2]),
-        ]
-    };
-    let d = balls(diffuse_ramp.sample(diffuse_coord));
-    let s = balls(specular_ramp.sample(specular));
+    let d = diffuse_ramp.sample_balls(diffuse_coord);
+    let s = specular_ramp.sample_balls(specular);
     SampleBounds {
         n_dot_l: n_dot_l.interval(),
         h_dot_n: h_dot_n.interval(),

@@ -533,6 +533,8 @@ mod tests {
                     };
                     let u = Interval::new(a as f64, a as f64 + w as f64);
                     let (new, old) = (prepared.sample(u), bounds::sample_ramp(r, u, bits));
+                    let balls = new.map(crate::reference::ball::Ball::from_interval);
+                    assert_eq!(prepared.sample_balls(u), balls, "{u:?}");
                     if new == old {
                         exact += 1;
                         continue;
