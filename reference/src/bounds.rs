@@ -125,7 +125,7 @@ fn pow_narrow(x: Interval, s: f32) -> Interval {
     let log = x.log2_of(Interval::new(a, a + c + (a.abs() + c) * TANGENT_SLACK));
     let t = Interval::point(s).mul(log);
     let d = (t.hi - t.lo) * LN_2;
-    if !(d <= POW_NARROW) {
+    if d.is_nan() || d > POW_NARROW {
         return t.exp2();
     }
     let e = t.lo.exp2();
