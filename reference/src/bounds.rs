@@ -95,6 +95,63 @@ pub fn specular_intensity(h_dot_n: Interval, s: f32) -> Interval {
     }
 }
 
+/// How narrow an interval takes the one-call path of [`pow_narrow`]: a width at most 2⁻¹⁰ of
+/// its lower end (the tangent bounds are then wider than the ends' values by at most 2⁻¹¹ of the
+/// width).
+const POW_NARROW: f64 = 1.0 / 1024.0;
+
+/// The relative slack for the f64 operations of one tangent bound in [`pow_narrow`] (the libm
+/// call and at most four roundings of 2⁻⁵³ each): 2⁻⁴⁸.
+const TANGENT_SLACK: f64 = 1.0 / (1u64 << 48) as f64;
+
+/// `pow(x, s)` as [`Interval::pow`] bounds it, for positive `x`, with one f64 `log2` and one
+/// `exp2` where it takes two of each: the upper ends from tangents, which lie above.
+///
+/// - log2 is concave, so log2(hi) ≤ log2(lo) + (hi − lo) / (lo·ln 2);
+/// - exp2(b) = exp2(a)·e^d with d = (b − a)·ln 2, and e^d ≤ 1 + d + d² for 0 ≤ d ≤ 1 (the
+///   series' tail from d² on is at most d²·(e − 2)).
+///
+/// The WGSL rules are then applied as [`Interval::log2`] and [`Interval::exp2`] apply them
+/// ([`Interval::log2_of`], [`Interval::exp2_of`]). An interval wider than [`POW_NARROW`] (or an
+/// exponent interval whose d exceeds it) takes [`Interval::pow`]'s two calls.
+fn pow_narrow(x: Interval, s: f32) -> Interval {
+    use std::f64::consts::LN_2;
+    let width = x.hi - x.lo;
+    if !(x.lo > 0.0 && width <= POW_NARROW * x.lo) {
+        return x.pow(Interval::point(s));
+    }
+    let a = x.lo.log2();
+    let c = width / (x.lo * LN_2);
+    let log = x.log2_of(Interval::new(a, a + c + (a.abs() + c) * TANGENT_SLACK));
+    let t = Interval::point(s).mul(log);
+    let d = (t.hi - t.lo) * LN_2;
+    if d.is_nan() || d > POW_NARROW {
+        return t.exp2();
+    }
+    let e = t.lo.exp2();
+    t.exp2_of(Interval::new(
+        e,
+        e * (1.0 + d + d * d) * (1.0 + TANGENT_SLACK),
+    ))
+}
+
+/// [`specular_intensity`] with [`pow_narrow`]: the same interval where the base is wide, an
+/// interval holding it (wider by second-order terms of the width) where it is narrow.
+pub fn specular_intensity_narrow(h_dot_n: Interval, s: f32) -> Interval {
+    let x = h_dot_n.max(Interval::point(0.0));
+    if x.hi <= 0.0 {
+        return Interval::point(0.0);
+    }
+    let smallest = f64::from(f32::from_bits(1));
+    let positive = Interval::new(x.lo.max(smallest), x.hi);
+    let p = pow_narrow(positive, s);
+    if x.lo <= iv::F32_MIN_NORMAL {
+        p.hull(Interval::point(0.0))
+    } else {
+        p
+    }
+}
+
 /// γₙ = n·u / (1 − n·u).
 fn gamma(n: usize) -> f64 {
     let nu = n as f64 * F32_UNIT_ROUNDOFF;
@@ -202,14 +259,32 @@ pub fn artsy(m: &Shading, diffuse: [Interval; 3], specular: [Interval; 3]) -> [I
 }
 
 /// A ramp prepared for many [`sample_ramp`] lookups with one sub-texel precision: the texels
-/// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing. Every lookup
-/// gives exactly `sample_ramp`'s intervals (a test checks that).
+/// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing, and the runs
+/// of equal texels (the flat bands of a toon ramp), so a lookup that can only reach texels of one
+/// run is one table read.
+///
+/// A lookup gives `sample_ramp`'s intervals exactly where it reaches two different texel
+/// values; within a run, the run's value ± [`UNORM8_FILTER_THRESHOLD`] and 2⁻⁵⁰ of the value
+/// more, which holds `sample_ramp`'s interval there (the same value, from the filter's weights
+/// summed in f64). Tests check both.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RampBounds {
     texels: Vec<[f64; 3]>,
     width: usize,
     slack: f64,
+    /// `run_end[j]`: the last index k ≥ j with texels j..=k all equal.
+    run_end: Vec<usize>,
+    /// `flat[j]`: the lookup's intervals where every texel it reaches equals texel j.
+    flat: Vec<[Interval; 3]>,
+    /// `flat[j]` as balls ([`Ball::from_interval`]), for [`RampBounds::sample_balls`].
+    flat_balls: Vec<[Ball; 3]>,
 }
+
+/// The widest ramp whose lookups take the run table: up to 2¹⁶ texels, a texel position within
+/// two texels of the ramp moves by less than 0.02 texel through the f32 coordinate of
+/// [`sample_ramp`] (three f32 roundings of 2⁻²⁴ of at most 2¹⁶ + 3), so the texels a filter at x
+/// reads lie within floor(x) − 1 ..= floor(x) + 2.
+const RUN_TABLE_MAX_WIDTH: usize = 1 << 16;
 
 /// `x.floor()` for an f32, without the libm call baseline x86-64 makes of it.
 #[inline]
@@ -244,15 +319,43 @@ fn floor_ceil_f64(x: f64) -> (f64, f64) {
 impl RampBounds {
     /// `ramp` for a sampler with `sub_texel_bits` of sub-texel precision.
     pub fn new(ramp: &Ramp, sub_texel_bits: u32) -> RampBounds {
-        RampBounds {
-            texels: (0..ramp.width() as i64)
-                .map(|i| {
-                    let t = ramp.texel(i);
-                    [t.x as f64, t.y as f64, t.z as f64]
+        let texels: Vec<[f64; 3]> = (0..ramp.width() as i64)
+            .map(|i| {
+                let t = ramp.texel(i);
+                [t.x as f64, t.y as f64, t.z as f64]
+            })
+            .collect();
+        let width = texels.len();
+        let mut run_end: Vec<usize> = (0..width).collect();
+        if width <= RUN_TABLE_MAX_WIDTH {
+            for j in (0..width.saturating_sub(1)).rev() {
+                if texels[j] == texels[j + 1] {
+                    run_end[j] = run_end[j + 1];
+                }
+            }
+        }
+        // `sample_ramp` sums a·(1 − t) + a·t in f64 for a filter between two equal texels a:
+        // two products and a sum, each rounded by 2⁻⁵³ of at most a, so its ends lie within
+        // 2⁻⁵⁰·a of a; the run's interval holds that too.
+        const F64_FILTER_SUM: f64 = 1.0 / (1u64 << 50) as f64;
+        let flat = texels
+            .iter()
+            .map(|t| {
+                t.map(|v| {
+                    Interval::new(v, v)
+                        .widen(UNORM8_FILTER_THRESHOLD + v.abs() * F64_FILTER_SUM)
+                        .round_out()
                 })
-                .collect(),
-            width: ramp.width(),
+            })
+            .collect::<Vec<[Interval; 3]>>();
+        let flat_balls = flat.iter().map(|i| i.map(Ball::from_interval)).collect();
+        RampBounds {
+            texels,
+            width,
             slack: (-(sub_texel_bits as f64)).exp2(),
+            run_end,
+            flat,
+            flat_balls,
         }
     }
 
@@ -280,9 +383,43 @@ impl RampBounds {
         ]
     }
 
+    /// The texel whose run holds every texel a lookup at `u` can reach, if one does.
+    #[inline]
+    fn run(&self, u: Interval) -> Option<usize> {
+        let w = self.width as f64;
+        let x_lo = u.lo * w - 0.5 - self.slack;
+        let x_hi = u.hi * w - 0.5 + self.slack;
+        // Within two texels of the ramp (and no wider than RUN_TABLE_MAX_WIDTH, else every run
+        // is one texel long), the filters at both ends and the texel centres between read only
+        // texels floor(x_lo) − 1 ..= floor(x_hi) + 2, clamped to the edge as `texel` clamps:
+        // if those are one run, every value the filter takes there is that run's texel.
+        if x_lo >= -2.0 && x_hi <= w + 1.0 {
+            // x + 4 > 0 truncates to floor(x) + 4 (x_hi ≥ x_lo ≥ −2).
+            let last_index = self.width - 1;
+            let first = ((x_lo + 4.0) as usize).saturating_sub(5).min(last_index);
+            let last = ((x_hi + 4.0) as usize - 2).min(last_index);
+            if self.run_end[first] >= last {
+                return Some(first);
+            }
+        }
+        None
+    }
+
+    /// [`RampBounds::sample`] as balls ([`Ball::from_interval`] of each channel's interval).
+    #[inline]
+    pub fn sample_balls(&self, u: Interval) -> [Ball; 3] {
+        match self.run(u) {
+            Some(j) => self.flat_balls[j],
+            None => self.sample(u).map(Ball::from_interval),
+        }
+    }
+
     /// [`sample_ramp`] of this ramp at `u`.
     #[inline]
     pub fn sample(&self, u: Interval) -> [Interval; 3] {
+        if let Some(j) = self.run(u) {
+            return self.flat[j];
+        }
         let w = self.width as f64;
         let x_lo = u.lo * w - 0.5 - self.slack;
         let x_hi = u.hi * w - 0.5 + self.slack;
@@ -372,6 +509,7 @@ pub fn shading_sample(
 
 /// The rest of [`shading_sample`] from the balls of the lighting terms (which
 /// [`crate::ball4::lighting_terms`] gives four samples at a time).
+#[inline]
 pub fn sample_from_terms(
     n_dot_l: Ball,
     h_dot_n: Ball,
@@ -379,7 +517,7 @@ pub fn sample_from_terms(
     diffuse_ramp: &RampBounds,
     specular_ramp: &RampBounds,
 ) -> SampleBounds {
-    let specular = specular_intensity(h_dot_n.interval(), m.shininess);
+    let specular = specular_intensity_narrow(h_dot_n.interval(), m.shininess);
     // diffuse_ramp_coord: 0.5·n_dot_l + 0.5, two terms of at most two factors (γ₂), as
     // [`diffuse_ramp_coord`]; the product by 0.5 is exact in f64.
     let diffuse_coord = Ball {
@@ -390,15 +528,8 @@ pub fn sample_from_terms(
     .interval();
     let spec_ball = Ball::from_interval(specular);
     let phong = colour_sum(m, [n_dot_l.max0(); 3], [spec_ball; 3]);
-    let balls = |i: [Interval; 3]| {
-        [
-            Ball::from_interval(i[0]),
-            Ball::from_interval(i[1]),
-            Ball::from_interval(i[2]),
-        ]
-    };
-    let d = balls(diffuse_ramp.sample(diffuse_coord));
-    let s = balls(specular_ramp.sample(specular));
+    let d = diffuse_ramp.sample_balls(diffuse_coord);
+    let s = specular_ramp.sample_balls(specular);
     SampleBounds {
         n_dot_l: n_dot_l.interval(),
         h_dot_n: h_dot_n.interval(),
@@ -502,6 +633,46 @@ mod tests {
         );
         let zero = [Interval::new(-1e-3, 1e-3); 3];
         assert_eq!(try_lighting_terms_iv(iv::vec(p), zero, iv::vec(l)), None);
+    }
+
+    /// The tangent bounds of `pow_narrow` hold `Interval::pow`'s interval on many random
+    /// narrow and wide bases and exponents, and are wider by a hair at most.
+    #[test]
+    fn narrow_pow_holds_the_interval_pow() {
+        let mut state = 0x1234_5678_9abc_def0u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut narrow, mut widest) = (0, 0f64);
+        for _ in 0..200_000 {
+            let lo = match unit() {
+                u if u < 0.3 => 1.0 - unit() * 1e-3,
+                u if u < 0.6 => unit(),
+                u if u < 0.9 => unit() * 1.05,
+                _ => (unit() * 2.0 - 1.0) * 1e-3,
+            };
+            let width = match unit() {
+                u if u < 0.4 => lo.abs() * unit() * 1e-6,
+                u if u < 0.8 => lo.abs() * unit() * 2e-3,
+                _ => unit(),
+            };
+            let h = Interval::new(lo, lo + width);
+            let s = (1.0 + unit() * 999.0) as f32;
+            let (new, old) = (specular_intensity_narrow(h, s), specular_intensity(h, s));
+            assert!(
+                new.lo <= old.lo && new.hi >= old.hi,
+                "{new:?} {old:?} {h:?} {s}"
+            );
+            if new != old {
+                narrow += 1;
+                widest = widest.max(new.width() / old.width());
+            }
+        }
+        assert!(narrow > 50_000, "{narrow}");
+        assert!(widest <= 1.001, "{widest}");
     }
 
     #[test]
