@@ -299,10 +299,7 @@ pub fn translate(
                                         ),
                                     })?,
                             };
-                            out.push(format!(
-                                "layout(location = {location}) in {} {};",
-                                d.ty, d.name
-                            ));
+                            out.push(d.with_location(location));
                         }
                         out.join(" ")
                     }
@@ -321,15 +318,7 @@ pub fn translate(
                                         d.name
                                     ),
                                 })?;
-                            out.push(format!(
-                                "layout(location = {location}) {}in {} {};",
-                                d.interpolation
-                                    .as_ref()
-                                    .map(|q| format!("{q} "))
-                                    .unwrap_or_default(),
-                                d.ty,
-                                d.name
-                            ));
+                            out.push(d.with_location(location));
                         }
                         out.join(" ")
                     }
@@ -347,15 +336,7 @@ pub fn translate(
                                 .unwrap_or(0),
                         };
                         outputs.push((d.name.clone(), location));
-                        out.push(format!(
-                            "layout(location = {location}) {}out {} {};",
-                            d.interpolation
-                                .as_ref()
-                                .map(|q| format!("{q} "))
-                                .unwrap_or_default(),
-                            d.ty,
-                            d.name
-                        ));
+                        out.push(d.with_location(location));
                     }
                     out.join(" ")
                 }

@@ -15,6 +15,22 @@ pub(super) struct Decl {
     pub(super) column: u32,
 }
 
+impl Decl {
+    /// The declaration again, on one line, with `location`: `layout(location = L) [flat ]in
+    /// vec3 name;`.
+    pub(super) fn with_location(&self, location: u32) -> String {
+        let interpolation = self
+            .interpolation
+            .as_ref()
+            .map(|q| format!("{q} "))
+            .unwrap_or_default();
+        format!(
+            "layout(location = {location}) {interpolation}{} {} {};",
+            self.storage, self.ty, self.name
+        )
+    }
+}
+
 /// A top-level statement: its byte range and what it declares.
 pub(super) struct Statement {
     pub(super) start: usize,
