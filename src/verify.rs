@@ -231,6 +231,14 @@ fn outcome(
     }
 }
 
+/// The kernels that shade the cases of `shading-kernel`.
+enum ShadingKernel {
+    /// artrender's compute kernels (which classify edges too).
+    Wgsl(Kernels),
+    /// The student's fragment shaders drawn as a full-screen kernel.
+    Glsl(GlslKernel),
+}
+
 /// Runs the suite on `gpu`, writing the report after every check. Fails only for errors that
 /// stop the run (shaders that do not compile, a lost device); failing checks are in the summary.
 pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
@@ -250,14 +258,13 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     let capture = Capture::from_set(&renderer, &opts.shaders)?;
     // The shading kernel: artrender's compute kernels, or the student's own fragment shaders
     // drawn as a full-screen kernel (GLSL has no function boundary the harness could call).
-    let (kernels, glsl_kernel) = match &opts.shaders {
-        ShaderSet::Wgsl(s) => (Some(Kernels::new(gpu, s)?), None),
-        ShaderSet::Glsl(s) => (None, Some(GlslKernel::new(gpu, s)?)),
+    let shading_kernel = match &opts.shaders {
+        ShaderSet::Wgsl(s) => ShadingKernel::Wgsl(Kernels::new(gpu, s)?),
+        ShaderSet::Glsl(s) => ShadingKernel::Glsl(GlslKernel::new(gpu, s)?),
     };
-    let shading: ShadingRunner = match (&kernels, &glsl_kernel) {
-        (Some(k), _) => k.into(),
-        (None, Some(g)) => g.into(),
-        (None, None) => return Err(crate::error::Error::Usage("no shading kernel".into())),
+    let (shading, kernels): (ShadingRunner, Option<&Kernels>) = match &shading_kernel {
+        ShadingKernel::Wgsl(k) => (k.into(), Some(k)),
+        ShadingKernel::Glsl(g) => (g.into(), None),
     };
     let upload = |list: &[(String, Mesh)]| {
         let meshes: Vec<Mesh> = list.iter().map(|(_, m)| m.clone()).collect();
@@ -305,7 +312,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
                 whole_frames(&renderer, &frame_models, opts, &cfg),
             ),
             _ => {
-                let result = edge_property(kernels.as_ref(), &capture, &models, &cfg).and_then(|s| {
+                let result = edge_property(kernels, &capture, &models, &cfg).and_then(|s| {
                     // Ambiguity is counted, not hidden: a run where too many decisions could go
                     // either way has not checked anything.
                     let share = s.ambiguous as f64 / s.vertices.max(1) as f64;

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::cli::{artrender, assert_caught, backends, temp_dir, verify};
+use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 
 /// Exports the GLSL solution into a fresh folder.
 fn exported(name: &str) -> PathBuf {
@@ -24,10 +24,7 @@ fn exported(name: &str) -> PathBuf {
 /// The exported solution with `from` replaced by `to` in `file`, as a student would edit it.
 fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
     let dir = exported(name);
-    let path = dir.join(file);
-    let src = std::fs::read_to_string(&path).unwrap();
-    assert!(src.contains(from), "{file} lacks {from:?}");
-    std::fs::write(&path, src.replace(from, to)).unwrap();
+    edit_file(&dir, file, from, to);
     dir
 }
 

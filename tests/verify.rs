@@ -7,7 +7,7 @@ mod common;
 use std::path::PathBuf;
 use std::process::Command;
 
-use common::cli::{artrender, assert_caught, backends, temp_dir, verify};
+use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 use serde_json::Value;
 
 /// The summary without timings (which differ between runs).
@@ -61,10 +61,7 @@ fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let path = dir.join(file);
-    let src = std::fs::read_to_string(&path).unwrap();
-    assert!(src.contains(from), "{file} lacks {from:?}");
-    std::fs::write(&path, src.replace(from, to)).unwrap();
+    edit_file(&dir, file, from, to);
     dir
 }
 

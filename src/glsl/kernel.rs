@@ -11,6 +11,7 @@ use crate::glsl::{GlslFile, GlslSources, Mode};
 use crate::gpu::render::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
 };
+use crate::gpu::resources::FULL_SCREEN_VS;
 use crate::gpu::Gpu;
 use crate::reference::cases::{ShadingCase, ShadingResult, SENTINEL_WORD};
 use crate::reference::ramp::Ramp;
@@ -20,13 +21,6 @@ pub const WIDTH: u32 = 256;
 
 /// Its target format: the colour's f32 bit patterns.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
-
-/// A full-screen triangle; the student's fragment stage has no inputs in kernel mode.
-const FULL_SCREEN: &str = "@vertex
-fn vs_full_screen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
-    let p = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4f(p * 2.0 - 1.0, 0.0, 1.0);
-}";
 
 /// The student's Phong and artsy fragment stages as shading kernels.
 #[derive(Debug)]
@@ -64,7 +58,8 @@ impl GlslKernel {
         });
         let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("full screen"),
-            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN.into()),
+            // The student's fragment stage has no inputs in kernel mode.
+            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
         });
         let pipeline = |file: GlslFile| -> Result<wgpu::RenderPipeline> {
             let stage = compile_stage(sources, file, Mode::Kernel { width: WIDTH }, &[])?;
@@ -141,8 +136,7 @@ impl GlslKernel {
         let sentinel = f32::from_bits(SENTINEL_WORD);
         let mut out = Vec::with_capacity(cases.len());
         for chunk in cases.chunks(per_draw) {
-            let phong = self.draw(&self.phong, chunk, &ramps)?;
-            let artsy = self.draw(&self.artsy, chunk, &ramps)?;
+            let [phong, artsy] = self.draw(chunk, &ramps)?;
             out.extend(phong.iter().zip(&artsy).map(|(p, a)| ShadingResult {
                 n_dot_l: sentinel,
                 h_dot_n: sentinel,
@@ -157,14 +151,9 @@ impl GlslKernel {
         Ok(out)
     }
 
-    /// One full-screen draw over `cases` (padded to whole rows with copies of the first case,
-    /// whose pixels are not read).
-    fn draw(
-        &self,
-        pipeline: &wgpu::RenderPipeline,
-        cases: &[ShadingCase],
-        ramps: &wgpu::BindGroup,
-    ) -> Result<Vec<[f32; 4]>> {
+    /// One full-screen draw of `phong.frag` and one of `artsy.frag` over `cases`, uploaded once
+    /// (padded to whole rows with copies of the first case, whose pixels are not read).
+    fn draw(&self, cases: &[ShadingCase], ramps: &wgpu::BindGroup) -> Result<[Vec<[f32; 4]>; 2]> {
         let gpu = &self.gpu;
         gpu.check_alive()?;
         let device = &gpu.device;
@@ -189,15 +178,17 @@ impl GlslKernel {
             height: rows,
             depth_or_array_layers: 1,
         };
-        let texture = target(
-            device,
-            size,
-            FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let view = texture.create_view(&Default::default());
+        let textures = [(); 2].map(|()| {
+            target(
+                device,
+                size,
+                FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            )
+        });
         let mut encoder = device.create_command_encoder(&Default::default());
-        {
+        for (pipeline, texture) in [&self.phong, &self.artsy].into_iter().zip(&textures) {
+            let view = texture.create_view(&Default::default());
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("glsl kernel"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -225,9 +216,13 @@ impl GlslKernel {
             pass.set_bind_group(1, ramps, &[]);
             pass.draw(0..3, 0..1);
         }
-        let bytes = read_texture(gpu, &mut encoder, &texture, size, 16)?;
-        let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
-        colours.truncate(cases.len());
-        Ok(colours)
+        // The first readback submits both draws; the second only copies.
+        let mut read = |texture: &wgpu::Texture| -> Result<Vec<[f32; 4]>> {
+            let bytes = read_texture(gpu, &mut encoder, texture, size, 16)?;
+            let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+            colours.truncate(cases.len());
+            Ok(colours)
+        };
+        Ok([read(&textures[0])?, read(&textures[1])?])
     }
 }

@@ -9,6 +9,8 @@ pub mod translate;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::gpu::program::Program;
+use compile::CompiledStage;
 pub use translate::{Mode, Stage};
 
 /// One of the six files of the course's shader interface.
@@ -69,6 +71,23 @@ impl GlslFile {
             GlslFile::OutlineVert => include_str!("../../shaders/glsl/outline.vert"),
             GlslFile::OutlineFrag => include_str!("../../shaders/glsl/outline.frag"),
         }
+    }
+}
+
+/// The files and modes of a pipeline's vertex and fragment stages. Stage 1 is `phong.vert` with
+/// the course's black `outline.frag`; a capture mode is used only where the harness reads that
+/// stage (the outline's capture is of its vertex stage).
+pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
+    use GlslFile::*;
+    let (r, c) = (Mode::Render, Mode::Capture);
+    match program {
+        Program::Unlit => ((PhongVert, r), (OutlineFrag, r)),
+        Program::Phong => ((PhongVert, r), (PhongFrag, r)),
+        Program::Artsy => ((ArtsyVert, r), (ArtsyFrag, r)),
+        Program::Outline => ((OutlineVert, r), (OutlineFrag, r)),
+        Program::PhongCapture => ((PhongVert, r), (PhongFrag, c)),
+        Program::ArtsyCapture => ((ArtsyVert, r), (ArtsyFrag, c)),
+        Program::OutlineCapture => ((OutlineVert, c), (OutlineFrag, r)),
     }
 }
 
@@ -155,25 +174,11 @@ impl GlslSources {
     /// shader that does not compile is reported (at the student's `file:line:column`) before any
     /// GPU work.
     pub fn check(&self) -> Result<()> {
-        use compile::compile_stage;
-        for (vert, frag) in [
-            (GlslFile::PhongVert, GlslFile::PhongFrag),
-            (GlslFile::ArtsyVert, GlslFile::ArtsyFrag),
-            (GlslFile::OutlineVert, GlslFile::OutlineFrag),
-        ] {
-            for mode in [Mode::Render, Mode::Capture] {
-                let v = compile_stage(self, vert, mode, &[])?;
-                // The outline's capture is of its vertex stage; its fragment stage is as drawn.
-                let fm = if frag == GlslFile::OutlineFrag {
-                    Mode::Render
-                } else {
-                    mode
-                };
-                compile_stage(self, frag, fm, &v.outputs)?;
-            }
+        for program in Program::ALL {
+            self.compile_program(program)?;
         }
         for frag in [GlslFile::PhongFrag, GlslFile::ArtsyFrag] {
-            compile_stage(
+            compile::compile_stage(
                 self,
                 frag,
                 Mode::Kernel {
@@ -183,6 +188,14 @@ impl GlslSources {
             )?;
         }
         Ok(())
+    }
+
+    /// Translates and compiles the vertex and fragment stage of `program`.
+    pub fn compile_program(&self, program: Program) -> Result<(CompiledStage, CompiledStage)> {
+        let ((vert, vm), (frag, fm)) = program_files(program);
+        let v = compile::compile_stage(self, vert, vm, &[])?;
+        let f = compile::compile_stage(self, frag, fm, &v.outputs)?;
+        Ok((v, f))
     }
 
     /// Writes the six files into `dir`, in the form [`GlslSources::from_dir`] takes.

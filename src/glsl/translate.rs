@@ -232,32 +232,20 @@ pub fn translate(
             "uniform" => {
                 for d in &st.decls {
                     let slot = UNIFORMS.iter().find(|u| u.name == d.name).ok_or_else(|| {
-                        TranslateError {
-                            line: d.line,
-                            column: d.column,
-                            message: format!(
-                                "uniform `{}` is not one the course app sets (it sets {})",
-                                d.name,
-                                UNIFORMS.map(|u| u.name).join(", ")
-                            ),
-                        }
+                        d.error(format!(
+                            "uniform `{}` is not one the course app sets (it sets {})",
+                            d.name,
+                            UNIFORMS.map(|u| u.name).join(", ")
+                        ))
                     })?;
                     if !slot.types.contains(&d.ty.as_str()) {
-                        return Err(TranslateError {
-                            line: d.line,
-                            column: d.column,
-                            message: format!(
-                                "uniform `{}` is declared `{}`; the course app sets it as `{}`",
-                                d.name, d.ty, slot.types[0]
-                            ),
-                        });
+                        return Err(d.error(format!(
+                            "uniform `{}` is declared `{}`; the course app sets it as `{}`",
+                            d.name, d.ty, slot.types[0]
+                        )));
                     }
                     if uniforms.iter().any(|u| u.name == d.name) {
-                        return Err(TranslateError {
-                            line: d.line,
-                            column: d.column,
-                            message: format!("uniform `{}` is declared twice", d.name),
-                        });
+                        return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
                     }
                     uniforms.push(d);
                 }
@@ -289,15 +277,11 @@ pub fn translate(
                                     .iter()
                                     .find(|(n, _)| *n == d.name)
                                     .map(|(_, l)| *l)
-                                    .ok_or_else(|| TranslateError {
-                                        line: d.line,
-                                        column: d.column,
-                                        message: format!(
+                                    .ok_or_else(|| d.error(format!(
                                             "vertex input `{}` has no location and is not one of the course app's attributes ({})",
                                             d.name,
                                             ATTRIBUTES.map(|a| a.0).join(", ")
-                                        ),
-                                    })?,
+                                        )))?,
                             };
                             out.push(d.with_location(location));
                         }
@@ -310,13 +294,11 @@ pub fn translate(
                                 .iter()
                                 .find(|(n, _)| *n == d.name)
                                 .map(|(_, l)| *l)
-                                .ok_or_else(|| TranslateError {
-                                    line: d.line,
-                                    column: d.column,
-                                    message: format!(
+                                .ok_or_else(|| {
+                                    d.error(format!(
                                         "fragment input `{}` is not an output of the vertex shader",
                                         d.name
-                                    ),
+                                    ))
                                 })?;
                             out.push(d.with_location(location));
                         }
@@ -365,20 +347,10 @@ pub fn translate(
     if stage == Stage::Fragment {
         match outputs_decl.as_slice() {
             [d] if d.ty == "vec4" => {}
-            [d] => {
-                return Err(TranslateError {
-                    line: d.line,
-                    column: d.column,
-                    message: format!("the fragment output `{}` must be a vec4", d.name),
-                })
-            }
+            [d] => return Err(d.error(format!("the fragment output `{}` must be a vec4", d.name))),
             [] => return Err(at(1, "no fragment output (`out vec4 color;`)".into())),
             [_, d, ..] => {
-                return Err(TranslateError {
-                    line: d.line,
-                    column: d.column,
-                    message: "a second fragment output: the course app draws to one colour".into(),
-                })
+                return Err(d.error("a second fragment output: the course app draws to one colour"))
             }
         }
     }
@@ -485,11 +457,7 @@ fn appended_main(
                 match inputs.iter().find(|d| d.name == name) {
                     Some(d) if d.ty == "vec3" => {}
                     Some(d) => {
-                        return Err(TranslateError {
-                            line: d.line,
-                            column: d.column,
-                            message: format!("`{name}` must be a vec3, as the course declares it"),
-                        })
+                        return Err(d.error(format!("`{name}` must be a vec3, as the course declares it")))
                     }
                     None => {
                         return Err(at(
@@ -530,24 +498,16 @@ fn appended_main(
                     .iter()
                     .find(|(n, _)| *n == d.name)
                     .map(|(_, f)| *f)
-                    .ok_or_else(|| TranslateError {
-                        line: d.line,
-                        column: d.column,
-                        message: format!(
+                    .ok_or_else(|| d.error(format!(
                             "the shading-kernel check supplies {}; it has no value for `{}`",
                             KERNEL_FIELDS.map(|k| k.0).join(", "),
                             d.name
-                        ),
-                    })?;
+                        )))?;
                 let swizzle = match d.ty.as_str() {
                     "vec3" => ".xyz",
                     "vec4" | "float" => "",
                     other => {
-                        return Err(TranslateError {
-                            line: d.line,
-                            column: d.column,
-                            message: format!("`{}` has type `{other}`, expected vec3 or vec4", d.name),
-                        })
+                        return Err(d.error(format!("`{}` has type `{other}`, expected vec3 or vec4", d.name)))
                     }
                 };
                 sets.push(format!("    {} = c.{field}{swizzle};\n", d.name));

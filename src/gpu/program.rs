@@ -3,8 +3,8 @@
 //! the pipeline (layouts, vertex buffers, GL state) is the same for both.
 
 use crate::error::Result;
-use crate::glsl::compile::{compile_stage, shader_module};
-use crate::glsl::{GlslFile, GlslSources, Mode};
+use crate::glsl::compile::shader_module;
+use crate::glsl::{program_files, GlslSources};
 use crate::gpu::render::compile;
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
@@ -56,6 +56,19 @@ pub struct Stages {
     pub fs: &'static str,
 }
 
+impl Program {
+    /// Every program.
+    pub const ALL: [Program; 7] = [
+        Program::Unlit,
+        Program::Phong,
+        Program::Artsy,
+        Program::Outline,
+        Program::PhongCapture,
+        Program::ArtsyCapture,
+        Program::OutlineCapture,
+    ];
+}
+
 impl ShaderSet {
     /// Whether the outline capture observes the vertex stage's silhouette decision itself
     /// (artrender's interface writes it); the course's `outline.vert` exposes only
@@ -88,21 +101,8 @@ impl ShaderSet {
                 })
             }
             ShaderSet::Glsl(sources) => {
-                use GlslFile::*;
-                // Stage 1 is phong.vert with the course's black outline.frag.
-                let (vert, vm, frag, fm) = match program {
-                    Program::Unlit => (PhongVert, Mode::Render, OutlineFrag, Mode::Render),
-                    Program::Phong => (PhongVert, Mode::Render, PhongFrag, Mode::Render),
-                    Program::Artsy => (ArtsyVert, Mode::Render, ArtsyFrag, Mode::Render),
-                    Program::Outline => (OutlineVert, Mode::Render, OutlineFrag, Mode::Render),
-                    Program::PhongCapture => (PhongVert, Mode::Render, PhongFrag, Mode::Capture),
-                    Program::ArtsyCapture => (ArtsyVert, Mode::Render, ArtsyFrag, Mode::Capture),
-                    Program::OutlineCapture => {
-                        (OutlineVert, Mode::Capture, OutlineFrag, Mode::Render)
-                    }
-                };
-                let v = compile_stage(sources, vert, vm, &[])?;
-                let f = compile_stage(sources, frag, fm, &v.outputs)?;
+                let ((vert, _), (frag, _)) = program_files(program);
+                let (v, f) = sources.compile_program(program)?;
                 Ok(Stages {
                     vertex: shader_module(gpu, vert.file_name(), v)?,
                     vs: "main",

@@ -21,6 +21,15 @@ fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// A WGSL vertex stage `vs_full_screen` drawing one triangle, (-1, -1), (3, -1), (-1, 3), that
+/// covers the whole target: three vertices, no buffers.
+pub(crate) const FULL_SCREEN_VS: &str = "@vertex
+fn vs_full_screen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
+    let corner = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+";
+
 /// Bind group layout of the ramps (group 1 of the artsy pipeline): diffuse, specular, sampler.
 pub fn ramp_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

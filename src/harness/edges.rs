@@ -129,16 +129,34 @@ pub fn check_vertex(
     Ok(())
 }
 
-/// Bounds of the clip position of `p` under either association of proj · model_view · p: a
-/// shader may write `proj * (model_view * p)` or `proj * model_view * p`, which are equal but
-/// round differently, and both are correct.
-fn clip_either_order(frame: &Frame, p: [Interval; 3]) -> [Interval; 4] {
-    let v = [p[0], p[1], p[2], Interval::point(1.0)];
-    let right = OutlineBounds::clip_of(frame, p);
-    let pm: [[Interval; 4]; 4] = frame
-        .model_view
-        .map(|column| mat4_mul_vec4(&frame.proj, vec(column)));
-    std::array::from_fn(|i| right[i].hull(dot([pm[0][i], pm[1][i], pm[2][i], pm[3][i]], v)))
+/// Bounds of clip positions under either association of proj · model_view · p: a shader may
+/// write `proj * (model_view * p)` or `proj * model_view * p`, which are equal but round
+/// differently, and both are correct. The product proj · model_view is bounded once a frame.
+#[derive(Clone, Copy, Debug)]
+pub struct EitherOrder<'a> {
+    frame: &'a Frame,
+    /// Columns of proj · model_view, as intervals.
+    proj_model_view: [[Interval; 4]; 4],
+}
+
+impl<'a> EitherOrder<'a> {
+    /// The bounds for `frame`'s matrices.
+    pub fn new(frame: &'a Frame) -> Self {
+        EitherOrder {
+            frame,
+            proj_model_view: frame
+                .model_view
+                .map(|column| mat4_mul_vec4(&frame.proj, vec(column))),
+        }
+    }
+
+    /// Bounds of the clip position of the object-space point `p`.
+    fn clip(&self, p: [Interval; 3]) -> [Interval; 4] {
+        let v = [p[0], p[1], p[2], Interval::point(1.0)];
+        let right = OutlineBounds::clip_of(self.frame, p);
+        let pm = &self.proj_model_view;
+        std::array::from_fn(|i| right[i].hull(dot([pm[0][i], pm[1][i], pm[2][i], pm[3][i]], v)))
+    }
 }
 
 /// Checks one vertex from its clip-space position alone, for a vertex stage that exposes
@@ -147,7 +165,7 @@ fn clip_either_order(frame: &Frame, p: [Interval; 3]) -> [Interval; 4] {
 /// the stage's decision and must be the reference's. Returns that decision, or `None` where
 /// the two positions cannot be told apart (a zero displacement, or one within rounding).
 pub fn check_vertex_clip(
-    frame: &Frame,
+    order: &EitherOrder,
     v: &EdgeVertex,
     clip: [f32; 4],
     b: &OutlineBounds,
@@ -155,8 +173,8 @@ pub fn check_vertex_clip(
     if clip.iter().any(|c| c.to_bits() == SENTINEL_WORD) {
         return Err(EdgeError::Unwritten);
     }
-    let stay = clip_either_order(frame, v.position.map(Interval::point));
-    let moved = clip_either_order(frame, b.displaced);
+    let stay = order.clip(v.position.map(Interval::point));
+    let moved = order.clip(b.displaced);
     let inside = |bounds: &[Interval; 4]| bounds.iter().zip(clip).all(|(i, c)| i.contains(c));
     let decided = match (inside(&stay), inside(&moved)) {
         (true, true) => return Ok(None),
@@ -191,7 +209,7 @@ pub fn check_vertex_clip(
 
 /// Checks every vertex of an edge mesh.
 pub fn check_edges(frame: &Frame, vertices: &[EdgeVertex], results: &[OutlineResult]) -> EdgeStats {
-    check_all(frame, vertices, results, false)
+    check_all(frame, vertices, results, None)
 }
 
 /// Checks every vertex of an edge mesh from the clip positions alone (see
@@ -201,14 +219,14 @@ pub fn check_edges_by_clip(
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
 ) -> EdgeStats {
-    check_all(frame, vertices, results, true)
+    check_all(frame, vertices, results, Some(&EitherOrder::new(frame)))
 }
 
 fn check_all(
     frame: &Frame,
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
-    by_clip: bool,
+    by_clip: Option<&EitherOrder>,
 ) -> EdgeStats {
     let checked = vertices.len().min(results.len());
     let parts = crate::harness::par_chunks(&vertices[..checked], 4, 4096, |offset, chunk| {
@@ -240,7 +258,7 @@ fn check_quads(
     offset: usize,
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
-    by_clip: bool,
+    by_clip: Option<&EitherOrder>,
 ) -> EdgeStats {
     let mut stats = EdgeStats::default();
     for (e, (quad, res)) in vertices.chunks(4).zip(results.chunks(4)).enumerate() {
@@ -252,11 +270,12 @@ fn check_quads(
                 stats.ambiguous += 1;
                 any_amb = true;
             }
-            let (on_silhouette, checked) = if by_clip {
-                let d = check_vertex_clip(frame, v, r.clip, &b);
-                (d == Ok(Some(true)), d.map(|_| ()))
-            } else {
-                (r.silhouette == 1, check_vertex(frame, v, r, &b))
+            let (on_silhouette, checked) = match by_clip {
+                Some(order) => {
+                    let d = check_vertex_clip(order, v, r.clip, &b);
+                    (d == Ok(Some(true)), d.map(|_| ()))
+                }
+                None => (r.silhouette == 1, check_vertex(frame, v, r, &b)),
             };
             if on_silhouette {
                 stats.silhouette += 1;

@@ -78,7 +78,7 @@ fn workgroups(device: &wgpu::Device, count: usize) -> (u32, u32) {
     let groups = (count as u32).div_ceil(WORKGROUP);
     let max = device.limits().max_compute_workgroups_per_dimension;
     if groups <= max {
-        (groups.max(1), 1)
+        (groups, 1)
     } else {
         (max, groups.div_ceil(max))
     }
@@ -511,13 +511,7 @@ impl Kernels {
             layout,
             entries: &entries,
         });
-        let groups = (count as u32).div_ceil(WORKGROUP);
-        let max = device.limits().max_compute_workgroups_per_dimension;
-        let (x, y) = if groups <= max {
-            (groups, 1)
-        } else {
-            (max, groups.div_ceil(max))
-        };
+        let (x, y) = workgroups(device, count);
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&staging, 0, input, 0, in_size);
         // Every result starts as the sentinel, so one the kernel never writes cannot pass.

@@ -7,6 +7,8 @@
 //! layer is 0 there), and the panel, premultiplied as egui paints it, over it elsewhere. On a
 //! software adapter this costs about a third of what painting the frame as an egui image did.
 
+use crate::gpu::resources::FULL_SCREEN_VS;
+
 fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
@@ -27,17 +29,11 @@ pub struct Blit {
     pipeline: wgpu::RenderPipeline,
 }
 
-const SHADER: &str = r"
+/// The fragment stage, after [`FULL_SCREEN_VS`].
+const FRAGMENT: &str = r"
 @group(0) @binding(0) var frame: texture_2d<f32>;
 // egui's output painted over transparent black: premultiplied colour and coverage.
 @group(0) @binding(1) var ui: texture_2d<f32>;
-
-@vertex
-fn vs_blit(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
-    // One triangle covering the whole target: (-1, -1), (3, -1), (-1, 3).
-    let corner = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
-}
 
 @fragment
 fn fs_blit(@builtin(position) p: vec4f) -> @location(0) vec4f {
@@ -56,7 +52,7 @@ impl Blit {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("blit"),
-            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+            source: wgpu::ShaderSource::Wgsl(format!("{FULL_SCREEN_VS}{FRAGMENT}").into()),
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("blit"),
@@ -68,7 +64,7 @@ impl Blit {
             layout: Some(&pipeline_layout),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some("vs_blit"),
+                entry_point: Some("vs_full_screen"),
                 compilation_options: Default::default(),
                 buffers: &[],
             },

@@ -22,6 +22,15 @@ pub fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// Replaces `from` with `to` in `dir/file`, as a student would edit an exported shader; the
+/// text must be there.
+pub fn edit_file(dir: &Path, file: &str, from: &str, to: &str) {
+    let path = dir.join(file);
+    let src = std::fs::read_to_string(&path).unwrap();
+    assert!(src.contains(from), "{file} lacks {from:?}");
+    std::fs::write(&path, src.replace(from, to)).unwrap();
+}
+
 /// Runs `verify --json` on `backend` with `extra` arguments; returns the output and the printed
 /// summary, after checking that `summary.json` in the report holds the same.
 pub fn verify(backend: &str, report: &Path, extra: &[&str]) -> (Output, Value) {

@@ -16,6 +16,15 @@ pub(super) struct Decl {
 }
 
 impl Decl {
+    /// An error at this declaration's name.
+    pub(super) fn error(&self, message: impl Into<String>) -> TranslateError {
+        TranslateError {
+            line: self.line,
+            column: self.column,
+            message: message.into(),
+        }
+    }
+
     /// The declaration again, on one line, with `location`: `layout(location = L) [flat ]in
     /// vec3 name;`.
     pub(super) fn with_location(&self, location: u32) -> String {
