@@ -1,6 +1,12 @@
 //! Harness throughput: shading samples verified per second end to end (generate, upload,
 //! dispatch, read back, reference bounds, compare) and edge-quad vertices classified and
-//! verified per second on `blob`. `cargo run --release --example bench_harness [-- --backend gl]`
+//! verified per second on `blob`.
+//!
+//! `cargo run --release --example bench_harness [-- [gl] [phases] [streamed] [edges] [rounds N]]`:
+//! `gl` for llvmpipe-GL instead of Vulkan; naming parts runs only those (default all three);
+//! `rounds N` streamed rounds (default 3). The streamed rounds also print the process's core
+//! time per sample (all threads, the driver's included), which drifts less than the wall time
+//! when the machine is shared.
 
 use std::time::Instant;
 
@@ -10,7 +16,9 @@ use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::edges::check_edges;
 use artrender::harness::kernels::Kernels;
-use artrender::harness::shading::{check_batch, fill_random_cases, random_cases, Observed};
+use artrender::harness::shading::{
+    check_batch, fill_random_cases, random_cases, Observed, ShadingJudge,
+};
 use artrender::harness::sub_texel_bits;
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::scene::Scene;
@@ -28,7 +36,21 @@ fn main() {
     let s = builtin_ramp(RampRole::Specular, "toon").unwrap();
     let bits = sub_texel_bits(&gpu.info);
     const N: usize = 1 << 20;
-    for round in 0..3 {
+    let args: Vec<String> = std::env::args().collect();
+    let only = |part: &str| {
+        let parts = ["phases", "streamed", "edges"];
+        let named: Vec<&String> = args
+            .iter()
+            .filter(|a| parts.contains(&a.as_str()))
+            .collect();
+        named.is_empty() || named.iter().any(|a| *a == part)
+    };
+    let rounds = args
+        .iter()
+        .position(|a| a == "rounds")
+        .and_then(|i| args.get(i + 1)?.parse().ok())
+        .unwrap_or(3);
+    for round in (0..3).filter(|_| only("phases")) {
         let t0 = Instant::now();
         let cases = random_cases(round, N);
         let t1 = Instant::now();
@@ -46,10 +68,12 @@ fn main() {
             (t3 - t2).as_secs_f64()
         );
     }
-    for round in 0..3 {
-        // The same cases and checks, streamed: chunks generated, run and checked while the
-        // device runs the next, in pooled buffers.
-        let t0 = Instant::now();
+    let mut rates = Vec::new();
+    for round in (0..rounds).filter(|_| only("streamed")) {
+        // The same cases and checks, streamed: chunks generated, run and checked on every core
+        // while the device runs others, in pooled buffers.
+        let (t0, c0) = (Instant::now(), core_seconds());
+        let judge = ShadingJudge::new(&d, &s, bits);
         let failure = kernels
             .stream_shading(
                 N,
@@ -57,17 +81,38 @@ fn main() {
                 &s,
                 |first, out| fill_random_cases(round, first, out),
                 |first, cases, results| {
-                    check_batch(cases, results, &d, &s, bits, Observed::All)
+                    judge
+                        .first_failure(cases, results)
                         .map(|(i, m)| (first + i, m))
                 },
             )
             .expect("dispatch");
         let total = t0.elapsed().as_secs_f64();
         assert!(failure.is_none(), "{failure:?}");
+        let core = match (c0, core_seconds()) {
+            (Some(a), Some(b)) => {
+                format!(", core time {:.0} ns a sample", (b - a) * 1e9 / N as f64)
+            }
+            _ => String::new(),
+        };
+        rates.push(N as f64 / total / 1e6);
         println!(
-            "shading, streamed: {N} samples in {total:.3} s = {:.2} M/s",
+            "shading, streamed: {N} samples in {total:.3} s = {:.2} M/s{core}",
             N as f64 / total / 1e6
         );
+    }
+    if rates.len() > 1 {
+        rates.sort_by(f64::total_cmp);
+        println!(
+            "shading, streamed: median {:.2} M/s of {} rounds (range {:.2} to {:.2})",
+            rates[rates.len() / 2],
+            rates.len(),
+            rates[0],
+            rates[rates.len() - 1]
+        );
+    }
+    if !only("edges") {
+        return;
     }
     let mesh = builtin("blob").unwrap();
     let edges = EdgeMesh::build(&mesh);
@@ -95,4 +140,16 @@ fn main() {
             (t2 - t1).as_secs_f64()
         );
     }
+}
+
+/// The process's user and system time so far, every thread's, from `/proc/self/stat` (in
+/// clock ticks of 1/100 s, Linux's USER_HZ); `None` where there is no such file.
+fn core_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command name (which is in parentheses and may hold spaces).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split(' ').collect();
+    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 after the name.
+    let ticks: u64 = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(ticks as f64 / 100.0)
 }

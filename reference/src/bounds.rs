@@ -465,7 +465,7 @@ pub struct SampleBounds {
 /// ka·Ia + kd·Id·diffuse + ks·Is·specular per channel, as [`blinn_phong`] and [`artsy`] bound
 /// it ([`sum_of_products`] of three terms of at most three factors: γ₄), in ball arithmetic.
 /// The products of two f32 material factors are exact in f64.
-#[inline]
+#[inline(always)]
 fn colour_sum(m: &Shading, diffuse: [Ball; 3], specular: [Ball; 3]) -> [Interval; 3] {
     let g = ball::gamma(4) + ball::F64_SLACK;
     let channel = |c: usize| {

@@ -3,6 +3,8 @@
 
 use wgpu::util::DeviceExt;
 
+mod stream;
+
 use crate::error::Result;
 use crate::gpu::readback::{map_write, read_buffer_prefix};
 use crate::gpu::render::{compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture};
@@ -27,6 +29,7 @@ pub struct Kernels {
     ramp_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     pool: std::sync::Mutex<Vec<(&'static str, wgpu::Buffer)>>,
+    slots: std::sync::Mutex<Vec<stream::StreamSlot>>,
 }
 
 fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -40,28 +43,6 @@ fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
         },
         count: None,
     }
-}
-
-/// Cases per chunk of [`Kernels::stream_shading`]: 10 MiB of cases, small enough that the
-/// chunks in flight stay within the caches' reach, large enough that a dispatch's fixed cost is
-/// small beside it (2¹⁷ and 2¹⁸ measured no faster on lavapipe, 2¹⁴ slower).
-const STREAM_CHUNK: usize = 1 << 16;
-
-/// Chunks of [`Kernels::stream_shading`] in flight at once: one the device runs, one being
-/// judged, one being filled (on lavapipe with two cores, three gave 2.6 to 3.0 M samples/s
-/// where two gave 1.8 to 2.0; four no more than three).
-const STREAM_SLOTS: usize = 3;
-
-/// One in-flight chunk's buffers: the cases are made in `host`; with mappable storage they are
-/// copied into the cases buffer and the results read from the results buffer, otherwise they
-/// go up through `staging` and the results come back through `readback`.
-struct StreamSlot {
-    cases: wgpu::Buffer,
-    results: wgpu::Buffer,
-    staging: Option<wgpu::Buffer>,
-    readback: Option<wgpu::Buffer>,
-    host: Vec<ShadingCase>,
-    last: Option<wgpu::SubmissionIndex>,
 }
 
 fn sized(buffer: &wgpu::Buffer, bytes: u64) -> wgpu::BindingResource<'_> {
@@ -194,6 +175,7 @@ impl Kernels {
             ramp_layout,
             sampler: ramp_sampler(device),
             pool: Default::default(),
+            slots: Default::default(),
         })
     }
 
@@ -228,185 +210,6 @@ impl Kernels {
             out.extend_from_slice(bytemuck::cast_slice(&bytes));
         }
         Ok(out)
-    }
-
-    /// Runs `k_shading` on `count` cases made by `fill` and judges them with `judge`, a chunk
-    /// at a time, returning the first verdict `judge` gives (`None`: it gave none).
-    ///
-    /// `fill(first, cases)` writes cases `first .. first + cases.len()`; `judge(first, cases,
-    /// results)` sees them with their results, read where they lie in the mapped buffer. Three
-    /// chunks are in flight, so the device runs one while the caller fills the next and judges
-    /// the last; the buffers are pooled, so after the first call nothing is allocated. On a
-    /// device with mappable storage buffers (software adapters) the cases are copied straight
-    /// into the kernel's input and the results read from its output: no staging copies. A
-    /// verdict returns at once, with later chunks possibly still running on the device.
-    pub fn stream_shading<T>(
-        &self,
-        count: usize,
-        diffuse: &Ramp,
-        specular: &Ramp,
-        fill: impl Fn(usize, &mut [ShadingCase]),
-        judge: impl Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T>,
-    ) -> Result<Option<T>> {
-        self.gpu.check_alive()?;
-        let d = ramp_texture(&self.gpu, diffuse);
-        let s = ramp_texture(&self.gpu, specular);
-        let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
-        let chunk = STREAM_CHUNK
-            .min(max_batch(&self.gpu, size_of::<ShadingCase>()))
-            .min(count)
-            .max(1);
-        let direct = self.gpu.has(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS);
-        let sentinel = self.sentinel((chunk * size_of::<ShadingResult>()) as u64)?;
-        let mut slots: Vec<StreamSlot> = (0..STREAM_SLOTS)
-            .map(|k| self.stream_slot(k, chunk, direct))
-            .collect();
-        let mut inflight = std::collections::VecDeque::new();
-        let mut next = 0;
-        let mut free: Vec<usize> = (0..STREAM_SLOTS).rev().collect();
-        loop {
-            while let (Some(k), true) = (free.last().copied(), next < count) {
-                free.pop();
-                let len = chunk.min(count - next);
-                let slot = &mut slots[k];
-                let case_bytes = (len * size_of::<ShadingCase>()) as u64;
-                let result_bytes = (len * size_of::<ShadingResult>()) as u64;
-                slot.host.resize(len, bytemuck::Zeroable::zeroed());
-                fill(next, &mut slot.host);
-                // With mappable storage the kernel's input itself is written, else a staging
-                // buffer that is copied into it.
-                let upload = slot.staging.as_ref().unwrap_or(&slot.cases);
-                map_after(
-                    &self.gpu,
-                    upload,
-                    wgpu::MapMode::Write,
-                    case_bytes,
-                    &slot.last,
-                )?;
-                upload
-                    .get_mapped_range_mut(..case_bytes)
-                    .map_err(|e| crate::Error::Gpu(format!("buffer mapping failed: {e}")))?
-                    .copy_from_slice(bytemuck::cast_slice(&slot.host));
-                upload.unmap();
-                let device = &self.gpu.device;
-                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: None,
-                    layout: &self.shading_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: sized(&slot.cases, case_bytes),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: sized(&slot.results, result_bytes),
-                        },
-                    ],
-                });
-                let mut encoder = device.create_command_encoder(&Default::default());
-                if let Some(staging) = &slot.staging {
-                    encoder.copy_buffer_to_buffer(staging, 0, &slot.cases, 0, case_bytes);
-                }
-                // Every result starts as the sentinel, so one the kernel never writes cannot pass.
-                encoder.copy_buffer_to_buffer(&sentinel, 0, &slot.results, 0, result_bytes);
-                {
-                    let mut pass = encoder.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&self.shading);
-                    pass.set_bind_group(0, &group, &[]);
-                    pass.set_bind_group(1, &ramps, &[]);
-                    let (x, y) = workgroups(device, len);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-                if let Some(readback) = &slot.readback {
-                    encoder.copy_buffer_to_buffer(&slot.results, 0, readback, 0, result_bytes);
-                }
-                slot.last = Some(self.gpu.queue.submit([encoder.finish()]));
-                inflight.push_back((k, next, len));
-                next += len;
-            }
-            let Some((k, first, len)) = inflight.pop_front() else {
-                return Ok(None);
-            };
-            let slot = &slots[k];
-            let result_bytes = (len * size_of::<ShadingResult>()) as u64;
-            let results = slot.readback.as_ref().unwrap_or(&slot.results);
-            map_after(
-                &self.gpu,
-                results,
-                wgpu::MapMode::Read,
-                result_bytes,
-                &slot.last,
-            )?;
-            let verdict = {
-                let r = results
-                    .get_mapped_range(..result_bytes)
-                    .map_err(|e| crate::Error::Gpu(format!("buffer mapping failed: {e}")))?;
-                match bytemuck::try_cast_slice(&r) {
-                    Ok(r) => judge(first, &slot.host, r),
-                    Err(_) => judge(first, &slot.host, &bytemuck::pod_collect_to_vec(&r)),
-                }
-            };
-            results.unmap();
-            if verdict.is_some() {
-                return Ok(verdict);
-            }
-            free.push(k);
-        }
-    }
-
-    /// The buffers of one in-flight chunk of [`Kernels::stream_shading`], pooled.
-    fn stream_slot(&self, k: usize, chunk: usize, direct: bool) -> StreamSlot {
-        use wgpu::BufferUsages as U;
-        const ROLES: [[&str; 4]; STREAM_SLOTS] = [
-            [
-                "stream cases 0",
-                "stream results 0",
-                "stream staging 0",
-                "stream readback 0",
-            ],
-            [
-                "stream cases 1",
-                "stream results 1",
-                "stream staging 1",
-                "stream readback 1",
-            ],
-            [
-                "stream cases 2",
-                "stream results 2",
-                "stream staging 2",
-                "stream readback 2",
-            ],
-        ];
-        let [cases, results, staging, readback] = ROLES[k];
-        let case_bytes = (chunk * size_of::<ShadingCase>()) as u64;
-        let result_bytes = (chunk * size_of::<ShadingResult>()) as u64;
-        if direct {
-            StreamSlot {
-                cases: self.pooled(cases, case_bytes, U::STORAGE | U::MAP_WRITE),
-                results: self.pooled(
-                    results,
-                    result_bytes,
-                    U::STORAGE | U::COPY_DST | U::MAP_READ,
-                ),
-                staging: None,
-                readback: None,
-                host: Vec::with_capacity(chunk),
-                last: None,
-            }
-        } else {
-            StreamSlot {
-                cases: self.pooled(cases, case_bytes, U::STORAGE | U::COPY_DST),
-                results: self.pooled(
-                    results,
-                    result_bytes,
-                    U::STORAGE | U::COPY_DST | U::COPY_SRC,
-                ),
-                staging: Some(self.pooled(staging, case_bytes, U::MAP_WRITE | U::COPY_SRC)),
-                readback: Some(self.pooled(readback, result_bytes, U::MAP_READ | U::COPY_DST)),
-                host: Vec::with_capacity(chunk),
-                last: None,
-            }
-        }
     }
 
     /// Runs `k_outline` on every edge-quad vertex for one frame.

@@ -21,7 +21,7 @@ use crate::harness::failures::{self, interval};
 use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
-    check_batch, check_observed, make_case, random_ramp, reference_result, Observed,
+    check_batch, check_observed, make_case, random_ramp, reference_result, Observed, ShadingJudge,
     ShadingMismatch, UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
@@ -214,13 +214,16 @@ impl ShadingRunner<'_> {
     ) -> crate::error::Result<Option<(usize, ShadingMismatch)>> {
         let observed = self.observed();
         match self {
-            ShadingRunner::Kernel(k) => k.stream_shading(
-                cases.len(),
-                d,
-                s,
-                |first, out| out.copy_from_slice(&cases[first..first + out.len()]),
-                |first, c, r| check_batch(c, r, d, s, bits, observed).map(|(i, m)| (first + i, m)),
-            ),
+            ShadingRunner::Kernel(k) => {
+                let judge = ShadingJudge::new(d, s, bits).observing(observed);
+                k.stream_shading(
+                    cases.len(),
+                    d,
+                    s,
+                    |first, out| out.copy_from_slice(&cases[first..first + out.len()]),
+                    |first, c, r| judge.first_failure(c, r).map(|(i, m)| (first + i, m)),
+                )
+            }
             ShadingRunner::Glsl(k) => {
                 let results = k.run_shading(cases, d, s)?;
                 Ok(check_batch(cases, &results, d, s, bits, observed))

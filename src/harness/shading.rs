@@ -27,6 +27,9 @@ fn direction(a: f32, b: f32) -> Vec3 {
     Vec3::new(r * phi.cos(), r * phi.sin(), z)
 }
 
+/// log₂ 1000: `1000^u` is made as `exp2(u · LOG2_1000)`, cheaper than `powf`.
+const LOG2_1000: f32 = 9.965_784;
+
 fn rgb(u: &[f32]) -> [f32; 4] {
     [u[0], u[1], u[2], 1.0]
 }
@@ -48,7 +51,7 @@ pub fn make_case(u: &[f32; UNIFORMS_PER_CASE]) -> ShadingCase {
     if (l + v).length() < 0.05 {
         l = -l;
     }
-    let light = position + l * (0.05 * 1000f32.powf(u[5]));
+    let light = position + l * (0.05 * (u[5] * LOG2_1000).exp2());
     let d = direction(u[7], u[8]);
     let n = if u[6] < 0.5 {
         d
@@ -62,7 +65,7 @@ pub fn make_case(u: &[f32; UNIFORMS_PER_CASE]) -> ShadingCase {
         let h = (l + v).normalize();
         (h + u[9] * 0.05 * d).normalize()
     };
-    let normal = n * (0.25 * 16f32.powf(u[10]));
+    let normal = n * (0.25 * (4.0 * u[10]).exp2());
     ShadingCase {
         position_eye: position.extend(1.0).to_array(),
         normal_eye: normal.extend(0.0).to_array(),
@@ -74,7 +77,7 @@ pub fn make_case(u: &[f32; UNIFORMS_PER_CASE]) -> ShadingCase {
             ia: rgb(&u[20..23]),
             id: rgb(&u[23..26]),
             is: rgb(&u[26..29]),
-            shininess: 1000f32.powf(u[29]),
+            shininess: (u[29] * LOG2_1000).exp2().min(1000.0),
             _pad: [0.0; 3],
         },
     }
@@ -107,34 +110,46 @@ impl Rng {
 
 /// `count` cases from a seed.
 ///
-/// SplitMix64 is counter-based, so case i is drawn from the stream's steps 30·i onward and the
-/// cases are the same however many threads make them.
+/// SplitMix64 is counter-based, so case i is drawn from the stream's steps 10·i onward (three
+/// uniforms a step) and the cases are the same however many threads make them.
 pub fn random_cases(seed: u64, count: usize) -> Vec<ShadingCase> {
     let mut cases = vec![ShadingCase::zeroed(); count];
-    fill_random_cases(seed, 0, &mut cases);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let per = count.div_ceil(threads).max(16_384);
+    std::thread::scope(|scope| {
+        for (k, chunk) in cases.chunks_mut(per).enumerate() {
+            scope.spawn(move || fill_random_cases(seed, k * per, chunk));
+        }
+    });
     cases
 }
 
-/// Cases `first .. first + out.len()` of [`random_cases`]`(seed, ..)` into `out`, on every
-/// core.
+/// Cases `first .. first + out.len()` of [`random_cases`]`(seed, ..)` into `out`, on the
+/// calling thread.
 pub fn fill_random_cases(seed: u64, first: usize, out: &mut [ShadingCase]) {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let per = out.len().div_ceil(threads).max(16_384);
-    let fill = |start: usize, chunk: &mut [ShadingCase]| {
-        let step = (start * UNIFORMS_PER_CASE) as u64;
-        let mut rng = Rng::new(seed.wrapping_add(step.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
-        for c in chunk {
-            *c = make_case(&std::array::from_fn(|_| rng.unit()));
+    let step = (first * DRAWS_PER_CASE) as u64;
+    let mut rng = Rng::new(seed.wrapping_add(step.wrapping_mul(0x9E37_79B9_7F4A_7C15)));
+    for c in out {
+        let mut u = [0.0; UNIFORMS_PER_CASE];
+        for draw in u.chunks_exact_mut(3) {
+            let bits = rng.next_u64();
+            for (k, x) in draw.iter_mut().enumerate() {
+                *x = uniform21(bits >> (21 * k));
+            }
         }
-    };
-    if out.len() <= per {
-        return fill(first, out);
+        *c = make_case(&u);
     }
-    std::thread::scope(|scope| {
-        for (k, chunk) in out.chunks_mut(per).enumerate() {
-            scope.spawn(move || fill(first + k * per, chunk));
-        }
-    });
+}
+
+/// Draws of [`Rng`] per case: three uniforms from each.
+const DRAWS_PER_CASE: usize = UNIFORMS_PER_CASE / 3;
+const _: () = assert!(UNIFORMS_PER_CASE.is_multiple_of(3));
+
+/// A uniform number in [0, 1) on a grid of 2⁻²¹ from the low 21 bits of `bits`: those bits
+/// as the top of an f32 mantissa in [1, 2), less 1 (exact).
+#[inline(always)]
+fn uniform21(bits: u64) -> f32 {
+    f32::from_bits(0x3F80_0000 | (((bits & 0x1F_FFFF) as u32) << 2)) - 1.0
 }
 
 /// A random smooth-ish colour ramp: random texel values, so any coordinate mistake changes the
