@@ -184,8 +184,9 @@ fn normalize(v: &V4, ok: &mut [bool; LANES]) -> V4 {
 /// The balls of `lighting_terms(p, n, l)`, n·l and h·n, for four samples, as
 /// [`crate::bounds::shading_sample`] computes them. Lanes whose mask entry is false took a
 /// branch the lanes cannot (a normalisation's wide path): their balls are meaningless and must
-/// be computed one sample at a time.
-#[inline(never)]
+/// be computed one sample at a time. Inlined into its caller, so that a caller compiled for
+/// wider vectors (the judge's AVX2 variant) packs the lanes into them.
+#[inline(always)]
 pub fn lighting_terms(
     position_eye: [[f32; LANES]; 3],
     normal_eye: [[f32; LANES]; 3],

@@ -114,6 +114,7 @@ const TANGENT_SLACK: f64 = 1.0 / (1u64 << 48) as f64;
 /// The WGSL rules are then applied as [`Interval::log2`] and [`Interval::exp2`] apply them
 /// ([`Interval::log2_of`], [`Interval::exp2_of`]). An interval wider than [`POW_NARROW`] (or an
 /// exponent interval whose d exceeds it) takes [`Interval::pow`]'s two calls.
+#[inline]
 fn pow_narrow(x: Interval, s: f32) -> Interval {
     use std::f64::consts::LN_2;
     let width = x.hi - x.lo;
@@ -137,6 +138,7 @@ fn pow_narrow(x: Interval, s: f32) -> Interval {
 
 /// [`specular_intensity`] with [`pow_narrow`]: the same interval where the base is wide, an
 /// interval holding it (wider by second-order terms of the width) where it is narrow.
+#[inline]
 pub fn specular_intensity_narrow(h_dot_n: Interval, s: f32) -> Interval {
     let x = h_dot_n.max(Interval::point(0.0));
     if x.hi <= 0.0 {
@@ -406,7 +408,7 @@ impl RampBounds {
     }
 
     /// [`RampBounds::sample`] as balls ([`Ball::from_interval`] of each channel's interval).
-    #[inline]
+    #[inline(always)]
     pub fn sample_balls(&self, u: Interval) -> [Ball; 3] {
         match self.run(u) {
             Some(j) => self.flat_balls[j],
@@ -509,7 +511,7 @@ pub fn shading_sample(
 
 /// The rest of [`shading_sample`] from the balls of the lighting terms (which
 /// [`crate::ball4::lighting_terms`] gives four samples at a time).
-#[inline]
+#[inline(always)]
 pub fn sample_from_terms(
     n_dot_l: Ball,
     h_dot_n: Ball,

@@ -313,7 +313,48 @@ impl ShadingJudge<'_> {
     /// The index of the first case of `cases` whose result in `results` lies outside its
     /// interval, with its mismatch. Four cases at a time share the lighting terms' arithmetic
     /// ([`crate::reference::ball4`]); a failure is reported by [`ShadingJudge::check`].
+    ///
+    /// On an x86-64 CPU with AVX2 the same code runs compiled for it, found at run time: the
+    /// four lanes fill one vector register where baseline x86-64 (SSE2) takes two. The
+    /// arithmetic is the same IEEE operations in the same order (Rust never fuses or
+    /// reorders them), so the bounds are bit for bit the same; a test checks that.
     pub fn first_failure(
+        &self,
+        cases: &[ShadingCase],
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above; that is the only requirement of a
+            // function whose target features are AVX2.
+            return unsafe { self.first_failure_avx2(cases, results) };
+        }
+        self.first_failure_baseline(cases, results)
+    }
+
+    /// [`ShadingJudge::first_failure`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn first_failure_avx2(
+        &self,
+        cases: &[ShadingCase],
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        self.first_failure_in(cases, results)
+    }
+
+    /// [`ShadingJudge::first_failure`] for any CPU.
+    #[inline(never)]
+    pub fn first_failure_baseline(
+        &self,
+        cases: &[ShadingCase],
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        self.first_failure_in(cases, results)
+    }
+
+    #[inline(always)]
+    fn first_failure_in(
         &self,
         cases: &[ShadingCase],
         results: &[ShadingResult],
@@ -573,6 +614,60 @@ mod tests {
         let mut part = vec![ShadingCase::zeroed(); 40_000];
         fill_random_cases(9, 51_234, &mut part);
         assert_eq!(part[..], all[51_234..91_234]);
+    }
+
+    /// The judge's AVX2 variant and its baseline one give the same verdicts at every bound:
+    /// each output in turn set to the f32 just outside its interval, and just inside, in one
+    /// lane of a quad.
+    #[test]
+    fn judge_variants_agree_at_the_bounds() {
+        #[cfg(target_arch = "x86_64")]
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("note: no AVX2 here; the judge runs its baseline variant only");
+        }
+        // Word of each output in a ShadingResult, in the order `check` reports them.
+        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
+        let d = random_ramp(3, 256);
+        let s = random_ramp(4, 8);
+        let judge = ShadingJudge::new(&d, &s, 8);
+        let cases = random_cases(11, 8_000);
+        let reference: Vec<ShadingResult> =
+            cases.iter().map(|c| reference_result(c, &d, &s)).collect();
+        let set = |r: &ShadingResult, word: usize, x: f32| {
+            let mut words: [f32; 16] = bytemuck::cast(*r);
+            words[word] = x;
+            bytemuck::cast::<[f32; 16], ShadingResult>(words)
+        };
+        let mut outside = 0;
+        for (q, quad) in cases.chunks_exact(4).enumerate() {
+            let (k, j) = (q % 4, q % WORDS.len());
+            let base = &reference[q * 4..q * 4 + 4];
+            // The interval of output j, from the one-sample check of a NaN there.
+            let Err(m) = judge.check(&quad[k], &set(&base[k], WORDS[j], f32::NAN)) else {
+                panic!("NaN passed");
+            };
+            let hi = m.interval.hi;
+            let mut inside = hi as f32;
+            if f64::from(inside) > hi {
+                inside = inside.next_down();
+            }
+            for (x, fails) in [(inside, false), (inside.next_up(), true)] {
+                let mut results = base.to_vec();
+                results[k] = set(&base[k], WORDS[j], x);
+                let fast = judge
+                    .first_failure(quad, &results)
+                    .map(|(i, m)| (i, m.field));
+                let baseline = judge
+                    .first_failure_baseline(quad, &results)
+                    .map(|(i, m)| (i, m.field));
+                assert_eq!(fast, baseline, "case {}, {} = {x}", q * 4 + k, m.field);
+                if fails && f64::from(x) > hi {
+                    assert_eq!(baseline, Some((k, m.field.clone())));
+                    outside += 1;
+                }
+            }
+        }
+        assert!(outside > 1_900, "{outside}");
     }
 
     #[test]
