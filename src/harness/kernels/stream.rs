@@ -53,6 +53,8 @@ struct Progress<T> {
     verdict: Mutex<Option<(usize, T)>>,
     /// The first error any worker met.
     error: Mutex<Option<Error>>,
+    /// Whether a worker met an error (its slots may hold a pending mapping, so none goes
+    /// back to the pool).
     failed: AtomicBool,
 }
 
@@ -89,7 +91,7 @@ impl Kernels {
     /// results)` sees them with their results, read where they lie in the mapped buffer. One
     /// worker thread a core each takes the next chunk, fills it, submits it and judges its
     /// previous one while the device runs it, so `fill` and `judge` are called from several
-    /// threads at once and should each keep to one. The buffers are pooled, so after the
+    /// threads at once, and need start no threads of their own. The buffers are pooled, so after the
     /// first call nothing is allocated. On a device with mappable storage buffers (software
     /// adapters) the cases are copied straight into the kernel's input and the results read
     /// from its output: no staging copies. Once a chunk has a verdict no later chunk is taken,
