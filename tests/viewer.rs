@@ -525,3 +525,50 @@ window_test!(scripted_session, super::check_session);
 window_test!(resize_and_drop, super::check_resize_and_drop);
 window_test!(reload, super::check_reload);
 window_test!(glsl_reload, super::check_glsl_reload);
+
+/// `artrender view` where no window can open: one line of its own that says why, exit 2, and
+/// no panic.
+fn no_window(env: &[(&str, &str)], why: &str) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_artrender"));
+    command
+        .args(["view", "--model", "sphere"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdin(Stdio::null());
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    let out = command.output().expect("artrender starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let ours: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("artrender:"))
+        .collect();
+    assert_eq!(ours.len(), 1, "{stderr}");
+    assert!(
+        ours[0].contains("cannot open a window") && ours[0].contains(why),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn no_display_is_one_line() {
+    no_window(&[], "DISPLAY");
+}
+
+/// winit panics where the X server's keyboard description cannot be loaded (as on a bare
+/// host with a carried Xvfb); the viewer reports it.
+#[test]
+fn missing_keyboard_description_is_one_line() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let x = Xvfb::start();
+    no_window(
+        &[
+            ("DISPLAY", &x.display),
+            ("XKB_CONFIG_ROOT", "/nonexistent-xkb"),
+        ],
+        "X keyboard description",
+    );
+}

@@ -112,10 +112,39 @@ impl Readout {
     }
 }
 
+/// The event loop, or one line that says why there is none. winit panics, rather than
+/// returning an error, where the X server's keyboard description (XKB) cannot be loaded; that
+/// panic is caught here, its message kept quiet and reported instead.
+fn event_loop() -> Result<EventLoop<()>> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let made = std::panic::catch_unwind(EventLoop::new);
+    std::panic::set_hook(hook);
+    match made {
+        Ok(Ok(event_loop)) => Ok(event_loop),
+        Ok(Err(e)) => Err(Error::Usage(format!("cannot open a window: {e}"))),
+        Err(panic) => {
+            let why = panic
+                .downcast_ref::<String>()
+                .map(String::as_str)
+                .or_else(|| panic.downcast_ref::<&str>().copied())
+                .unwrap_or("no reason given");
+            let hint = if why.contains("XKB") {
+                ": the X keyboard description was not found (install xkb-data, or set \
+                 XKB_CONFIG_ROOT to its folder)"
+            } else {
+                ""
+            };
+            Err(Error::Usage(format!(
+                "cannot open a window{hint}; winit said: {why}"
+            )))
+        }
+    }
+}
+
 /// Runs the viewer until its window closes or its script ends it.
 pub fn run(setup: Setup) -> Result<bool> {
-    let event_loop =
-        EventLoop::new().map_err(|e| Error::Usage(format!("cannot open a window: {e}")))?;
+    let event_loop = event_loop()?;
     let mut app = App {
         display_handle: event_loop.owned_display_handle(),
         gfx: None,
