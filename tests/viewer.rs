@@ -521,7 +521,32 @@ fn run_on(backend: BackendChoice, check: fn(BackendChoice)) {
     check(backend);
 }
 
+/// `--present copy`: no surface; each frame read back and put into the window over X11 (for
+/// GPU hosts whose driver cannot present to Xvfb). The frames are the headless ones.
+fn check_copied(backend: BackendChoice) {
+    let dir = session_dir("copied", backend);
+    let s = run_viewer(
+        &dir,
+        backend,
+        &["--present", "copy"],
+        "wait 3\ncapture start.png\nclick \"Artsy Shading\"\nwait 1\ncapture artsy.png\n\
+         resize 640 640\nwait 2\ncapture square.png\nquit\n",
+    );
+    assert!(
+        s.stderr.contains("frames copied into the window over X11"),
+        "{}",
+        s.stderr
+    );
+    assert!(s.image("start.png") == headless(backend, "sphere", Style::Phong, 1024, 768));
+    let artsy = s.image("artsy.png");
+    assert_toon(&artsy, "Artsy Shading");
+    assert!(artsy == headless(backend, "sphere", Style::Artsy, 1024, 768));
+    assert!(s.image("square.png") == headless(backend, "sphere", Style::Artsy, 640, 640));
+    s.passed();
+}
+
 window_test!(scripted_session, super::check_session);
+window_test!(copied_frames, super::check_copied);
 window_test!(resize_and_drop, super::check_resize_and_drop);
 window_test!(reload, super::check_reload);
 window_test!(glsl_reload, super::check_glsl_reload);

@@ -19,6 +19,7 @@ use crate::gpu::render::{
 };
 use crate::gpu::Gpu;
 use crate::viewer::blit::Blit;
+use crate::viewer::xput::{Copier, COPY_FORMAT};
 
 /// The surface format to configure and the format to draw into it with: a non-sRGB 8-bit
 /// format if the surface offers one (RGBA first, then BGRA), else the first format with its
@@ -52,12 +53,27 @@ pub struct Frame {
     pub size: (u32, u32),
 }
 
+/// Where composed frames go.
+enum Target {
+    /// The window's surface, presented by the GPU.
+    Surface {
+        surface: wgpu::Surface<'static>,
+        config: wgpu::SurfaceConfiguration,
+    },
+    /// A texture read back each frame and put into the window over X11 ([`Copier`]).
+    Copy {
+        copier: Box<Copier>,
+        composed: Option<wgpu::Texture>,
+    },
+}
+
 /// The surface of the window and what draws into it.
 pub struct Display {
     /// The window.
     pub window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
+    target: Target,
+    /// The window's drawable size in pixels.
+    size: (u32, u32),
     /// The format egui draws in (a non-sRGB view of the surface).
     pub view_format: wgpu::TextureFormat,
     egui: egui_wgpu::Renderer,
@@ -99,32 +115,70 @@ impl Display {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
+        let size = (config.width, config.height);
+        Ok(Display::with_target(
+            gpu,
+            window,
+            Target::Surface { surface, config },
+            size,
+            view_format,
+        ))
+    }
+
+    /// Draws for `window` without a surface: each frame is composed in a texture, read back
+    /// and put into the window over X11 (`view --present copy`).
+    pub fn new_copying(gpu: &Gpu, window: Arc<Window>) -> Result<Display> {
+        let copier = Copier::new(&window)?;
+        let size = window.inner_size();
+        let target = Target::Copy {
+            copier: Box::new(copier),
+            composed: None,
+        };
+        let size = (size.width.max(1), size.height.max(1));
+        Ok(Display::with_target(gpu, window, target, size, COPY_FORMAT))
+    }
+
+    fn with_target(
+        gpu: &Gpu,
+        window: Arc<Window>,
+        target: Target,
+        size: (u32, u32),
+        view_format: wgpu::TextureFormat,
+    ) -> Display {
         let options = egui_wgpu::RendererOptions {
             // Dithering adds noise meant for sRGB output; the frame must pass unchanged.
             dithering: false,
             ..Default::default()
         };
         let egui = egui_wgpu::Renderer::new(&gpu.device, view_format, options);
-        Ok(Display {
+        Display {
             window,
-            surface,
-            config,
+            target,
+            size,
             view_format,
             egui,
             blit: Blit::new(&gpu.device, view_format),
             frame: None,
             painted: None,
-        })
+        }
     }
 
-    /// The surface's configured format.
+    /// The format frames reach the window in: the surface's, or [`COPY_FORMAT`] when copied.
     pub fn surface_format(&self) -> wgpu::TextureFormat {
-        self.config.format
+        match &self.target {
+            Target::Surface { config, .. } => config.format,
+            Target::Copy { .. } => COPY_FORMAT,
+        }
+    }
+
+    /// Whether frames are copied into the window rather than presented.
+    pub fn copies(&self) -> bool {
+        matches!(self.target, Target::Copy { .. })
     }
 
     /// The window's drawable size in pixels.
     pub fn size(&self) -> (u32, u32) {
-        (self.config.width, self.config.height)
+        self.size
     }
 
     /// Follows a window resize.
@@ -132,9 +186,12 @@ impl Display {
         if width == 0 || height == 0 {
             return;
         }
-        self.config.width = width;
-        self.config.height = height;
-        self.surface.configure(&gpu.device, &self.config);
+        self.size = (width, height);
+        if let Target::Surface { surface, config } = &mut self.target {
+            config.width = width;
+            config.height = height;
+            surface.configure(&gpu.device, config);
+        }
     }
 
     /// Makes the frame's textures at the window's size, if they are not yet.
@@ -239,7 +296,7 @@ impl Display {
         let mut extra = Vec::new();
         if !current {
             let screen = egui_wgpu::ScreenDescriptor {
-                size_in_pixels: [self.config.width, self.config.height],
+                size_in_pixels: [self.size.0, self.size.1],
                 pixels_per_point: ppp,
             };
             for (id, deltas) in &output.textures_delta.set {
@@ -275,54 +332,87 @@ impl Display {
             drop(pass);
             self.painted = Some((shapes, ppp));
         }
-        let surface_texture = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) => Some(t),
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
-                // Present this one; the next frame gets a fresh configuration.
-                self.surface.configure(&gpu.device, &self.config);
-                Some(t)
+        match &mut self.target {
+            Target::Surface { surface, config } => {
+                let surface_texture = match surface.get_current_texture() {
+                    wgpu::CurrentSurfaceTexture::Success(t) => Some(t),
+                    wgpu::CurrentSurfaceTexture::Suboptimal(t) => {
+                        // Present this one; the next frame gets a fresh configuration.
+                        surface.configure(&gpu.device, config);
+                        Some(t)
+                    }
+                    wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                        surface.configure(&gpu.device, config);
+                        None
+                    }
+                    _ => None,
+                };
+                if let Some(texture) = &surface_texture {
+                    let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
+                        format: Some(self.view_format),
+                        ..Default::default()
+                    });
+                    compose(&mut encoder, &view, &self.blit, &frame.blit_group);
+                }
+                gpu.queue
+                    .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
+                if let Some(texture) = surface_texture {
+                    self.window.pre_present_notify();
+                    gpu.queue.present(texture);
+                }
             }
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(&gpu.device, &self.config);
-                None
+            Target::Copy { copier, composed } => {
+                let (width, height) = frame.size;
+                let extent = wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                };
+                if composed.as_ref().is_none_or(|t| t.size() != extent) {
+                    let usage =
+                        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+                    *composed = Some(target(&gpu.device, extent, COPY_FORMAT, usage));
+                }
+                let texture = composed.as_ref().expect("made above");
+                let view = texture.create_view(&Default::default());
+                compose(&mut encoder, &view, &self.blit, &frame.blit_group);
+                gpu.queue.submit(extra);
+                let pixels = read_texture(gpu, &mut encoder, texture, extent, 4)?;
+                copier.put(width, height, &pixels)?;
             }
-            _ => None,
-        };
-        if let Some(texture) = &surface_texture {
-            let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(self.view_format),
-                ..Default::default()
-            });
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("compose"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        // The blit covers every pixel.
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.blit.draw(&mut pass, &frame.blit_group);
-        }
-        gpu.queue
-            .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
-        if let Some(texture) = surface_texture {
-            self.window.pre_present_notify();
-            gpu.queue.present(texture);
         }
         for id in &output.textures_delta.free {
             self.egui.free_texture(id);
         }
         gpu.take_error()
     }
+}
+
+/// Composes the frame and egui's layer into `view`.
+fn compose(
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    blit: &Blit,
+    group: &wgpu::BindGroup,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("compose"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                // The blit covers every pixel.
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    blit.draw(&mut pass, group);
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ use crate::gpu::render::{GpuModel, GpuRamps, Renderer};
 use crate::gpu::{BackendChoice, Gpu};
 use crate::viewer::app::Setup;
 use crate::viewer::display::Display;
+use crate::viewer::Present;
 
 /// The window's GPU side, made when the event loop starts.
 pub(crate) struct Gfx {
@@ -20,8 +21,8 @@ pub(crate) struct Gfx {
     pub(crate) models: HashMap<usize, GpuModel>,
     pub(crate) ramps: GpuRamps,
     pub(crate) egui_state: egui_winit::State,
-    // Surfaces must not outlive their instance.
-    _instance: wgpu::Instance,
+    // Surfaces must not outlive their instance (none when frames are copied).
+    _instance: Option<wgpu::Instance>,
 }
 
 /// Opens the window and a device that can draw into it, trying the backends in order.
@@ -44,6 +45,12 @@ pub(crate) fn open(
         BackendChoice::Vulkan => &[BackendChoice::Vulkan],
         BackendChoice::Gl => &[BackendChoice::Gl],
     };
+    if setup.args.present == Present::Copy {
+        // No surface is made: the adapter is chosen as for headless work.
+        let gpu = Gpu::new(setup.args.backend)?;
+        let display = Display::new_copying(&gpu, window.clone())?;
+        return finish(setup, ctx, gpu, display, window, None);
+    }
     let mut why = Vec::new();
     for backend in tries {
         // GL (EGL) needs the display connection to make surfaces; Vulkan ignores it.
@@ -72,38 +79,57 @@ pub(crate) fn open(
         };
         let gpu = Gpu::from_adapter(adapter)?;
         let display = Display::new(&gpu, window.clone(), surface)?;
-        if setup.verbose {
-            eprintln!("adapter: {}", gpu.describe());
+        return finish(setup, ctx, gpu, display, window, Some(instance));
+    }
+    Err(Error::NoAdapter {
+        detail: format!(" that can draw into the window ({})", why.join("; ")),
+    })
+}
+
+/// The rest of the window's GPU side once it has a device and a display.
+fn finish(
+    setup: &Setup,
+    ctx: &egui::Context,
+    gpu: Gpu,
+    display: Display,
+    window: Arc<Window>,
+    instance: Option<wgpu::Instance>,
+) -> Result<Gfx> {
+    if setup.verbose {
+        eprintln!("adapter: {}", gpu.describe());
+        if display.copies() {
+            eprintln!(
+                "frames copied into the window over X11 as {:?}",
+                display.surface_format()
+            );
+        } else {
             eprintln!(
                 "surface: {:?}, drawn through a {:?} view",
                 display.surface_format(),
                 display.view_format
             );
         }
-        let renderer = Renderer::from_set(&gpu, &setup.shaders)?;
-        let mut models = HashMap::new();
-        models.insert(setup.catalog.initial(), renderer.upload_model(&setup.first));
-        let ramps = renderer.upload_ramps(&setup.diffuse, &setup.specular);
-        let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
-        let egui_state = egui_winit::State::new(
-            ctx.clone(),
-            egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
-            None,
-            Some(max_side),
-        );
-        return Ok(Gfx {
-            gpu,
-            display,
-            renderer,
-            models,
-            ramps,
-            egui_state,
-            _instance: instance,
-        });
     }
-    Err(Error::NoAdapter {
-        detail: format!(" that can draw into the window ({})", why.join("; ")),
+    let renderer = Renderer::from_set(&gpu, &setup.shaders)?;
+    let mut models = HashMap::new();
+    models.insert(setup.catalog.initial(), renderer.upload_model(&setup.first));
+    let ramps = renderer.upload_ramps(&setup.diffuse, &setup.specular);
+    let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
+    let egui_state = egui_winit::State::new(
+        ctx.clone(),
+        egui::ViewportId::ROOT,
+        &window,
+        Some(window.scale_factor() as f32),
+        None,
+        Some(max_side),
+    );
+    Ok(Gfx {
+        gpu,
+        display,
+        renderer,
+        models,
+        ramps,
+        egui_state,
+        _instance: instance,
     })
 }

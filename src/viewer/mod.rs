@@ -24,6 +24,7 @@ pub mod script;
 pub mod state;
 pub mod ui;
 pub mod watch;
+pub mod xput;
 
 use std::path::{Path, PathBuf};
 
@@ -67,6 +68,21 @@ pub struct ViewerArgs {
     /// GPU backend.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
+    /// How frames reach the window: the GPU presents them to a surface, or each is read back
+    /// and copied into the window over X11 (for a GPU that cannot present to the display,
+    /// such as a GPU server's Xvfb).
+    #[arg(long, value_enum, default_value_t = Present::Surface)]
+    pub present: Present,
+}
+
+/// How the viewer's frames reach its window (`--present`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Present {
+    /// The GPU presents to the window's surface.
+    #[default]
+    Surface,
+    /// Each frame is read back and put into the window with X11's PutImage.
+    Copy,
 }
 
 /// The folder of shaders the viewer watches: `--shaders` or `--glsl`.
