@@ -88,6 +88,7 @@ fn fragments(gpu: &Gpu) {
 fn streamed_verdicts(gpu: &Gpu) {
     use artrender::assets::ramps::{builtin_ramp, RampRole};
     use artrender::harness::shading::{fill_random_cases, random_cases};
+    use artrender::reference::cases::{ShadingCase, ShadingResult};
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
     use std::sync::Mutex;
     let kernels = Kernels::new(gpu, &ShaderSources::builtin()).expect("kernels");
@@ -96,52 +97,48 @@ fn streamed_verdicts(gpu: &Gpu) {
     // Several chunks a core, the last one short.
     let count = 300_001;
     let expected = random_cases(5, count);
+    type Judge<'a> = dyn Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<usize> + Sync + 'a;
+    let stream = |judge: &Judge| {
+        kernels
+            .stream_shading(
+                count,
+                &d,
+                &s,
+                |first, out| fill_random_cases(5, first, out),
+                judge,
+            )
+            .expect("stream")
+    };
     let seen = Mutex::new(vec![0u8; count]);
     let judged = AtomicUsize::new(0);
-    let verdict = kernels
-        .stream_shading(
-            count,
-            &d,
-            &s,
-            |first, out| fill_random_cases(5, first, out),
-            |first, cases, results| {
-                assert_eq!(cases.len(), results.len());
-                assert_eq!(
-                    cases,
-                    &expected[first..first + cases.len()],
-                    "chunk at {first}"
-                );
-                // Every result was written: none is left as the sentinel.
-                assert!(results.iter().all(|r| r.n_dot_l.to_bits() != u32::MAX));
-                let mut seen = seen.lock().unwrap();
-                for i in first..first + cases.len() {
-                    seen[i] += 1;
-                }
-                judged.fetch_add(cases.len(), Ordering::Relaxed);
-                None::<usize>
-            },
-        )
-        .expect("stream");
+    let verdict = stream(&|first, cases, results| {
+        assert_eq!(cases.len(), results.len());
+        assert_eq!(
+            cases,
+            &expected[first..first + cases.len()],
+            "chunk at {first}"
+        );
+        // Every result was written: none is left as the sentinel.
+        assert!(results.iter().all(|r| r.n_dot_l.to_bits() != u32::MAX));
+        let mut seen = seen.lock().unwrap();
+        for i in first..first + cases.len() {
+            seen[i] += 1;
+        }
+        judged.fetch_add(cases.len(), Ordering::Relaxed);
+        None
+    });
     assert_eq!(verdict, None);
     assert_eq!(judged.into_inner(), count);
     assert!(seen.into_inner().unwrap().iter().all(|&n| n == 1));
     // Verdicts in several chunks, judged out of order: the lowest is returned, not the first.
     // The chunk at 120,000 is held back while later chunks' verdicts come.
     let planted = [(120_000, 100), (250_000, 0), (290_000, 0)];
-    let verdict = kernels
-        .stream_shading(
-            count,
-            &d,
-            &s,
-            |first, out| fill_random_cases(5, first, out),
-            |first, cases, _| {
-                let range = first..first + cases.len();
-                let (i, ms) = planted.iter().copied().find(|(i, _)| range.contains(i))?;
-                std::thread::sleep(std::time::Duration::from_millis(ms));
-                Some(i)
-            },
-        )
-        .expect("stream");
+    let verdict = stream(&|first, cases, _| {
+        let range = first..first + cases.len();
+        let (i, ms) = planted.iter().copied().find(|(i, _)| range.contains(i))?;
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+        Some(i)
+    });
     assert_eq!(verdict, Some(120_000), "held back");
     // Nor the last: while the verdict at 120,000 is held back, the other thread begins judging
     // a later chunk, and its verdict comes after it.
@@ -156,31 +153,23 @@ fn streamed_verdicts(gpu: &Gpu) {
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
     };
-    let verdict = kernels
-        .stream_shading(
-            count,
-            &d,
-            &s,
-            |first, out| fill_random_cases(5, first, out),
-            |first, cases, _| {
-                if (first..first + cases.len()).contains(&120_000) {
-                    waiting.store(true, Ordering::Release);
-                    wait_for(&began);
-                    ended.store(true, Ordering::Release);
-                    Some(120_000)
-                } else if first > 120_000
-                    && waiting.load(Ordering::Acquire)
-                    && !began.swap(true, Ordering::AcqRel)
-                {
-                    wait_for(&ended);
-                    std::thread::sleep(std::time::Duration::from_millis(20));
-                    Some(first)
-                } else {
-                    None
-                }
-            },
-        )
-        .expect("stream");
+    let verdict = stream(&|first, cases, _| {
+        if (first..first + cases.len()).contains(&120_000) {
+            waiting.store(true, Ordering::Release);
+            wait_for(&began);
+            ended.store(true, Ordering::Release);
+            Some(120_000)
+        } else if first > 120_000
+            && waiting.load(Ordering::Acquire)
+            && !began.swap(true, Ordering::AcqRel)
+        {
+            wait_for(&ended);
+            std::thread::sleep(std::time::Duration::from_millis(20));
+            Some(first)
+        } else {
+            None
+        }
+    });
     // One worker a core: on one core nothing is judged meanwhile.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     assert!(

@@ -81,13 +81,19 @@ pub fn try_lighting_terms_iv(
 /// Bounds of `specular_intensity(h_dot_n, s)`: 0 where the clamped base may be 0, else
 /// pow(base, s). A denormal base may be flushed to 0, which the hull with 0 covers.
 pub fn specular_intensity(h_dot_n: Interval, s: f32) -> Interval {
+    specular_with(h_dot_n, s, |x, s| x.pow(Interval::point(s)))
+}
+
+/// [`specular_intensity`] with `pow` bounding pow(base, s) for a positive base.
+#[inline(always)]
+fn specular_with(h_dot_n: Interval, s: f32, pow: impl Fn(Interval, f32) -> Interval) -> Interval {
     let x = h_dot_n.max(Interval::point(0.0));
     if x.hi <= 0.0 {
         return Interval::point(0.0);
     }
     let smallest = f64::from(f32::from_bits(1));
     let positive = Interval::new(x.lo.max(smallest), x.hi);
-    let p = positive.pow(Interval::point(s));
+    let p = pow(positive, s);
     if x.lo <= iv::F32_MIN_NORMAL {
         p.hull(Interval::point(0.0))
     } else {
@@ -140,18 +146,7 @@ fn pow_narrow(x: Interval, s: f32) -> Interval {
 /// interval holding it (wider by second-order terms of the width) where it is narrow.
 #[inline]
 pub fn specular_intensity_narrow(h_dot_n: Interval, s: f32) -> Interval {
-    let x = h_dot_n.max(Interval::point(0.0));
-    if x.hi <= 0.0 {
-        return Interval::point(0.0);
-    }
-    let smallest = f64::from(f32::from_bits(1));
-    let positive = Interval::new(x.lo.max(smallest), x.hi);
-    let p = pow_narrow(positive, s);
-    if x.lo <= iv::F32_MIN_NORMAL {
-        p.hull(Interval::point(0.0))
-    } else {
-        p
-    }
+    specular_with(h_dot_n, s, pow_narrow)
 }
 
 /// γₙ = n·u / (1 − n·u).

@@ -129,12 +129,12 @@ impl Display {
     /// and put into the window over X11 (`view --present copy`).
     pub fn new_copying(gpu: &Gpu, window: Arc<Window>) -> Result<Display> {
         let copier = Copier::new(&window)?;
-        let size = window.inner_size();
         let target = Target::Copy {
             copier: Box::new(copier),
             composed: None,
         };
-        let size = (size.width.max(1), size.height.max(1));
+        let inner = window.inner_size();
+        let size = (inner.width.max(1), inner.height.max(1));
         Ok(Display::with_target(gpu, window, target, size, COPY_FORMAT))
     }
 

@@ -40,17 +40,17 @@ pub(crate) fn open(
             .create_window(attributes)
             .map_err(|e| Error::Usage(format!("cannot open a window: {e}")))?,
     );
+    if setup.args.present == Present::Copy {
+        // No surface is made: the adapter is chosen as for headless work.
+        let gpu = Gpu::new(setup.args.backend)?;
+        let display = Display::new_copying(&gpu, window)?;
+        return finish(setup, ctx, gpu, display, None);
+    }
     let tries: &[BackendChoice] = match setup.args.backend {
         BackendChoice::Auto => &[BackendChoice::Vulkan, BackendChoice::Gl],
         BackendChoice::Vulkan => &[BackendChoice::Vulkan],
         BackendChoice::Gl => &[BackendChoice::Gl],
     };
-    if setup.args.present == Present::Copy {
-        // No surface is made: the adapter is chosen as for headless work.
-        let gpu = Gpu::new(setup.args.backend)?;
-        let display = Display::new_copying(&gpu, window.clone())?;
-        return finish(setup, ctx, gpu, display, window, None);
-    }
     let mut why = Vec::new();
     for backend in tries {
         // GL (EGL) needs the display connection to make surfaces; Vulkan ignores it.
@@ -79,7 +79,7 @@ pub(crate) fn open(
         };
         let gpu = Gpu::from_adapter(adapter)?;
         let display = Display::new(&gpu, window.clone(), surface)?;
-        return finish(setup, ctx, gpu, display, window, Some(instance));
+        return finish(setup, ctx, gpu, display, Some(instance));
     }
     Err(Error::NoAdapter {
         detail: format!(" that can draw into the window ({})", why.join("; ")),
@@ -92,7 +92,6 @@ fn finish(
     ctx: &egui::Context,
     gpu: Gpu,
     display: Display,
-    window: Arc<Window>,
     instance: Option<wgpu::Instance>,
 ) -> Result<Gfx> {
     if setup.verbose {
@@ -118,8 +117,8 @@ fn finish(
     let egui_state = egui_winit::State::new(
         ctx.clone(),
         egui::ViewportId::ROOT,
-        &window,
-        Some(window.scale_factor() as f32),
+        &display.window,
+        Some(display.window.scale_factor() as f32),
         None,
         Some(max_side),
     );
