@@ -311,9 +311,10 @@ pub fn shading_property<'a>(
     }
 }
 
-/// A random view: camera orbit, distance and field of view, and a model transform with
-/// rotation, translation and non-uniform scale (so a normal matrix that is not the inverse
-/// transpose is caught).
+/// A random view: camera orbit, distance and field of view, a model transform with rotation,
+/// translation and non-uniform scale (so a normal matrix that is not the inverse transpose is
+/// caught), and the outline thickness (so a shader that ignores it, or uses the course's 0.01
+/// in its place, is caught).
 #[derive(Clone, Debug)]
 pub struct View {
     /// Which built-in model (index into the list the property uses).
@@ -332,6 +333,8 @@ pub struct View {
     pub rotation: ([f32; 3], f32),
     /// Model translation.
     pub translation: [f32; 3],
+    /// Outline thickness, object-space units.
+    pub thickness: f32,
 }
 
 impl View {
@@ -353,6 +356,7 @@ impl View {
             Quat::from_axis_angle(axis, self.rotation.1),
             Vec3::from(self.translation),
         );
+        scene.thickness = self.thickness;
         scene
     }
 }
@@ -369,9 +373,11 @@ pub fn views(models: usize) -> impl Strategy<Value = View> {
         v3(0.4, 2.0),
         (v3(-1.0, 1.0), 0.0f32..std::f32::consts::TAU),
         v3(-0.3, 0.3),
+        // Around the course's 0.01, a factor of 5 either way.
+        0.002f32..0.05,
     )
         .prop_map(
-            |(model, yaw, pitch, distance, fovy, scale, rotation, translation)| View {
+            |(model, yaw, pitch, distance, fovy, scale, rotation, translation, thickness)| View {
                 model,
                 yaw,
                 pitch,
@@ -380,6 +386,7 @@ pub fn views(models: usize) -> impl Strategy<Value = View> {
                 scale,
                 rotation,
                 translation,
+                thickness,
             },
         )
 }
