@@ -5,28 +5,12 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::stages::{ensure_dir, write_atomic};
 use crate::verify::Summary;
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let err = |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.partial"));
-    std::fs::write(&tmp, bytes).map_err(err)?;
-    std::fs::rename(&tmp, path).map_err(err)
-}
 
 /// Writes `DIR/summary.json` and `DIR/index.html` for the run so far.
 pub fn write_report(dir: &Path, summary: &Summary) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    ensure_dir(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(|e| Error::Gpu(e.to_string()))?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     write_atomic(&dir.join("index.html"), html(dir, summary).as_bytes())
@@ -177,6 +161,7 @@ function flip(button) {{
 <h1>artrender verify</h1>
 <p class="banner {class}" id="status" data-complete="{complete}">{status}</p>
 <p>Adapter: <code>{adapter}</code><br>Seed: {seed} · cases: {cases} · shaders: {shaders} · models: {models}</p>
+<p id="shader-files">Shader files: {shader_files}</p>
 <table id="checks"><tr><th>check</th><th>checked</th><th>ambiguous</th><th>failures</th><th>time</th><th>verdict</th></tr>{rows}</table>
 {not_run}
 {failures}
@@ -195,6 +180,7 @@ function flip(button) {{
         seed = summary.seed,
         cases = summary.cases,
         shaders = escape(&summary.shaders),
+        shader_files = escape(&summary.shader_files.describe()),
         models = escape(&summary.models.join(", ")),
     )
 }

@@ -86,6 +86,67 @@ fn frame_plan(cases: u32, triangles: usize) -> (usize, (u32, u32)) {
 /// The largest share of ambiguous silhouette decisions a run may have and still pass.
 pub const MAX_AMBIGUOUS_EDGE_SHARE: f64 = 0.01;
 
+/// Which files of the shader interface a run used from the user, and which stayed built in.
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct ShaderFiles {
+    /// The user's files, as their paths were given.
+    pub yours: Vec<String>,
+    /// The interface's files that stayed built in, by name.
+    pub built_in: Vec<String>,
+    /// Files of the user's folder that were not read (they are not part of the interface).
+    pub ignored: Vec<String>,
+}
+
+impl ShaderFiles {
+    /// The files of `set`.
+    pub fn of(set: &ShaderSet) -> ShaderFiles {
+        use crate::glsl::GlslFile;
+        use crate::gpu::shaders::ShaderFile;
+        match set {
+            ShaderSet::Wgsl(sources) => {
+                let user = sources.user_files();
+                ShaderFiles {
+                    yours: user.iter().map(|(_, p)| p.display().to_string()).collect(),
+                    built_in: ShaderFile::ALL
+                        .into_iter()
+                        .filter(|f| !user.iter().any(|(u, _)| u == f))
+                        .map(|f| f.file_name().to_string())
+                        .collect(),
+                    ignored: sources
+                        .ignored()
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect(),
+                }
+            }
+            ShaderSet::Glsl(sources) => ShaderFiles {
+                yours: GlslFile::ALL.map(|f| sources.origin(f)).to_vec(),
+                ..ShaderFiles::default()
+            },
+        }
+    }
+
+    /// One line for people: whose files were used.
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if !self.yours.is_empty() {
+            parts.push(format!("yours: {}", self.yours.join(", ")));
+        }
+        if !self.built_in.is_empty() {
+            let all = crate::gpu::shaders::ShaderFile::ALL.len();
+            parts.push(if self.built_in.len() == all {
+                format!("all {all} built in")
+            } else {
+                format!("built in: {}", self.built_in.join(", "))
+            });
+        }
+        if !self.ignored.is_empty() {
+            parts.push(format!("not read: {}", self.ignored.join(", ")));
+        }
+        parts.join("; ")
+    }
+}
+
 /// One check's outcome.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct CheckSummary {
@@ -122,6 +183,8 @@ pub struct Summary {
     pub cases: u32,
     /// Where the shaders came from.
     pub shaders: String,
+    /// Which files of the shader interface were the user's and which stayed built in.
+    pub shader_files: ShaderFiles,
     /// The models.
     pub models: Vec<String>,
     /// The checks, in order.
@@ -140,6 +203,7 @@ impl Summary {
             seed,
             cases,
             shaders: String::new(),
+            shader_files: ShaderFiles::default(),
             models: Vec::new(),
             checks: Vec::new(),
             not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
@@ -249,10 +313,13 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         seed: opts.seed,
         cases: opts.cases,
         shaders: opts.shader_origin.clone(),
+        shader_files: ShaderFiles::of(&opts.shaders),
         models: opts.frame_models.iter().map(|(n, _)| n.clone()).collect(),
         checks: Vec::new(),
         not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
     };
+    // Records and pictures of an earlier run's failures would sit beside this run's verdict.
+    failures::remove_written(&opts.report.join("failures"))?;
     write_report(&opts.report, &summary)?;
     let renderer = Renderer::from_set(gpu, &opts.shaders)?;
     let capture = Capture::from_set(&renderer, &opts.shaders)?;

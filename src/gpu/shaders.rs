@@ -195,26 +195,38 @@ pub(crate) fn error_chain(e: &dyn std::error::Error) -> String {
     message
 }
 
-/// Writes `(name, text)` files into `dir` (created if missing); returns their paths.
+/// Writes `(name, text)` files into `dir` (created if missing), overwriting what is there;
+/// returns their paths.
 pub(crate) fn write_files<const N: usize>(
     dir: &Path,
     files: [(&str, String); N],
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    files
+    crate::stages::export_files(dir, &files, true)
+}
+
+/// The error for a folder given as WGSL shaders that holds none: it names the folder, and
+/// where it holds the course's GLSL files, the option that takes those.
+fn no_interface_files(dir: &Path, files: &[PathBuf]) -> Error {
+    let glsl: Vec<String> = files
         .iter()
-        .map(|(name, text)| {
-            let path = dir.join(name);
-            std::fs::write(&path, text.as_bytes()).map_err(|source| Error::Write {
-                path: path.clone(),
-                source,
-            })?;
-            Ok(path)
-        })
-        .collect()
+        .filter(|p| p.extension().is_some_and(|x| x == "vert" || x == "frag"))
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    let message = if glsl.is_empty() {
+        format!(
+            "no .wgsl file of the shader interface in this folder (expected one or more of {})",
+            ShaderFile::ALL.map(|f| f.file_name()).join(", ")
+        )
+    } else {
+        format!(
+            "no .wgsl file in this folder, but GLSL files ({}): the course's GLSL files are given with --glsl, not --shader",
+            glsl.join(", ")
+        )
+    };
+    Error::Shader {
+        location: dir.display().to_string(),
+        message,
+    }
 }
 
 /// One file's text and where it came from.
@@ -229,6 +241,8 @@ struct Source {
 #[derive(Clone, Debug, Default)]
 pub struct ShaderSources {
     overrides: Vec<Source>,
+    /// Files of the user's folder that are not part of the interface (no `.wgsl` ending).
+    ignored: Vec<PathBuf>,
 }
 
 impl ShaderSources {
@@ -239,7 +253,9 @@ impl ShaderSources {
 
     /// The built-in shaders with the files at `path` in place of theirs: a folder of `.wgsl`
     /// files named as in `shaders/` (files it lacks stay built in), or one such file. A `.wgsl`
-    /// file of another name is an error, so a misnamed file is never silently ignored.
+    /// file of another name is an error, so a misnamed file is never silently ignored, and so
+    /// is a folder without any `.wgsl` file (the built-in shaders would pass in its name); its
+    /// other files are kept in [`ShaderSources::ignored`].
     pub fn from_path(path: &Path) -> Result<Self> {
         let read = |p: &Path| {
             std::fs::read_to_string(p).map_err(|source| Error::Read {
@@ -273,11 +289,16 @@ impl ShaderSources {
                 path: path.to_path_buf(),
                 source,
             })?;
-            let mut files: Vec<PathBuf> = entries
+            let (mut files, mut ignored): (Vec<PathBuf>, Vec<PathBuf>) = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "wgsl"))
-                .collect();
+                .filter(|p| p.is_file())
+                .partition(|p| p.extension().is_some_and(|x| x == "wgsl"));
             files.sort();
+            ignored.sort();
+            if files.is_empty() {
+                return Err(no_interface_files(path, &ignored));
+            }
+            sources.ignored = ignored;
             files
         } else {
             vec![path.to_path_buf()]
@@ -293,6 +314,22 @@ impl ShaderSources {
             });
         }
         Ok(sources)
+    }
+
+    /// The files of the user's folder that were not read: they do not end in `.wgsl`.
+    pub fn ignored(&self) -> &[PathBuf] {
+        &self.ignored
+    }
+
+    /// The files that came from the user (interface file, path), in interface order.
+    pub fn user_files(&self) -> Vec<(ShaderFile, PathBuf)> {
+        let mut files: Vec<_> = self
+            .overrides
+            .iter()
+            .filter_map(|s| s.origin.clone().map(|p| (s.file, p)))
+            .collect();
+        files.sort();
+        files
     }
 
     /// These sources with `file` replaced by `source` (a shader variant under test).
