@@ -39,6 +39,48 @@ pub fn adapter(info: &wgpu::AdapterInfo) -> Value {
     })
 }
 
+/// The file in a failure folder that lists, one name a line, the files artrender wrote there,
+/// so that a later run removes exactly those and never a file of anyone else's.
+pub const WRITTEN_LIST: &str = ".artrender-written";
+
+/// Adds `name` to the folder's list of files artrender wrote (see [`WRITTEN_LIST`]).
+fn remember(dir: &Path, name: &str) -> Result<()> {
+    use std::io::Write;
+    let list = dir.join(WRITTEN_LIST);
+    let known = std::fs::read_to_string(&list).unwrap_or_default();
+    if known.lines().any(|l| l == name) {
+        return Ok(());
+    }
+    let err = |source| Error::Write {
+        path: list.clone(),
+        source,
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&list)
+        .map_err(err)?;
+    writeln!(file, "{name}").map_err(err)
+}
+
+/// Removes the files an earlier run wrote into the failure folder `dir` (the records and
+/// pictures of old failures), as listed in its [`WRITTEN_LIST`], and the list itself. Files
+/// that artrender did not write are left alone; a folder without a list is left as it is.
+pub fn remove_written(dir: &Path) -> Result<()> {
+    let list = dir.join(WRITTEN_LIST);
+    let Ok(known) = std::fs::read_to_string(&list) else {
+        return Ok(());
+    };
+    for name in known.lines() {
+        // Only plain names of this folder: a list that was edited cannot reach elsewhere.
+        let plain = !name.is_empty() && !name.contains(['/', '\\']) && name != ".." && name != ".";
+        if plain {
+            let _ = std::fs::remove_file(dir.join(name));
+        }
+    }
+    std::fs::remove_file(&list).map_err(|source| Error::Write { path: list, source })
+}
+
 /// A file-name-safe form of a check name.
 fn safe(name: &str) -> String {
     name.chars()
@@ -64,7 +106,9 @@ pub fn write_record_in(dir: &Path, name: &str, record: &Value) -> Result<PathBuf
         path: dir.to_path_buf(),
         source,
     })?;
-    let path = dir.join(format!("{}.json", safe(name)));
+    let file_name = format!("{}.json", safe(name));
+    remember(dir, &file_name)?;
+    let path = dir.join(&file_name);
     let tmp = dir.join(format!(".{}.json.partial", safe(name)));
     let text = serde_json::to_string_pretty(record).map_err(|e| Error::Gpu(e.to_string()))?;
     std::fs::write(&tmp, text).map_err(|source| Error::Write {
@@ -131,10 +175,16 @@ pub fn write_images_in(
         image::Rgba([v, v / 3, 255 - v, 255])
     });
     let n = safe(name);
-    save_png(gpu, &dir.join(format!("{n}-gpu.png")))?;
-    save_png(reference, &dir.join(format!("{n}-reference.png")))?;
-    save_png(&mask, &dir.join(format!("{n}-mask.png")))?;
-    save_png(&heat, &dir.join(format!("{n}-heat.png")))?;
+    for (kind, image) in [
+        ("gpu", gpu),
+        ("reference", reference),
+        ("mask", &mask),
+        ("heat", &heat),
+    ] {
+        let file_name = format!("{n}-{kind}.png");
+        remember(dir, &file_name)?;
+        save_png(image, &dir.join(file_name))?;
+    }
     Ok(dir.to_path_buf())
 }
 
