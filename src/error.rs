@@ -50,6 +50,17 @@ pub enum Error {
         /// The built-in names, comma separated.
         known: String,
     },
+    /// A ramp name is neither a built-in ramp of its role nor a path to a file.
+    #[error("unknown {role} ramp '{name}': not a built-in {role} ramp ({known}) and no such file")]
+    UnknownRamp {
+        /// The name given.
+        name: String,
+        /// `diffuse` or `specular`.
+        role: &'static str,
+        /// The role's built-in names, comma separated, and a note where the name is one of the
+        /// other role's.
+        known: String,
+    },
     /// No GPU adapter, hardware or software, could be found.
     #[error("no GPU adapter found{detail}: install a software one, e.g. `apt-get install mesa-vulkan-drivers` (lavapipe, Vulkan) or `libegl-mesa0` (llvmpipe, GL)")]
     NoAdapter {

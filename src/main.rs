@@ -10,14 +10,17 @@ use clap::{Args, Parser, Subcommand};
 
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
-use artrender::error::{Error, Result};
+use artrender::error::Result;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
+use artrender::reference::ramp::Ramp;
 use artrender::reference::scene::Scene;
-use artrender::stages::{check_writable, render_stage, save_png, STAGES};
+use artrender::stages::{
+    check_png_name, check_writable, ensure_dir, export_files, render_stage, save_png, STAGES,
+};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -64,6 +67,9 @@ enum ShadersCommand {
         /// Write the course's GLSL files instead of the WGSL interface.
         #[arg(long)]
         glsl: bool,
+        /// Overwrite files that differ from what would be written (your edits are lost).
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -74,8 +80,8 @@ struct VerifyArgs {
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     cases: u32,
     /// Seed of every property: the same seed reproduces the same run (default: drawn afresh and
-    /// printed).
-    #[arg(long)]
+    /// printed). At most 2^53 - 1, so that the seed in summary.json survives any JSON reader.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=MAX_SEED))]
     seed: Option<u64>,
     /// A model, built-in or a path (repeatable; default: sphere, cube and torus for the camera
     /// properties, every built-in model for whole frames).
@@ -132,6 +138,18 @@ impl ShaderArgs {
             Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),
             None => (ShaderSources::builtin(), "built-in".to_string()),
         };
+        if let (Some(dir), false) = (&self.shader, sources.ignored().is_empty()) {
+            let names: Vec<String> = sources
+                .ignored()
+                .iter()
+                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+                .collect();
+            eprintln!(
+                "artrender: note: {}: not read, not .wgsl files: {}",
+                dir.display(),
+                names.join(", ")
+            );
+        }
         for module in artrender::gpu::shaders::Module::ALL {
             sources.module_source(module)?;
         }
@@ -155,10 +173,10 @@ struct ViewArgs {
     #[arg(long, default_value_t = 768, value_parser = clap::value_parser!(u32).range(1..=8192))]
     height: u32,
     /// Orbit the camera about the model: degrees to the right.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
     yaw: f32,
     /// Orbit the camera about the model: degrees upward (clamped to ±89).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = finite)]
     pitch: f32,
 }
 
@@ -173,14 +191,14 @@ struct RenderArgs {
     /// Draw silhouette outlines.
     #[arg(long)]
     outline: bool,
-    /// Diffuse ramp for artsy shading: standard, toon, coolwarm, or a PNG path.
-    #[arg(long, default_value = "toon")]
-    diffuse_ramp: String,
-    /// Specular ramp for artsy shading: standard, toon, none, or a PNG path.
-    #[arg(long, default_value = "toon")]
-    specular_ramp: String,
+    /// Diffuse ramp for artsy shading: standard, toon, coolwarm, or a PNG path [default: toon].
+    #[arg(long)]
+    diffuse_ramp: Option<String>,
+    /// Specular ramp for artsy shading: standard, toon, none, or a PNG path [default: toon].
+    #[arg(long)]
+    specular_ramp: Option<String>,
     /// Outline thickness in object-space units.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true, value_parser = non_negative)]
     thickness: f32,
     #[command(flatten)]
     view: ViewArgs,
@@ -188,9 +206,36 @@ struct RenderArgs {
     shaders: ShaderArgs,
     #[command(flatten)]
     gpu: GpuArgs,
-    /// Output PNG file.
+    /// Output PNG file (its name must end in .png).
     #[arg(short, long)]
     output: PathBuf,
+}
+
+/// The largest seed `verify` takes or draws: 2^53 - 1, the largest integer every JSON reader
+/// (JavaScript's numbers, jq) holds exactly.
+const MAX_SEED: u64 = (1 << 53) - 1;
+
+/// A number option's value: any finite number (`nan` and `inf` are refused).
+fn finite(text: &str) -> std::result::Result<f32, String> {
+    let value: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("must be a finite number, not {text}"))
+    }
+}
+
+/// A number option's value that must be finite and at least 0.
+fn non_negative(text: &str) -> std::result::Result<f32, String> {
+    let value = finite(text)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("must be a number ≥ 0, not {text}"))
+    }
 }
 
 #[derive(Args, Debug)]
@@ -223,18 +268,37 @@ fn open_gpu(args: &GpuArgs, verbose: bool) -> Result<Gpu> {
     Ok(gpu)
 }
 
+/// The ramps of a frame: read (and checked) only for artsy shading, the one style that looks
+/// them up; a ramp named for another style is said to be unused.
+fn frame_ramps(args: &RenderArgs) -> Result<(Ramp, Ramp)> {
+    if args.shading == Style::Artsy {
+        let name = |given: &Option<String>| given.clone().unwrap_or_else(|| "toon".into());
+        return Ok((
+            resolve_ramp(RampRole::Diffuse, &name(&args.diffuse_ramp))?,
+            resolve_ramp(RampRole::Specular, &name(&args.specular_ramp))?,
+        ));
+    }
+    for (option, given) in [
+        ("--diffuse-ramp", &args.diffuse_ramp),
+        ("--specular-ramp", &args.specular_ramp),
+    ] {
+        if given.is_some() {
+            eprintln!("artrender: note: {option} is not used: only --shading artsy reads ramps");
+        }
+    }
+    // Bound to the pipeline but never sampled.
+    Ok((
+        resolve_ramp(RampRole::Diffuse, "standard")?,
+        resolve_ramp(RampRole::Specular, "standard")?,
+    ))
+}
+
 fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
     // Read every input before touching the GPU, so bad input fails fast and alone.
     let mesh = resolve_model(&args.model)?;
-    let diffuse = resolve_ramp(RampRole::Diffuse, &args.diffuse_ramp)?;
-    let specular = resolve_ramp(RampRole::Specular, &args.specular_ramp)?;
-    if !(args.thickness.is_finite() && args.thickness >= 0.0) {
-        return Err(Error::Usage(format!(
-            "--thickness must be a finite number ≥ 0, not {}",
-            args.thickness
-        )));
-    }
+    let (diffuse, specular) = frame_ramps(args)?;
     check_writable(&args.output)?;
+    check_png_name(&args.output)?;
     let (shaders, _) = args.shaders.load()?;
     let mut scene = scene(&args.view);
     scene.thickness = args.thickness;
@@ -258,10 +322,7 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
 
 fn stages(args: &StagesArgs, verbose: bool) -> Result<()> {
     let mesh = resolve_model(&args.model)?;
-    std::fs::create_dir_all(&args.output).map_err(|source| Error::Write {
-        path: args.output.clone(),
-        source,
-    })?;
+    ensure_dir(&args.output)?;
     let (shaders, _) = args.shaders.load()?;
     let scene = scene(&args.view);
     let gpu = open_gpu(&args.gpu, verbose)?;
@@ -343,7 +404,12 @@ fn edges(args: &EdgesArgs, verbose: bool) -> Result<bool> {
             "ambiguous_edges",
             "mismatches",
         ] {
-            println!("{key:>18}: {}", report[key]);
+            let value = &report[key];
+            // Strings without their JSON quotes.
+            match value.as_str() {
+                Some(text) => println!("{key:>18}: {text}"),
+                None => println!("{key:>18}: {value}"),
+            }
         }
         for m in kernel
             .mismatches
@@ -390,6 +456,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos() as u64)
+            & MAX_SEED
     });
     let opts = VerifyOptions {
         cases: args.cases,
@@ -407,6 +474,10 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     )?;
     let gpu = open_gpu(&args.gpu, verbose)?;
     eprintln!("verifying on {} with seed {seed}", gpu.describe());
+    eprintln!(
+        "shader files: {}",
+        artrender::verify::ShaderFiles::of(&opts.shaders).describe()
+    );
     let summary = verify(&gpu, &opts)?;
     if args.json {
         println!("{}", summary_json(&summary));
@@ -433,13 +504,21 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     Ok(summary.passed)
 }
 
-fn export_shaders(dir: &std::path::Path, glsl: bool) -> Result<()> {
-    let paths = if glsl {
-        GlslSources::solution().export(dir)?
+fn export_shaders(dir: &std::path::Path, glsl: bool, force: bool) -> Result<()> {
+    let files: Vec<(&str, String)> = if glsl {
+        let solution = GlslSources::solution();
+        artrender::glsl::GlslFile::ALL
+            .iter()
+            .map(|f| (f.file_name(), solution.source(*f).to_string()))
+            .collect()
     } else {
-        ShaderSources::builtin().export(dir)?
+        let builtin = ShaderSources::builtin();
+        artrender::gpu::shaders::ShaderFile::ALL
+            .iter()
+            .map(|f| (f.file_name(), builtin.source(*f).into_owned()))
+            .collect()
     };
-    for path in paths {
+    for path in export_files(dir, &files, force)? {
         println!("{}", path.display());
     }
     Ok(())
@@ -452,8 +531,8 @@ fn main() -> ExitCode {
         Command::Stages(args) => stages(args, cli.verbose).map(|()| true),
         Command::Edges(args) => edges(args, cli.verbose),
         Command::Verify(args) => verify(args, cli.verbose),
-        Command::Shaders(ShadersCommand::Export { dir, glsl }) => {
-            export_shaders(dir, *glsl).map(|()| true)
+        Command::Shaders(ShadersCommand::Export { dir, glsl, force }) => {
+            export_shaders(dir, *glsl, *force).map(|()| true)
         }
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
     };

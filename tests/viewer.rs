@@ -576,6 +576,8 @@ fn no_window(env: &[(&str, &str)], why: &str) {
         "{stderr}"
     );
     assert!(!stderr.contains("panicked"), "{stderr}");
+    // No place in winit's (or artrender's) source: a path of the build machine.
+    assert!(!stderr.contains(".rs:"), "{stderr}");
 }
 
 #[test]

@@ -279,12 +279,56 @@ fn name_chunk_types(text: &str) -> String {
     out
 }
 
+impl RampRole {
+    /// The role's name in messages: `diffuse` or `specular`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RampRole::Diffuse => "diffuse",
+            RampRole::Specular => "specular",
+        }
+    }
+
+    /// The built-in ramps of this role.
+    pub fn builtin_names(self) -> &'static [&'static str] {
+        match self {
+            RampRole::Diffuse => DIFFUSE_RAMPS,
+            RampRole::Specular => SPECULAR_RAMPS,
+        }
+    }
+
+    /// The other role.
+    fn other(self) -> RampRole {
+        match self {
+            RampRole::Diffuse => RampRole::Specular,
+            RampRole::Specular => RampRole::Diffuse,
+        }
+    }
+}
+
 /// A ramp given on the command line: a built-in name for the role, or a path to an image.
+///
+/// A name that is neither (no such file, and nothing that looks like a path: no `/`, no `.`)
+/// is reported as an unknown ramp with the role's built-in names, and, where it is a built-in
+/// ramp of the other role, says so.
 pub fn resolve_ramp(role: RampRole, spec: &str) -> Result<Ramp> {
     if let Some(ramp) = builtin_ramp(role, spec) {
         return Ok(ramp);
     }
-    load_ramp(Path::new(spec))
+    let path = Path::new(spec);
+    if path.exists() || spec.contains('/') || spec.contains('.') {
+        return load_ramp(path);
+    }
+    let other = role.other();
+    let elsewhere = if other.builtin_names().contains(&spec) {
+        format!("; {spec} is a {} ramp", other.name())
+    } else {
+        String::new()
+    };
+    Err(Error::UnknownRamp {
+        name: spec.to_string(),
+        role: role.name(),
+        known: format!("{}{elsewhere}", role.builtin_names().join(", ")),
+    })
 }
 
 #[cfg(test)]

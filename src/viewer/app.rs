@@ -116,13 +116,28 @@ impl Readout {
 /// returning an error, where the X server's keyboard description (XKB) cannot be loaded; that
 /// panic is caught here, its message kept quiet and reported instead.
 fn event_loop() -> Result<EventLoop<()>> {
+    let set = |name| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    if !set("DISPLAY") {
+        let wayland = if set("WAYLAND_DISPLAY") {
+            "only WAYLAND_DISPLAY is set, and this build of the viewer speaks X11"
+        } else {
+            "neither DISPLAY nor WAYLAND_DISPLAY is set"
+        };
+        return Err(Error::Usage(format!(
+            "cannot open a window: no X display ({wayland}); run the viewer on a desktop, or \
+             under a virtual X server (xvfb-run artrender view); render and stages need no window"
+        )));
+    }
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
     let made = std::panic::catch_unwind(EventLoop::new);
     std::panic::set_hook(hook);
     match made {
         Ok(Ok(event_loop)) => Ok(event_loop),
-        Ok(Err(e)) => Err(Error::Usage(format!("cannot open a window: {e}"))),
+        Ok(Err(e)) => Err(Error::Usage(format!(
+            "cannot open a window: {}",
+            without_source_location(&e.to_string())
+        ))),
         Err(panic) => {
             let why = panic
                 .downcast_ref::<String>()
@@ -140,6 +155,20 @@ fn event_loop() -> Result<EventLoop<()>> {
             )))
         }
     }
+}
+
+/// winit's operating-system errors without the place in winit's source they were raised at
+/// (`os error at …/winit-0.30.13/src/platform_impl/linux/mod.rs:765: `), a path of the machine
+/// artrender was built on that means nothing to its user.
+pub(crate) fn without_source_location(text: &str) -> String {
+    let Some(rest) = text.strip_prefix("os error at ") else {
+        return text.to_string();
+    };
+    let Some(at) = rest.find(".rs:") else {
+        return text.to_string();
+    };
+    let after = rest[at + 4..].trim_start_matches(|c: char| c.is_ascii_digit());
+    after.strip_prefix(": ").unwrap_or(after).to_string()
 }
 
 /// Runs the viewer until its window closes or its script ends it.
@@ -514,5 +543,24 @@ impl ApplicationHandler for App {
             _ => {}
         }
         self.gfx = Some(gfx);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_source_location;
+
+    #[test]
+    fn winit_errors_lose_their_source_location() {
+        assert_eq!(
+            without_source_location(
+                "os error at /home/x/.cargo/registry/src/index/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor DISPLAY is set"
+            ),
+            "neither WAYLAND_DISPLAY nor DISPLAY is set"
+        );
+        assert_eq!(
+            without_source_location("the event loop was already created"),
+            "the event loop was already created"
+        );
     }
 }

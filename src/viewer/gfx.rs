@@ -35,11 +35,12 @@ pub(crate) fn open(
     let attributes = Window::default_attributes()
         .with_title("Art Render")
         .with_inner_size(winit::dpi::LogicalSize::new(1024.0, 768.0));
-    let window = Arc::new(
-        event_loop
-            .create_window(attributes)
-            .map_err(|e| Error::Usage(format!("cannot open a window: {e}")))?,
-    );
+    let window = Arc::new(event_loop.create_window(attributes).map_err(|e| {
+        Error::Usage(format!(
+            "cannot open a window: {}",
+            crate::viewer::app::without_source_location(&e.to_string())
+        ))
+    })?);
     if setup.args.present == Present::Copy {
         // No surface is made: the adapter is chosen as for headless work.
         let gpu = Gpu::new(setup.args.backend)?;

@@ -29,7 +29,7 @@ pub mod xput;
 use std::path::{Path, PathBuf};
 
 use crate::assets::ramps::{resolve_ramp, RampRole};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::glsl::GlslSources;
 use crate::gpu::program::ShaderSet;
 use crate::gpu::shaders::ShaderSources;
@@ -42,7 +42,7 @@ pub struct ViewerArgs {
     #[arg(long = "model")]
     pub models: Vec<String>,
     /// A folder whose .obj files are listed too.
-    #[arg(long)]
+    #[arg(long = "models", alias = "models-dir", value_name = "DIR")]
     pub models_dir: Option<PathBuf>,
     /// A folder of .wgsl files named as in `shaders export` (files it lacks stay built in),
     /// reloaded when they change.
@@ -58,7 +58,7 @@ pub struct ViewerArgs {
     /// Specular ramp: standard, toon, none, or a PNG path (reloaded when it changes).
     #[arg(long, default_value = "toon")]
     pub specular_ramp: String,
-    /// Where the S key writes its screenshots.
+    /// Where the S key writes its screenshots (created if missing).
     #[arg(long, default_value = ".")]
     pub screenshot_dir: PathBuf,
     /// Drive the window from a script of events (see the README's "The viewer"); the real
@@ -128,12 +128,7 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
         Some(path) => Some(script::Script::load(path)?),
         None => None,
     };
-    if !args.screenshot_dir.is_dir() {
-        return Err(Error::Usage(format!(
-            "{}: --screenshot-dir is not a folder",
-            args.screenshot_dir.display()
-        )));
-    }
+    crate::stages::ensure_dir(&args.screenshot_dir)?;
     let setup = app::Setup {
         args: args.clone(),
         verbose,

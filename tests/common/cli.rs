@@ -103,3 +103,14 @@ pub fn backends() -> Vec<&'static str> {
     }
     b
 }
+
+/// Runs the binary with no display in its environment, as on a headless server.
+pub fn artrender_without_display(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_artrender"))
+        .args(args)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("run artrender")
+}
