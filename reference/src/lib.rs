@@ -26,4 +26,5 @@ pub mod ramp;
 pub mod raster;
 pub mod scene;
 pub mod silhouette;
+pub mod slips;
 pub mod trackball;
