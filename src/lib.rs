@@ -11,6 +11,7 @@ pub mod gpu;
 pub mod harness;
 pub mod report;
 pub mod stages;
+pub mod summary;
 pub mod verify;
 pub mod viewer;
 

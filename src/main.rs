@@ -495,6 +495,12 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
                 println!("  {m}");
             }
         }
+        for d in &summary.diagnosis {
+            println!("{}: {}", d.verdict, d.sentence);
+            for term in &d.terms {
+                println!("    {term}");
+            }
+        }
         println!(
             "{}: report in {}",
             if summary.passed { "passed" } else { "FAILED" },
@@ -524,8 +530,26 @@ fn export_shaders(dir: &std::path::Path, glsl: bool, force: bool) -> Result<()> 
     Ok(())
 }
 
+/// Keeps libwayland from printing `error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment.` on a machine without a desktop, which reads as artrender failing. Two parts of
+/// Mesa probe for a Wayland display artrender never uses: its EGL, unless told the platform
+/// (headless work: wgpu's GL backend makes its display on the surfaceless platform anyway; the
+/// viewer needs X11 and is left alone), and its Vulkan device-selection layer, which only
+/// reorders devices for `MESA_VK_DEVICE_SELECT` (left on where that is set, or a Wayland
+/// session runs). Called first, while the process has no other thread.
+fn quiet_display_probes(viewer: bool) {
+    let unset = |name| std::env::var_os(name).is_none();
+    if !viewer && unset("EGL_PLATFORM") {
+        std::env::set_var("EGL_PLATFORM", "surfaceless");
+    }
+    if unset("XDG_RUNTIME_DIR") && unset("WAYLAND_DISPLAY") && unset("MESA_VK_DEVICE_SELECT") {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    quiet_display_probes(matches!(cli.command, Command::View(_)));
     let result = match &cli.command {
         Command::Render(args) => render(args, cli.verbose).map(|()| true),
         Command::Stages(args) => stages(args, cli.verbose).map(|()| true),

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::stages::{ensure_dir, write_atomic};
-use crate::verify::Summary;
+use crate::summary::{CheckSummary, Summary};
 
 /// Writes `DIR/summary.json` and `DIR/index.html` for the run so far.
 pub fn write_report(dir: &Path, summary: &Summary) -> Result<()> {
@@ -54,7 +54,7 @@ fn image_tag(path: &Path, alt: &str, class: &str) -> Option<String> {
     ))
 }
 
-fn failure_section(dir: &Path, check: &crate::verify::CheckSummary) -> String {
+fn failure_section(dir: &Path, check: &CheckSummary) -> String {
     let mut s = format!(
         "<section class=\"failure\" id=\"{0}\"><h3>{0} failed</h3>",
         escape(&check.name)
@@ -89,6 +89,68 @@ fn failure_section(dir: &Path, check: &crate::verify::CheckSummary) -> String {
     }
     s.push_str("</section>");
     s
+}
+
+/// The first screen: one panel per file of the user's, its verdict and diagnosis in one
+/// sentence, what each term does, and the course's scene drawn with it beside the reference.
+fn files_section(dir: &Path, summary: &Summary) -> String {
+    let mut panels = String::new();
+    if summary.diagnosis.is_empty() {
+        if !(summary.complete && summary.passed) {
+            return String::new();
+        }
+        for file in &summary.shader_files.yours {
+            panels.push_str(&format!(
+                "<div class=\"file pass\"><h3>{} <span class=\"verdict\">pass</span></h3></div>",
+                escape(file)
+            ));
+        }
+    }
+    for d in &summary.diagnosis {
+        let terms: String = d
+            .terms
+            .iter()
+            .map(|t| format!("<li>{}</li>", escape(t)))
+            .collect();
+        let slips = if d.slips.is_empty() {
+            String::new()
+        } else {
+            let names: Vec<String> = d
+                .slips
+                .iter()
+                .map(|s| format!("<code>{}</code>", escape(s)))
+                .collect();
+            format!("<p class=\"slips\">Known slip: {}</p>", names.join(" and "))
+        };
+        let pictures = d
+            .pictures
+            .as_ref()
+            .map(|stem| {
+                let pic = |kind: &str| dir.join("failures").join(format!("{stem}-{kind}.png"));
+                let figure = |kind: &str, caption: &str| {
+                    image_tag(&pic(kind), caption, kind)
+                        .map(|img| {
+                            format!("<figure>{img}<figcaption>{caption}</figcaption></figure>")
+                        })
+                        .unwrap_or_default()
+                };
+                format!(
+                    "<div class=\"course\">{}{}{}</div>",
+                    figure("gpu", "yours, at the course's scene"),
+                    figure("reference", "expected"),
+                    figure("heat", "difference ×16")
+                )
+            })
+            .unwrap_or_default();
+        panels.push_str(&format!(
+            "<div class=\"file {verdict}\"><h3>{file} <span class=\"verdict\">{verdict}</span></h3>\
+             <p class=\"diagnosis\">{sentence}</p>{slips}<ul class=\"terms\">{terms}</ul>{pictures}</div>",
+            verdict = escape(d.verdict),
+            file = escape(&d.file),
+            sentence = escape(&d.sentence),
+        ));
+    }
+    format!("<section id=\"files\"><h2>Your files</h2>{panels}</section>")
 }
 
 fn html(dir: &Path, summary: &Summary) -> String {
@@ -128,7 +190,19 @@ fn html(dir: &Path, summary: &Summary) -> String {
         .filter(|c| c.failures > 0)
         .map(|c| failure_section(dir, c))
         .collect();
-    let adapter = escape(&serde_json::to_string(&summary.adapter).unwrap_or_default());
+    let a = &summary.adapter;
+    let field = |k: &str| a[k].as_str().unwrap_or("").to_string();
+    let adapter = if a.is_null() {
+        "not yet known".to_string()
+    } else {
+        escape(&format!(
+            "{} ({}, {} {})",
+            field("name"),
+            field("backend"),
+            field("driver"),
+            field("driver_info")
+        ))
+    };
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>artrender verify: {status_short}</title>
@@ -143,6 +217,10 @@ pre {{ background: #f4f4f4; padding: .6em; overflow-x: auto; }}
 .images img {{ image-rendering: pixelated; width: 384px; border: 1px solid #666; }}
 .stack img.reference {{ display: none; }} .stack.showing-reference img.gpu {{ display: none; }}
 .stack.showing-reference img.reference {{ display: inline; }}
+.file {{ border: 1px solid #999; padding: .4em 1em; margin: .6em 0; }}
+.file.fail {{ border-left: .5em solid #c33; }} .file.starter {{ border-left: .5em solid #c90; }} .file.pass {{ border-left: .5em solid #3a3; }}
+.verdict {{ text-transform: uppercase; font-size: 80%; }}
+.course {{ display: flex; gap: 1em; flex-wrap: wrap; }} .course img {{ width: 512px; border: 1px solid #666; }}
 </style>
 <script>
 // Counted on load, so a browser test can tell the embedded images decode.
@@ -160,8 +238,10 @@ function flip(button) {{
 <body>
 <h1>artrender verify</h1>
 <p class="banner {class}" id="status" data-complete="{complete}">{status}</p>
-<p>Adapter: <code>{adapter}</code><br>Seed: {seed} · cases: {cases} · shaders: {shaders} · models: {models}</p>
+<p>Adapter: {adapter}<br>Seed: {seed} · cases: {cases} · shaders: {shaders} · models: {models}</p>
 <p id="shader-files">Shader files: {shader_files}</p>
+{files}
+<h2>Checks</h2>
 <table id="checks"><tr><th>check</th><th>checked</th><th>ambiguous</th><th>failures</th><th>time</th><th>verdict</th></tr>{rows}</table>
 {not_run}
 {failures}
@@ -181,6 +261,7 @@ function flip(button) {{
         cases = summary.cases,
         shaders = escape(&summary.shaders),
         shader_files = escape(&summary.shader_files.describe()),
+        files = files_section(dir, summary),
         models = escape(&summary.models.join(", ")),
     )
 }

@@ -19,6 +19,7 @@ use crate::gpu::program::ShaderSet;
 use crate::gpu::render::Renderer;
 use crate::gpu::{slug, Gpu};
 use crate::harness::capture::Capture;
+use crate::harness::diagnose::FileDiagnosis;
 use crate::harness::failures;
 use crate::harness::kernels::Kernels;
 use crate::harness::properties::{
@@ -27,6 +28,7 @@ use crate::harness::properties::{
 };
 use crate::reference::mesh::Mesh;
 use crate::report::write_report;
+pub use crate::summary::{CheckSummary, ShaderFiles, Summary};
 
 /// What to verify and how much.
 #[derive(Clone, Debug)]
@@ -85,131 +87,6 @@ fn frame_plan(cases: u32, triangles: usize) -> (usize, (u32, u32)) {
 
 /// The largest share of ambiguous silhouette decisions a run may have and still pass.
 pub const MAX_AMBIGUOUS_EDGE_SHARE: f64 = 0.01;
-
-/// Which files of the shader interface a run used from the user, and which stayed built in.
-#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct ShaderFiles {
-    /// The user's files, as their paths were given.
-    pub yours: Vec<String>,
-    /// The interface's files that stayed built in, by name.
-    pub built_in: Vec<String>,
-    /// Files of the user's folder that were not read (they are not part of the interface).
-    pub ignored: Vec<String>,
-}
-
-impl ShaderFiles {
-    /// The files of `set`.
-    pub fn of(set: &ShaderSet) -> ShaderFiles {
-        use crate::glsl::GlslFile;
-        use crate::gpu::shaders::ShaderFile;
-        match set {
-            ShaderSet::Wgsl(sources) => {
-                let user = sources.user_files();
-                ShaderFiles {
-                    yours: user.iter().map(|(_, p)| p.display().to_string()).collect(),
-                    built_in: ShaderFile::ALL
-                        .into_iter()
-                        .filter(|f| !user.iter().any(|(u, _)| u == f))
-                        .map(|f| f.file_name().to_string())
-                        .collect(),
-                    ignored: sources
-                        .ignored()
-                        .iter()
-                        .map(|p| p.display().to_string())
-                        .collect(),
-                }
-            }
-            ShaderSet::Glsl(sources) => ShaderFiles {
-                yours: GlslFile::ALL.map(|f| sources.origin(f)).to_vec(),
-                ..ShaderFiles::default()
-            },
-        }
-    }
-
-    /// One line for people: whose files were used.
-    pub fn describe(&self) -> String {
-        let mut parts = Vec::new();
-        if !self.yours.is_empty() {
-            parts.push(format!("yours: {}", self.yours.join(", ")));
-        }
-        if !self.built_in.is_empty() {
-            let all = crate::gpu::shaders::ShaderFile::ALL.len();
-            parts.push(if self.built_in.len() == all {
-                format!("all {all} built in")
-            } else {
-                format!("built in: {}", self.built_in.join(", "))
-            });
-        }
-        if !self.ignored.is_empty() {
-            parts.push(format!("not read: {}", self.ignored.join(", ")));
-        }
-        parts.join("; ")
-    }
-}
-
-/// One check's outcome.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct CheckSummary {
-    /// The check's name.
-    pub name: String,
-    /// What was checked ("samples", "pixels", "edge-quad vertices").
-    pub unit: String,
-    /// How many of them.
-    pub checked: u64,
-    /// Failing properties (0 or 1: a property stops at its first failure and shrinks it).
-    pub failures: u64,
-    /// Ambiguous results, accepted either way.
-    pub ambiguous: u64,
-    /// The failure message, if any.
-    pub message: Option<String>,
-    /// The failure record, if any.
-    pub record: Option<PathBuf>,
-    /// Seconds taken.
-    pub seconds: f64,
-}
-
-/// The whole run.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Summary {
-    /// False until every check has run.
-    pub complete: bool,
-    /// Whether every check that ran passed.
-    pub passed: bool,
-    /// The adapter.
-    pub adapter: Value,
-    /// The seed.
-    pub seed: u64,
-    /// `--cases`.
-    pub cases: u32,
-    /// Where the shaders came from.
-    pub shaders: String,
-    /// Which files of the shader interface were the user's and which stayed built in.
-    pub shader_files: ShaderFiles,
-    /// The models.
-    pub models: Vec<String>,
-    /// The checks, in order.
-    pub checks: Vec<CheckSummary>,
-    /// The checks that have not run (yet, or at all when the run stopped).
-    pub not_run: Vec<String>,
-}
-
-impl Summary {
-    /// The summary of a run that has not started its checks: incomplete, adapter unknown.
-    pub fn empty(seed: u64, cases: u32) -> Summary {
-        Summary {
-            complete: false,
-            passed: true,
-            adapter: Value::Null,
-            seed,
-            cases,
-            shaders: String::new(),
-            shader_files: ShaderFiles::default(),
-            models: Vec::new(),
-            checks: Vec::new(),
-            not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
-        }
-    }
-}
 
 struct Progress {
     enabled: bool,
@@ -280,15 +157,21 @@ fn outcome(
             ambiguous,
             message: None,
             record: None,
+            failure: None,
             seconds,
         },
         Err(f) => CheckSummary {
             name: name.into(),
             unit: unit.into(),
-            checked: 0,
+            checked: f.checked,
             failures: 1,
             ambiguous: 0,
             message: Some(f.message),
+            failure: f
+                .record
+                .as_ref()
+                .and_then(|p| std::fs::read_to_string(p).ok())
+                .and_then(|text| serde_json::from_str(&text).ok()),
             record: f.record,
             seconds,
         },
@@ -317,6 +200,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         models: opts.frame_models.iter().map(|(n, _)| n.clone()).collect(),
         checks: Vec::new(),
         not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
+        diagnosis: Vec::new(),
     };
     // Records and pictures of an earlier run's failures would sit beside this run's verdict.
     failures::remove_written(&opts.report.join("failures"))?;
@@ -387,6 +271,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
                         Err(PropertyFailure {
                             message: format!("{:.2} % of silhouette decisions were ambiguous (at most {:.0} % allowed)", share * 100.0, MAX_AMBIGUOUS_EDGE_SHARE * 100.0),
                             record: None,
+                            checked: s.vertices as u64,
                         })
                     } else {
                         Ok((s.vertices as u64, s.ambiguous as u64))
@@ -404,9 +289,117 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         // environment error, with the report showing what ran and what did not.
         gpu.check_alive()?;
     }
+    if !summary.passed {
+        summary.diagnosis = diagnose(gpu, opts, &renderer, shading, &capture, &models)?;
+    }
     summary.complete = true;
     write_report(&opts.report, &summary)?;
     Ok(summary)
+}
+
+/// The diagnosis of a failed run: each colour's fragment shader and the outline vertex stage,
+/// on the diagnostic batch, named as the user's files.
+fn diagnose(
+    gpu: &Gpu,
+    opts: &VerifyOptions,
+    renderer: &Renderer,
+    shading: ShadingRunner<'_>,
+    capture: &Capture,
+    models: &Models,
+) -> Result<Vec<FileDiagnosis>> {
+    use crate::harness::diagnose::{diagnose_outline, diagnose_shading, diagnose_surface};
+    let (fragments, outline, surface) = match &opts.shaders {
+        ShaderSet::Glsl(_) => (
+            ["phong.frag", "artsy.frag"],
+            "outline.vert",
+            ["phong.vert", "artsy.vert"],
+        ),
+        // WGSL's stages share their functions: name them by entry point.
+        ShaderSet::Wgsl(_) => (
+            ["fs_phong", "fs_artsy"],
+            "vs_outline",
+            ["vs_surface (Phong)", "vs_surface (artsy)"],
+        ),
+    };
+    let bits = crate::harness::sub_texel_bits(&gpu.info);
+    let mut found = diagnose_shading(shading, bits, opts.seed, fragments)?;
+    if capture.can_capture_outline() && !models.is_empty() {
+        found.push(diagnose_outline(capture, models, opts.seed, outline)?);
+    }
+    if !models.is_empty() {
+        let right = [0, 1].map(|k| found[k].verdict == "pass");
+        found.extend(diagnose_surface(
+            renderer, models, opts.seed, surface, right,
+        )?);
+    }
+    // The course's scene with each failing file, beside the reference's picture: the stage of
+    // the handout where that file shows.
+    for d in &mut found {
+        if d.verdict == "pass" || d.verdict == "unjudged" {
+            continue;
+        }
+        let stage = if d.file == fragments[0] || d.file == surface[0] {
+            1
+        } else if d.file == outline {
+            4
+        } else {
+            3
+        };
+        d.pictures = Some(course_pictures(
+            renderer,
+            opts,
+            &crate::stages::STAGES[stage],
+        )?);
+    }
+    Ok(found)
+}
+
+/// The size of the course's scene in the report: large enough to see a highlight or an
+/// outline go wrong.
+pub const COURSE_PICTURE_SIZE: (u32, u32) = (512, 384);
+
+/// Draws the sphere at the course's scene with the shaders under test and the reference, and
+/// writes the pictures into the report's failure folder; returns their stem.
+fn course_pictures(
+    renderer: &Renderer,
+    opts: &VerifyOptions,
+    stage: &crate::stages::Stage,
+) -> Result<String> {
+    use crate::assets::ramps::{resolve_ramp, RampRole};
+    use crate::harness::frames::{check_frame, FrameSpec};
+    use crate::reference::edge_mesh::EdgeMesh;
+    use crate::reference::scene::Scene;
+    let mesh = crate::assets::models::builtin("sphere").expect("the built-in sphere");
+    let edges = EdgeMesh::build(&mesh);
+    let model = renderer.upload_model_with_edges(&mesh, &edges);
+    let (d, s) = (
+        resolve_ramp(RampRole::Diffuse, stage.diffuse)?,
+        resolve_ramp(RampRole::Specular, stage.specular)?,
+    );
+    let ramps = renderer.upload_ramps(&d, &s);
+    let scene = Scene::course_default();
+    let (width, height) = COURSE_PICTURE_SIZE;
+    let spec = FrameSpec {
+        mesh: &mesh,
+        edges: &edges,
+        scene: &scene,
+        style: stage.style,
+        outline: stage.outline,
+        diffuse: &d,
+        specular: &s,
+        width,
+        height,
+    };
+    let (image, check) = check_frame(renderer, &model, &ramps, &spec)?;
+    let stem = format!("course-{}", stage.file.trim_end_matches(".png"));
+    failures::write_images_in(
+        &opts.report.join("failures"),
+        &stem,
+        &image,
+        &check.reference,
+        &check.verdicts,
+    )?;
+    Ok(stem)
 }
 
 /// Whole frames: every model × every stage × `cases / 10` random views (at least one; see
@@ -430,6 +423,7 @@ fn whole_frames(
     let fail = |message: String| PropertyFailure {
         message,
         record: None,
+        checked: 0,
     };
     let mut seed = [0u8; 32];
     seed[..8].copy_from_slice(&cfg.seed.unwrap_or(0).to_le_bytes());
@@ -482,7 +476,7 @@ fn whole_frames(
                     .map_err(|e| fail(e.to_string()))?;
                 let too_ambiguous = check.ambiguous_share() > MAX_AMBIGUOUS_FRAME_SHARE;
                 if !check.passed() || too_ambiguous {
-                    let context = json!({ "model": opts.frame_models[m].0, "view": format!("{view:?}"), "view_index": k, "stage": stage.file });
+                    let context = json!({ "model": opts.frame_models[m].0, "view": view.to_json(), "view_index": k, "stage": stage.file });
                     let record = check
                         .write_failure_in(
                             &cfg.failures,
@@ -502,12 +496,14 @@ fn whole_frames(
                     };
                     return Err(PropertyFailure {
                         message: format!(
-                            "{} at {}, view {k}: {why}{}",
-                            opts.frame_models[m].0,
+                            "the {} frame of {}, view {k} ({}): {why}{}",
                             stage.file,
+                            opts.frame_models[m].0,
+                            view.describe(),
                             check.summary()
                         ),
                         record,
+                        checked: pixels,
                     });
                 }
                 pixels += check.counts.pixels as u64;

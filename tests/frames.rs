@@ -188,7 +188,12 @@ fn expect_caught(gpu: &Gpu, sources: ShaderSources, stage: &Stage, scene: &Scene
         check.summary()
     );
     assert_eq!(check.failures.len() + check.omitted, check.counts.failures);
-    assert!(check.summary().contains("omitted"));
+    let lines = check.failure_lines();
+    assert_eq!(
+        lines.last().unwrap(),
+        &format!("and {} more", check.omitted)
+    );
+    assert!(check.summary().contains("the first: pixel"));
 }
 
 fn unnormalised_normal(gpu: &Gpu) {

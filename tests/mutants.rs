@@ -63,7 +63,12 @@ fn unnormalised_normal(gpu: &Gpu) {
         "let n = normalize(normal_eye);",
         "let n = normal_eye;",
     );
-    shading_mutant(gpu, "unnormalised", s.clone(), "n_dot_l");
+    shading_mutant(
+        gpu,
+        "unnormalised",
+        s.clone(),
+        "lighting_terms (blinn_phong.wgsl): n·l",
+    );
     // The real fragment stage is caught per pixel too.
     let renderer = Renderer::new(gpu, &s).expect("pipelines");
     let capture = Capture::new(&renderer, &s).expect("capture");
@@ -85,7 +90,7 @@ fn diffuse_coord_not_rescaled(gpu: &Gpu) {
         "return 0.5 * n_dot_l + 0.5;",
         "return n_dot_l;",
     );
-    shading_mutant(gpu, "unscaled-ramp", s, "diffuse_coord");
+    shading_mutant(gpu, "unscaled-ramp", s, "the diffuse ramp coordinate");
 }
 
 fn specular_without_clamp(gpu: &Gpu) {
@@ -94,7 +99,7 @@ fn specular_without_clamp(gpu: &Gpu) {
         "let x = max(h_dot_n, 0.0);",
         "let x = h_dot_n;",
     );
-    shading_mutant(gpu, "unclamped-specular", s, "specular");
+    shading_mutant(gpu, "unclamped-specular", s, "the specular intensity");
 }
 
 fn silhouette_in_object_space(gpu: &Gpu) {
@@ -103,7 +108,7 @@ fn silhouette_in_object_space(gpu: &Gpu) {
         "let silhouette = is_silhouette(position_eye, eye_normal(frame.normal_matrix, left_normal), eye_normal(frame.normal_matrix, right_normal));",
         "let silhouette = is_silhouette(position, left_normal, right_normal);",
     );
-    edge_mutant(gpu, "object-space-test", s, "Decision");
+    edge_mutant(gpu, "object-space-test", s, "the silhouette decision");
 }
 
 fn displacement_after_model_view(gpu: &Gpu) {
@@ -112,12 +117,17 @@ fn displacement_after_model_view(gpu: &Gpu) {
         "return OutlineVertex(frame.proj * (frame.model_view * vec4f(displaced, 1.0)), displaced, silhouette);",
         "let eye = outline_displace(position_eye, normal, silhouette, frame.thickness);\n    return OutlineVertex(frame.proj * vec4f(eye, 1.0), displaced, silhouette);",
     );
-    edge_mutant(gpu, "eye-space-displacement", s, "Clip");
+    edge_mutant(
+        gpu,
+        "eye-space-displacement",
+        s,
+        "the position of the edge vertex",
+    );
 }
 
 fn model_view_as_normal_matrix(gpu: &Gpu) {
     let s = mutant(ShaderFile::Silhouette, "eye_normal(frame.normal_matrix, left_normal), eye_normal(frame.normal_matrix, right_normal)", "eye_normal(frame.model_view, left_normal), eye_normal(frame.model_view, right_normal)");
-    edge_mutant(gpu, "model-view-normals", s, "Decision");
+    edge_mutant(gpu, "model-view-normals", s, "the silhouette decision");
 }
 
 fn unwritten_results(gpu: &Gpu) {
@@ -127,7 +137,7 @@ fn unwritten_results(gpu: &Gpu) {
         "    shading_results[i] = ShadingResult(",
         "    let unused = ShadingResult(",
     );
-    shading_mutant(gpu, "unwritten", s, "unwritten: true");
+    shading_mutant(gpu, "unwritten", s, "was never written");
 }
 
 gpu_test!(

@@ -42,6 +42,43 @@ pub enum EdgeError {
     },
 }
 
+impl std::fmt::Display for EdgeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::harness::shading::number;
+        let axis = |a: usize| ["x", "y", "z", "w"][a.min(3)];
+        let range = |i: &Interval| format!("{} to {}", number(i.lo), number(i.hi));
+        match self {
+            EdgeError::Unwritten => write!(f, "the vertex was never written"),
+            EdgeError::Decision {
+                gpu,
+                left_dot_e,
+                right_dot_e,
+            } => write!(
+                f,
+                "the silhouette decision: the shader {} the vertex, but left_normal·e is {} and right_normal·e is {} (both in eye space), so it is {} the silhouette",
+                if *gpu { "displaced" } else { "did not displace" },
+                range(left_dot_e),
+                range(right_dot_e),
+                if *gpu { "off" } else { "on" }
+            ),
+            EdgeError::Displaced { axis: a, gpu, interval } => write!(
+                f,
+                "the displaced position's {} is {}, where vertex + thickness·normal (or the vertex itself, off the silhouette) allows {}",
+                axis(*a),
+                number(f64::from(*gpu)),
+                range(interval)
+            ),
+            EdgeError::Clip { axis: a, gpu, interval } => write!(
+                f,
+                "the position of the edge vertex (gl_Position's {}) is {}, where projection · model-view · (the vertex, displaced on the silhouette) allows {}",
+                axis(*a),
+                number(f64::from(*gpu)),
+                range(interval)
+            ),
+        }
+    }
+}
+
 /// One vertex that failed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EdgeMismatch {

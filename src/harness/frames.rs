@@ -27,7 +27,7 @@ use crate::reference::interval::{self as iv, Interval};
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::{self, Ramp};
 use crate::reference::raster::{Band, Candidate, Outline, Pixel, PixelClass, Rasterizer, Viewport};
-use crate::reference::scene::{Scene, Shading};
+use crate::reference::scene::{Frame, Scene, Shading};
 
 /// Everything a frame is made of.
 #[derive(Clone, Copy, Debug)]
@@ -141,15 +141,51 @@ pub struct PixelFailure {
     pub allowed: Vec<Allowed>,
 }
 
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Source::Triangle(t) => write!(f, "triangle {t}"),
+            Source::Outline => write!(f, "the outline"),
+            Source::Background => write!(f, "the background"),
+        }
+    }
+}
+
+/// An RGB byte triple as people write it.
+fn bytes(c: [u8; 3]) -> String {
+    format!("({}, {}, {})", c[0], c[1], c[2])
+}
+
 impl std::fmt::Display for PixelFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [r, g, b, _] = self.gpu;
+        let [rr, rg, rb, _] = self.reference;
+        let where_ = match self.class {
+            PixelClass::Covered => "covered by the model",
+            PixelClass::NotCovered => "background",
+            PixelClass::Ambiguous => "on an edge",
+        };
         write!(
             f,
-            "({}, {}) {:?}: gpu {:?}, reference {:?}, allowed",
-            self.x, self.y, self.class, self.gpu, self.reference
+            "pixel ({}, {}), {where_}: the GPU drew {}, the reference {}; allowed",
+            self.x,
+            self.y,
+            bytes([r, g, b]),
+            bytes([rr, rg, rb])
         )?;
-        for a in &self.allowed {
-            write!(f, " {:?} {:?}..={:?}", a.source, a.lo, a.hi)?;
+        for (k, a) in self.allowed.iter().enumerate() {
+            let sep = if k == 0 { " " } else { " or " };
+            if a.lo == a.hi {
+                write!(f, "{sep}{} from {}", bytes(a.lo), a.source)?;
+            } else {
+                write!(
+                    f,
+                    "{sep}{} to {} from {}",
+                    bytes(a.lo),
+                    bytes(a.hi),
+                    a.source
+                )?;
+            }
         }
         Ok(())
     }
@@ -188,7 +224,7 @@ impl FrameCheck {
     pub fn summary(&self) -> String {
         let c = &self.counts;
         let mut s = format!(
-            "{} pixels: {} covered, {} background, {} ambiguous ({:.3} %), {} failures",
+            "{} pixels: {} covered, {} background, {} ambiguous ({:.3} %), {} failed",
             c.pixels,
             c.covered,
             c.background,
@@ -196,13 +232,19 @@ impl FrameCheck {
             100.0 * self.ambiguous_share(),
             c.failures
         );
-        for f in &self.failures {
-            s.push_str(&format!("\n  {f}"));
-        }
-        if self.omitted > 0 {
-            s.push_str(&format!("\n  omitted {}", self.omitted));
+        if let Some(first) = self.failures.first() {
+            s.push_str(&format!("; the first: {first}"));
         }
         s
+    }
+
+    /// Every listed failure, one a line, and how many more there are.
+    pub fn failure_lines(&self) -> Vec<String> {
+        let mut lines: Vec<String> = self.failures.iter().map(|f| f.to_string()).collect();
+        if self.omitted > 0 {
+            lines.push(format!("and {} more", self.omitted));
+        }
+        lines
     }
 
     /// Writes the GPU, reference, mask and heat pictures and a JSON record under the failure
@@ -235,8 +277,14 @@ impl FrameCheck {
                 "adapter": failures::adapter(info),
                 "precision": { "sub_pixel_bits": sub_pixel_bits(info), "sub_texel_bits": sub_texel_bits(info) },
                 "context": context,
-                "counts": format!("{:?}", self.counts),
-                "failures": self.failures.iter().map(|f| f.to_string()).collect::<Vec<_>>(),
+                "counts": {
+                    "pixels": self.counts.pixels,
+                    "covered": self.counts.covered,
+                    "background": self.counts.background,
+                    "ambiguous": self.counts.ambiguous,
+                    "failed": self.counts.failures,
+                },
+                "failures": self.failure_lines(),
                 "omitted": self.omitted,
                 "images": dir.display().to_string(),
             }),
@@ -396,8 +444,23 @@ struct BandResult {
 /// # Panics
 /// If `gpu` is not `spec.width` × `spec.height`.
 pub fn verify_frame(gpu: &RgbaImage, spec: &FrameSpec, precision: Precision) -> FrameCheck {
-    assert_eq!(gpu.dimensions(), (spec.width, spec.height), "frame size");
     let frame = spec.scene.frame(spec.width as f32 / spec.height as f32);
+    verify_frame_as(gpu, spec, &frame, precision)
+}
+
+/// [`verify_frame`] against a reference that draws with the matrices of `frame` (the scene's
+/// own, or those a slip of the surface vertex stage puts in their place, see
+/// [`crate::reference::slips::surface_frame`]).
+///
+/// # Panics
+/// If `gpu` is not `spec.width` × `spec.height`.
+pub fn verify_frame_as(
+    gpu: &RgbaImage,
+    spec: &FrameSpec,
+    frame: &Frame,
+    precision: Precision,
+) -> FrameCheck {
+    assert_eq!(gpu.dimensions(), (spec.width, spec.height), "frame size");
     let viewport = Viewport {
         width: spec.width,
         height: spec.height,
@@ -406,7 +469,7 @@ pub fn verify_frame(gpu: &RgbaImage, spec: &FrameSpec, precision: Precision) -> 
     let raster = Rasterizer::new(
         spec.mesh,
         spec.outline.then_some(spec.edges),
-        &frame,
+        frame,
         viewport,
     );
     let shading = spec.scene.shading();

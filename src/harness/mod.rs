@@ -8,6 +8,7 @@
 
 pub mod batch;
 pub mod capture;
+pub mod diagnose;
 pub mod edges;
 pub mod failures;
 pub mod fragments;

@@ -21,8 +21,9 @@ use crate::harness::failures::{self, interval};
 use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
-    check_batch, check_observed, make_case, random_ramp, reference_result, Observed, ShadingJudge,
-    ShadingMismatch, UNIFORMS_PER_CASE,
+    case_json, check_batch, check_observed, describe_case, make_case, number, quantity,
+    random_ramp, reference_result, vector, wgsl_function, Observed, ShadingJudge, ShadingMismatch,
+    UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
 use crate::reference::camera::Camera;
@@ -95,10 +96,12 @@ impl std::fmt::Debug for PropertyConfig {
 /// A property that failed: its minimal case was written to `record`.
 #[derive(Clone, Debug)]
 pub struct PropertyFailure {
-    /// The proptest message (which case, what was wrong).
+    /// What was wrong, in words: the file, the quantity, the inputs.
     pub message: String,
     /// The JSON record of the minimal case.
     pub record: Option<PathBuf>,
+    /// How many samples (pixels, vertices) passed before the failing one.
+    pub checked: u64,
 }
 
 impl std::fmt::Display for PropertyFailure {
@@ -190,8 +193,8 @@ impl ShadingRunner<'_> {
         }
     }
 
-    /// The results of `cases`, all at once (for a failure's record).
-    fn run_shading(
+    /// The results of `cases`, all at once (for a failure's record and the diagnosis).
+    pub fn run_shading(
         &self,
         cases: &[ShadingCase],
         d: &Ramp,
@@ -256,9 +259,13 @@ pub fn shading_property<'a>(
             .first_failure(&cases, &d, &s, bits)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         if let Some((i, m)) = failure {
+            let file = match kernels {
+                ShadingRunner::Kernel(_) => wgsl_function(&m.field).to_string(),
+                ShadingRunner::Glsl(_) => glsl_file(&m.field).to_string(),
+            };
             return Err(TestCaseError::fail(format!(
-                "case {i} of {}: {m:?}",
-                cases.len()
+                "{file}: {m}; at {}",
+                describe_case(&cases[i])
             )));
         }
         verified.set(verified.get() + cases.len() as u64);
@@ -285,7 +292,12 @@ pub fn shading_property<'a>(
                         "check": cfg.name,
                         "adapter": failures::adapter(&gpu.info),
                         "sub_texel_bits": bits,
-                        "case": format!("{case:?}"),
+                        "file": match kernels {
+                            ShadingRunner::Kernel(_) => wgsl_function(&m.field),
+                            ShadingRunner::Glsl(_) => glsl_file(&m.field),
+                        },
+                        "quantity": quantity(&m.field),
+                        "case": case_json(case),
                         "ramps": { "choice": choice % 4, "seed": seed, "diffuse_width": d.width(), "specular_width": s.width() },
                         "field": m.field,
                         "gpu": m.gpu,
@@ -293,8 +305,8 @@ pub fn shading_property<'a>(
                         "interval": interval(m.interval),
                         "ulps_outside": if m.ulps.is_finite() { json!(m.ulps) } else { json!("NaN") },
                         "unwritten": m.unwritten,
-                        "gpu_result": format!("{r:?}"),
-                        "reference_result": format!("{:?}", reference_result(case, &d, &s)),
+                        "gpu_result": result_json(r),
+                        "reference_result": result_json(&reference_result(case, &d, &s)),
                     }),
                 )
                 .ok()
@@ -302,12 +314,70 @@ pub fn shading_property<'a>(
             Err(PropertyFailure {
                 message: message.to_string(),
                 record,
+                checked: verified.get(),
             })
         }
         Err(TestError::Abort(message)) => Err(PropertyFailure {
             message: message.to_string(),
             record: None,
+            checked: verified.get(),
         }),
+    }
+}
+
+/// The course file that computes an output of the shading check (phong.* or artsy.*).
+fn glsl_file(field: &str) -> &'static str {
+    if field.starts_with("artsy") {
+        "artsy.frag"
+    } else {
+        "phong.frag"
+    }
+}
+
+/// A shading result as JSON with named fields.
+fn result_json(r: &ShadingResult) -> serde_json::Value {
+    json!({
+        "n_dot_l": r.n_dot_l,
+        "h_dot_n": r.h_dot_n,
+        "specular": r.specular,
+        "diffuse_coord": r.diffuse_coord,
+        "specular_coord": r.specular_coord,
+        "phong": [r.phong[0], r.phong[1], r.phong[2]],
+        "artsy": [r.artsy[0], r.artsy[1], r.artsy[2]],
+    })
+}
+
+impl View {
+    /// The view as JSON with named fields (degrees, object-space units).
+    pub fn to_json(&self) -> serde_json::Value {
+        json!({
+            "model": self.model,
+            "yaw_degrees": self.yaw,
+            "pitch_degrees": self.pitch,
+            "distance": self.distance,
+            "vertical_field_of_view_degrees": self.fovy,
+            "model_scale": self.scale,
+            "model_rotation_axis": self.rotation.0,
+            "model_rotation_radians": self.rotation.1,
+            "model_translation": self.translation,
+            "outline_thickness": self.thickness,
+        })
+    }
+
+    /// The view in words.
+    pub fn describe(&self) -> String {
+        format!(
+            "camera at yaw {}°, pitch {}°, distance {}, field of view {}°; the model scaled by {}, turned {} rad about {}, moved by {}; outline thickness {}",
+            number(f64::from(self.yaw)),
+            number(f64::from(self.pitch)),
+            number(f64::from(self.distance)),
+            number(f64::from(self.fovy)),
+            vector(&self.scale),
+            number(f64::from(self.rotation.1)),
+            vector(&self.rotation.0),
+            vector(&self.translation),
+            number(f64::from(self.thickness)),
+        )
     }
 }
 
@@ -476,10 +546,12 @@ pub fn edge_property(
             s = check_edges(&frame, &edges.vertices, &kernel);
             if let Some(m) = s.mismatches.first() {
                 return Err(format!(
-                    "kernel k_outline: vertex {} of {}: {:?}",
+                    "k_outline (silhouette.wgsl): edge-quad vertex {} of {} (edge {}): {}; at {}",
                     m.vertex,
                     edges.vertices.len(),
-                    m.error
+                    m.vertex / 4,
+                    m.error,
+                    view.describe()
                 ));
             }
         }
@@ -487,20 +559,27 @@ pub fn edge_property(
             let stage = capture
                 .outline(gpu_model, &scene, W, H)
                 .map_err(|e| e.to_string())?;
+            // artrender's WGSL exposes its decisions; the course's outline.vert only its
+            // gl_Position.
             let (v, name) = if capture.outline_decisions() {
-                (check_edges(&frame, &edges.vertices, &stage), "vs_outline")
+                (
+                    check_edges(&frame, &edges.vertices, &stage),
+                    "vs_outline (silhouette.wgsl)",
+                )
             } else {
                 (
                     check_edges_by_clip(&frame, &edges.vertices, &stage),
-                    "outline.vert (gl_Position)",
+                    "outline.vert",
                 )
             };
             if let Some(m) = v.mismatches.first() {
                 return Err(format!(
-                    "vertex stage {name}: vertex {} of {}: {:?}",
+                    "{name}: edge-quad vertex {} of {} (edge {}): {}; at {}",
                     m.vertex,
                     edges.vertices.len(),
-                    m.error
+                    m.vertex / 4,
+                    m.error,
+                    view.describe()
                 ));
             }
             s.merge(EdgeStats {
@@ -526,7 +605,7 @@ pub fn edge_property(
                 &json!({
                     "check": cfg.name,
                     "adapter": failures::adapter(&capture.gpu().info),
-                    "view": format!("{view:?}"),
+                    "view": view.to_json(),
                     "model_index": view.model % models.meshes.len(),
                     "error": message.to_string(),
                 }),
@@ -535,11 +614,13 @@ pub fn edge_property(
             Err(PropertyFailure {
                 message: message.to_string(),
                 record,
+                checked: stats.borrow().vertices as u64,
             })
         }
         Err(TestError::Abort(message)) => Err(PropertyFailure {
             message: message.to_string(),
             record: None,
+            checked: stats.borrow().vertices as u64,
         }),
     }
 }
@@ -594,9 +675,21 @@ pub fn fragment_property(
     let result = runner(cfg).run(&strategy, |(view, l, u, artsy, choice, seed)| {
         let (check, ..) = render(&view, l, &u, artsy, choice, seed).map_err(TestCaseError::fail)?;
         if let Some(p) = check.mismatches.first() {
+            // artrender's WGSL exposes its decisions; the course's GLSL files do not.
+            let file = match (capture.outline_decisions(), artsy) {
+                (true, false) => "fs_phong (phong.wgsl)",
+                (true, true) => "fs_artsy (artsy.wgsl)",
+                (false, false) => "phong.frag",
+                (false, true) => "artsy.frag",
+            };
             return Err(TestCaseError::fail(format!(
-                "pixel ({}, {}) of {}: {:?}",
-                p.x, p.y, check.covered, p.mismatch
+                "{file}: pixel ({}, {}), one of {} covered: {}; at {}, the light at {} in world space",
+                p.x,
+                p.y,
+                check.covered,
+                p.mismatch,
+                view.describe(),
+                vector(&[l.0, l.1, l.2])
             )));
         }
         pixels.set(pixels.get() + check.covered as u64);
@@ -620,7 +713,7 @@ pub fn fragment_property(
                     "check": cfg.name,
                     "adapter": failures::adapter(&gpu.info),
                     "sub_texel_bits": bits,
-                    "view": format!("{view:?}"),
+                    "view": view.to_json(),
                     "light": [l.0, l.1, l.2],
                     "style": if artsy { "artsy" } else { "phong" },
                     "ramps": { "choice": choice % 4, "seed": seed },
@@ -633,11 +726,13 @@ pub fn fragment_property(
             Err(PropertyFailure {
                 message: message.to_string(),
                 record,
+                checked: pixels.get(),
             })
         }
         Err(TestError::Abort(message)) => Err(PropertyFailure {
             message: message.to_string(),
             record: None,
+            checked: pixels.get(),
         }),
     }
 }

@@ -205,6 +205,136 @@ pub struct ShadingMismatch {
     pub unwritten: bool,
 }
 
+/// A number for people: four significant digits, in scientific notation where large or tiny.
+pub fn number(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "infinity" } else { "-infinity" }.into();
+    }
+    let a = x.abs();
+    if x == 0.0 || (1e-4..1e6).contains(&a) {
+        let text = format!("{x:.4}");
+        let text = text.trim_end_matches('0').trim_end_matches('.');
+        if text == "-0" {
+            "0".into()
+        } else {
+            text.into()
+        }
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// A vector for people: `(x, y, z)`.
+pub fn vector(v: &[f32]) -> String {
+    let parts: Vec<String> = v.iter().map(|c| number(f64::from(*c))).collect();
+    format!("({})", parts.join(", "))
+}
+
+/// The quantity an output of `k_shading` is, in words: `phong.r` is "the Phong colour's red
+/// channel".
+pub fn quantity(field: &str) -> String {
+    let channel = |c: &str| {
+        match c {
+            "r" => "red",
+            "g" => "green",
+            "b" => "blue",
+            other => other,
+        }
+        .to_string()
+    };
+    match field.split_once('.') {
+        Some(("phong", c)) => format!("the Phong colour's {} channel", channel(c)),
+        Some(("artsy", c)) => format!("the artsy colour's {} channel", channel(c)),
+        _ => match field {
+            "n_dot_l" => "n·l",
+            "h_dot_n" => "h·n",
+            "specular" => "the specular intensity max(h·n, 0)^s",
+            "diffuse_coord" => "the diffuse ramp coordinate 0.5·(n·l) + 0.5",
+            "specular_coord" => "the specular ramp coordinate",
+            other => other,
+        }
+        .to_string(),
+    }
+}
+
+/// The WGSL function (and its file) that computes an output of `k_shading`.
+pub fn wgsl_function(field: &str) -> &'static str {
+    match field.split_once('.').map_or(field, |(f, _)| f) {
+        "n_dot_l" | "h_dot_n" => "lighting_terms (blinn_phong.wgsl)",
+        "specular" => "specular_intensity (blinn_phong.wgsl)",
+        "diffuse_coord" => "diffuse_ramp_coord (ramp.wgsl)",
+        "specular_coord" => "specular_ramp_coord (ramp.wgsl)",
+        "phong" => "blinn_phong (blinn_phong.wgsl)",
+        _ => "artsy (ramp.wgsl)",
+    }
+}
+
+impl std::fmt::Display for ShadingMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = quantity(&self.field);
+        if self.unwritten {
+            return write!(f, "{what} was never written");
+        }
+        let outside = if self.ulps.is_finite() {
+            format!("{} ULP outside", number(self.ulps))
+        } else {
+            "NaN is never allowed".to_string()
+        };
+        write!(
+            f,
+            "{what}: the GPU gave {}, the reference {}; allowed {} to {} ({outside})",
+            number(f64::from(self.gpu)),
+            number(f64::from(self.reference)),
+            number(self.interval.lo),
+            number(self.interval.hi),
+        )
+    }
+}
+
+/// A shading case's inputs in words: the point, normal and light in eye space, n·l and h·n,
+/// the ramp coordinates and the material.
+pub fn describe_case(case: &ShadingCase) -> String {
+    let m = &case.shading;
+    let r = reference_result(case, &Ramp::grey([0]), &Ramp::grey([0]));
+    let n = &case.normal_eye[..3];
+    let length = n.iter().map(|c| c * c).sum::<f32>().sqrt();
+    format!(
+        "position in eye space {}, normal in eye space {} (length {}), light in eye space {}; n·l = {}, h·n = {}; ramp coordinates {} (diffuse) and {} (specular); ka {}, kd {}, ks {}, Ia {}, Id {}, Is {}, s = {}",
+        vector(&case.position_eye[..3]),
+        vector(n),
+        number(f64::from(length)),
+        vector(&m.light_in_eye_space[..3]),
+        number(f64::from(r.n_dot_l)),
+        number(f64::from(r.h_dot_n)),
+        number(f64::from(r.diffuse_coord)),
+        number(f64::from(r.specular_coord)),
+        vector(&m.ka[..3]),
+        vector(&m.kd[..3]),
+        vector(&m.ks[..3]),
+        vector(&m.ia[..3]),
+        vector(&m.id[..3]),
+        vector(&m.is[..3]),
+        number(f64::from(m.shininess)),
+    )
+}
+
+/// A shading case as JSON with named fields.
+pub fn case_json(case: &ShadingCase) -> serde_json::Value {
+    let m = &case.shading;
+    let v3 = |v: &[f32; 4]| serde_json::json!([v[0], v[1], v[2]]);
+    serde_json::json!({
+        "position_in_eye_space": v3(&case.position_eye),
+        "normal_in_eye_space": v3(&case.normal_eye),
+        "light_in_eye_space": v3(&m.light_in_eye_space),
+        "Ia": v3(&m.ia), "Id": v3(&m.id), "Is": v3(&m.is),
+        "ka": v3(&m.ka), "kd": v3(&m.kd), "ks": v3(&m.ks),
+        "s": m.shininess,
+    })
+}
+
 /// Which outputs of a [`ShadingResult`] the GPU wrote.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Observed {

@@ -1,0 +1,667 @@
+//! Diagnosis of a failing shader: which term is wrong, and which known slip explains it.
+//!
+//! After a check fails, the shader runs once more on a diagnostic batch: cases built to
+//! separate the terms of the colour (only ambient light, only diffuse with the light in front
+//! of or behind the surface, only specular with h·n above or below 0, n·l near 0, h·n near 1,
+//! the course's own material) and random cases; for outlines, random views of the built-in
+//! models. Each output is then held against the correct reference's bounds and against those of
+//! every slip of [`crate::reference::slips`] made in that file, alone and in pairs. A slip
+//! *explains* a file when every output lies within its bounds and some output lies outside the
+//! correct reference's: the evidence rule of the README's "Diagnosis".
+
+use glam::{Vec3, Vec4};
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::harness::capture::Capture;
+use crate::harness::properties::{Models, ShadingRunner, View};
+use crate::harness::shading::{make_case, Rng, UNIFORMS_PER_CASE};
+use crate::reference::blinn_phong as bp;
+use crate::reference::cases::{OutlineResult, ShadingCase};
+use crate::reference::edge_mesh::EdgeVertex;
+use crate::reference::interval::Interval;
+use crate::reference::ramp::Ramp;
+use crate::reference::scene::{Frame, Scene};
+use crate::reference::slips::{self, holds, Colours, Slip};
+
+/// What the diagnosis found for one file of the student's.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FileDiagnosis {
+    /// The file (`phong.frag`), or for WGSL the function's file and what it computes.
+    pub file: String,
+    /// `pass`, `fail` or `starter`.
+    pub verdict: &'static str,
+    /// The names of the slips that explain the file's outputs (one, or a pair), if any.
+    pub slips: Vec<&'static str>,
+    /// Other sets of slips that explain them equally well.
+    pub alternatives: Vec<Vec<&'static str>>,
+    /// One sentence for the student.
+    pub sentence: String,
+    /// What each term (or each part of the outline) does: "the diffuse term is right", ...
+    pub terms: Vec<String>,
+    /// The stem of the pictures of the course's scene drawn with the file (`course-stage2-phong`:
+    /// `-gpu.png`, `-reference.png`, `-mask.png`, `-heat.png` in the report's failure folder).
+    pub pictures: Option<String>,
+}
+
+/// The cases of the diagnostic batch, each tagged with what it isolates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Group {
+    Random,
+    AmbientOnly,
+    DiffuseInFront,
+    DiffuseBehind,
+    SpecularAbove,
+    SpecularBelow,
+    Grazing,
+    Highlight,
+    CourseScene,
+}
+
+const PER_GROUP: usize = 256;
+
+/// Smooth, strictly increasing and different colour ramps, so that every coordinate mistake and
+/// an exchange of the two moves the colour looked up.
+pub fn diagnostic_ramps() -> (Ramp, Ramp) {
+    let ramp = |powers: [f32; 3]| {
+        Ramp::new(
+            (0..256)
+                .map(|i| {
+                    let x = i as f32 / 255.0;
+                    let c = powers.map(|p| (x.powf(p) * 255.0).round() as u8);
+                    [c[0], c[1], c[2], 255]
+                })
+                .collect(),
+        )
+    };
+    (ramp([0.6, 0.9, 1.3]), ramp([2.0, 1.5, 3.0]))
+}
+
+/// The diagnostic shading cases.
+fn shading_cases(seed: u64) -> Vec<(Group, ShadingCase)> {
+    let mut rng = Rng::new(seed ^ 0xD1A6_0515);
+    let mut out = Vec::new();
+    let course = Scene::course_default().shading();
+    let terms = |c: &ShadingCase| {
+        let v = |a: [f32; 4]| Vec3::new(a[0], a[1], a[2]);
+        bp::lighting_terms(
+            v(c.position_eye),
+            v(c.normal_eye),
+            v(c.shading.light_in_eye_space),
+        )
+    };
+    let groups = [
+        Group::Random,
+        Group::AmbientOnly,
+        Group::DiffuseInFront,
+        Group::DiffuseBehind,
+        Group::SpecularAbove,
+        Group::SpecularBelow,
+        Group::Grazing,
+        Group::Highlight,
+        Group::CourseScene,
+    ];
+    for group in groups {
+        let mut made = 0;
+        let mut tries = 0;
+        while made < PER_GROUP && tries < PER_GROUP * 50 {
+            tries += 1;
+            let mut u = [0.0f32; UNIFORMS_PER_CASE];
+            for x in &mut u {
+                *x = rng.unit();
+            }
+            // Normals: a random direction, grazing the light, or near the half vector.
+            u[6] = match group {
+                Group::Grazing => 0.6,
+                Group::Highlight => 0.9,
+                Group::SpecularAbove => 0.75 + 0.25 * u[6],
+                _ => 0.5 * u[6],
+            };
+            // Materials away from 0, so every term shows.
+            for x in &mut u[11..29] {
+                *x = 0.2 + 0.8 * *x;
+            }
+            // Exponents from 1 to 100: above that the highlight is a needle no case hits.
+            u[29] *= 0.66;
+            let mut c = make_case(&u);
+            let zero = [0.0, 0.0, 0.0, 1.0];
+            let t = terms(&c);
+            let keep = match group {
+                Group::AmbientOnly => {
+                    c.shading.kd = zero;
+                    c.shading.ks = zero;
+                    true
+                }
+                Group::DiffuseInFront | Group::DiffuseBehind => {
+                    c.shading.ka = zero;
+                    c.shading.ks = zero;
+                    (t.n_dot_l > 0.05) == (group == Group::DiffuseInFront) && t.n_dot_l.abs() > 0.05
+                }
+                Group::SpecularAbove | Group::SpecularBelow => {
+                    c.shading.ka = zero;
+                    c.shading.kd = zero;
+                    (t.h_dot_n > 0.05) == (group == Group::SpecularAbove) && t.h_dot_n.abs() > 0.05
+                }
+                Group::CourseScene => {
+                    let light = c.shading.light_in_eye_space;
+                    c.shading = course;
+                    c.shading.light_in_eye_space = light;
+                    true
+                }
+                _ => true,
+            };
+            if keep {
+                out.push((group, c));
+                made += 1;
+            }
+        }
+    }
+    out
+}
+
+/// Which colour a file computes.
+#[derive(Clone, Copy)]
+enum Output {
+    Phong,
+    Artsy,
+}
+
+impl Output {
+    fn of(self, c: &Colours) -> [Interval; 3] {
+        match self {
+            Output::Phong => c.phong,
+            Output::Artsy => c.artsy,
+        }
+    }
+}
+
+/// Per-case bounds of one slip set, computed once for both outputs.
+struct Bounded {
+    colours: Vec<Colours>,
+}
+
+fn bounded(cases: &[(Group, ShadingCase)], d: &Ramp, s: &Ramp, bits: u32, set: &[Slip]) -> Bounded {
+    Bounded {
+        colours: cases
+            .iter()
+            .map(|(_, c)| slips::shade(c, d, s, bits, set))
+            .collect(),
+    }
+}
+
+/// Whether every GPU colour of `output` lies within `b`'s bounds.
+fn consistent(b: &Bounded, gpu: &[[f32; 3]], output: Output) -> bool {
+    b.colours
+        .iter()
+        .zip(gpu)
+        .all(|(c, g)| (0..3).all(|k| holds(output.of(c)[k], g[k])))
+}
+
+/// The slip sets (single slips first, pairs where none alone) that explain `gpu`.
+fn explaining<F: Fn(&[Slip]) -> bool>(candidates: &[Slip], explains: F) -> Vec<Vec<Slip>> {
+    let singles: Vec<Vec<Slip>> = candidates
+        .iter()
+        .filter(|s| explains(&[**s]))
+        .map(|s| vec![*s])
+        .collect();
+    if !singles.is_empty() {
+        return singles;
+    }
+    let mut pairs = Vec::new();
+    for (i, a) in candidates.iter().enumerate() {
+        for b in &candidates[i + 1..] {
+            if explains(&[*a, *b]) {
+                pairs.push(vec![*a, *b]);
+            }
+        }
+    }
+    pairs
+}
+
+/// The sentence and slips of a diagnosis from the explaining sets.
+fn conclude(file: &str, sets: &[Vec<Slip>]) -> (Vec<&'static str>, Vec<Vec<&'static str>>, String) {
+    let names = |set: &Vec<Slip>| set.iter().map(|s| s.name()).collect::<Vec<_>>();
+    match sets.first() {
+        None => (
+            Vec::new(),
+            Vec::new(),
+            format!(
+                "{file} computes something that none of the known slips explains (alone or in pairs); see the terms below and the failing case"
+            ),
+        ),
+        Some(first) => {
+            let sentence = first
+                .iter()
+                .map(|s| s.info().sentence)
+                .collect::<Vec<_>>()
+                .join("; and ");
+            (
+                names(first),
+                sets[1..].iter().map(names).collect(),
+                format!("{file}: {sentence}"),
+            )
+        }
+    }
+}
+
+/// Says, for each group of isolating cases, whether the output was right there.
+fn term_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
+    let failed = |g: Group| {
+        let mut n = 0;
+        let mut bad = 0;
+        for ((group, _), good) in cases.iter().zip(ok) {
+            if *group == g {
+                n += 1;
+                bad += usize::from(!good);
+            }
+        }
+        (bad, n)
+    };
+    let verdict = |name: &str, parts: &[(Group, &str)]| {
+        let wrong: Vec<&str> = parts
+            .iter()
+            .filter(|(g, _)| failed(*g).0 > 0)
+            .map(|(_, where_)| *where_)
+            .collect();
+        if wrong.is_empty() {
+            format!("the {name} term is right")
+        } else if wrong.len() == parts.len() {
+            format!("the {name} term is wrong everywhere")
+        } else {
+            format!(
+                "the {name} term is wrong wherever {}",
+                wrong.join(" and wherever ")
+            )
+        }
+    };
+    let mut lines = vec![
+        verdict("ambient", &[(Group::AmbientOnly, "there is ambient light")]),
+        verdict(
+            "diffuse",
+            &[
+                (Group::DiffuseInFront, "n·l > 0"),
+                (Group::DiffuseBehind, "n·l < 0"),
+            ],
+        ),
+        verdict(
+            "specular",
+            &[
+                (Group::SpecularAbove, "h·n > 0"),
+                (Group::SpecularBelow, "h·n < 0"),
+            ],
+        ),
+    ];
+    for (g, what) in [
+        (
+            Group::Grazing,
+            "where the light grazes the surface (n·l near 0)",
+        ),
+        (
+            Group::Highlight,
+            "at the centre of the highlight (h·n near 1)",
+        ),
+        (Group::CourseScene, "with the course's material and light"),
+    ] {
+        let (bad, n) = failed(g);
+        lines.push(if bad == 0 {
+            format!("right {what} ({n} cases)")
+        } else {
+            format!("wrong {what} ({bad} of {n} cases)")
+        });
+    }
+    lines
+}
+
+/// Diagnoses the fragment shaders `shader` runs (a student's phong.frag and artsy.frag, or
+/// artrender's WGSL functions): one [`FileDiagnosis`] per colour. `files` names the files of the
+/// two colours as the user knows them.
+pub fn diagnose_shading(
+    shader: ShadingRunner<'_>,
+    bits: u32,
+    seed: u64,
+    files: [&str; 2],
+) -> Result<Vec<FileDiagnosis>> {
+    let cases = shading_cases(seed);
+    let (d, s) = diagnostic_ramps();
+    let plain: Vec<ShadingCase> = cases.iter().map(|(_, c)| *c).collect();
+    let results = shader.run_shading(&plain, &d, &s)?;
+    let correct = bounded(&cases, &d, &s, bits, &[]);
+    let mut out = Vec::new();
+    for (output, file) in [(Output::Phong, files[0]), (Output::Artsy, files[1])] {
+        let gpu: Vec<[f32; 3]> = results
+            .iter()
+            .map(|r| {
+                let c = match output {
+                    Output::Phong => r.phong,
+                    Output::Artsy => r.artsy,
+                };
+                [c[0], c[1], c[2]]
+            })
+            .collect();
+        let ok: Vec<bool> = correct
+            .colours
+            .iter()
+            .zip(&gpu)
+            .map(|(c, g)| (0..3).all(|k| holds(output.of(c)[k], g[k])))
+            .collect();
+        if ok.iter().all(|g| *g) {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "pass",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!("{file}: right on every diagnostic case"),
+                terms: Vec::new(),
+                pictures: None,
+            });
+            continue;
+        }
+        // The starter writes one colour whatever the inputs.
+        if gpu.windows(2).all(|w| w[0] == w[1]) {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "starter",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!(
+                    "{file} writes the same colour everywhere, whatever the light and material: it looks like the unmodified starter file"
+                ),
+                terms: Vec::new(),
+                pictures: None,
+            });
+            continue;
+        }
+        let course_file = match output {
+            Output::Phong => "phong.frag",
+            Output::Artsy => "artsy.frag",
+        };
+        let candidates = slips::slips_of(course_file);
+        let sets = explaining(&candidates, |set| {
+            consistent(&bounded(&cases, &d, &s, bits, set), &gpu, output)
+        });
+        let (slips, alternatives, sentence) = conclude(file, &sets);
+        out.push(FileDiagnosis {
+            file: file.to_string(),
+            verdict: "fail",
+            slips,
+            alternatives,
+            sentence,
+            terms: term_lines(&cases, &ok),
+            pictures: None,
+        });
+    }
+    Ok(out)
+}
+
+/// Views of the outline diagnosis: random orbits, distances, fields of view, model transforms
+/// (non-uniform scale, so the normal matrix differs from the model-view matrix) and thicknesses.
+fn outline_views(seed: u64, models: usize) -> Vec<View> {
+    let mut rng = Rng::new(seed ^ 0x0071_11E5);
+    let mut r = |lo: f32, hi: f32| lo + (hi - lo) * rng.unit();
+    (0..12)
+        .map(|k| View {
+            model: k % models,
+            yaw: r(-180.0, 180.0),
+            pitch: r(-80.0, 80.0),
+            distance: r(2.5, 6.0),
+            fovy: r(20.0, 60.0),
+            scale: [r(0.5, 1.8), r(0.5, 1.8), r(0.5, 1.8)],
+            rotation: (
+                [r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)],
+                r(0.0, std::f32::consts::TAU),
+            ),
+            translation: [r(-0.3, 0.3), r(-0.3, 0.3), r(-0.3, 0.3)],
+            thickness: r(0.005, 0.05),
+        })
+        .collect()
+}
+
+/// One vertex of the outline diagnosis: its frame, its edge vertex and the GPU's clip position.
+struct OutlineSample {
+    frame: usize,
+    vertex: EdgeVertex,
+    clip: [f32; 4],
+}
+
+fn clip_holds(bounds: Option<[Interval; 4]>, clip: [f32; 4]) -> bool {
+    match bounds {
+        // The decision may go either way: nothing to hold against.
+        None => true,
+        Some(b) => (0..4).all(|k| holds(b[k], clip[k])),
+    }
+}
+
+/// Diagnoses the outline vertex stage (`file`, the user's name for it) on random views of
+/// `models`, through the real vertex stage `capture` runs.
+pub fn diagnose_outline(
+    capture: &Capture,
+    models: &Models,
+    seed: u64,
+    file: &str,
+) -> Result<FileDiagnosis> {
+    const W: u32 = 64;
+    const H: u32 = 48;
+    let views = outline_views(seed, models.len());
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut samples = Vec::new();
+    for view in &views {
+        let (_, edges, gpu_model) = models.get(view.model % models.len());
+        let scene = view.scene();
+        let frame = scene.frame(W as f32 / H as f32);
+        let results: Vec<OutlineResult> = capture.outline(gpu_model, &scene, W, H)?;
+        // Every fourth quad keeps the batch small; the displaced corners are the ones that tell.
+        for (quad, res) in edges.vertices.chunks(4).zip(results.chunks(4)).step_by(3) {
+            for (v, r) in quad.iter().zip(res) {
+                if v.normal != [0.0; 3] {
+                    samples.push(OutlineSample {
+                        frame: frames.len(),
+                        vertex: *v,
+                        clip: r.clip,
+                    });
+                }
+            }
+        }
+        frames.push(frame);
+    }
+    let holds_for = |set: &[Slip], s: &OutlineSample| {
+        clip_holds(
+            slips::outline_clip(&frames[s.frame], &s.vertex, set),
+            s.clip,
+        )
+    };
+    let ok: Vec<bool> = samples.iter().map(|s| holds_for(&[], s)).collect();
+    if ok.iter().all(|g| *g) {
+        return Ok(FileDiagnosis {
+            file: file.to_string(),
+            verdict: "pass",
+            slips: Vec::new(),
+            alternatives: Vec::new(),
+            sentence: format!("{file}: right on every diagnostic vertex"),
+            terms: Vec::new(),
+            pictures: None,
+        });
+    }
+    let candidates: Vec<Slip> = slips::slips_of("outline.vert");
+    let sets = explaining(&candidates, |set| samples.iter().all(|s| holds_for(set, s)));
+    let starter = sets
+        .first()
+        .is_some_and(|s| s == &[Slip::NoVertexDisplaced]);
+    let (slips, alternatives, sentence) = conclude(file, &sets);
+    Ok(FileDiagnosis {
+        file: file.to_string(),
+        verdict: if starter { "starter" } else { "fail" },
+        slips,
+        alternatives,
+        sentence,
+        terms: outline_terms(&frames, &samples),
+        pictures: None,
+    })
+}
+
+/// The silhouette decision, and for vertices both sides displace, the move backed out into
+/// object space: its length against thickness and its angle to the vertex normal.
+fn outline_terms(frames: &[Frame], samples: &[OutlineSample]) -> Vec<String> {
+    let still = [Slip::NoVertexDisplaced];
+    let (mut on, mut on_moved, mut off, mut off_moved) = (0, 0, 0, 0);
+    let mut lengths = Vec::new();
+    let mut angles = Vec::new();
+    for s in samples {
+        let frame = &frames[s.frame];
+        let Some(correct) = slips::outline_clip(frame, &s.vertex, &[]) else {
+            continue;
+        };
+        let Some(stay) = slips::outline_clip(frame, &s.vertex, &still) else {
+            continue;
+        };
+        let stays_put = clip_holds(Some(stay), s.clip);
+        let reference_moves = !(0..4).all(|k| correct[k] == stay[k]);
+        if reference_moves {
+            on += 1;
+            on_moved += usize::from(!stays_put);
+            if !stays_put {
+                // Back into object space through the inverse of proj · model_view.
+                let t = frame.transforms();
+                let m = (t.proj * t.model_view).inverse();
+                let p = m * Vec4::from(s.clip);
+                if p.w.abs() > 1e-6 {
+                    let moved = p.truncate() / p.w - Vec3::from(s.vertex.position);
+                    let n = Vec3::from(s.vertex.normal);
+                    lengths.push(moved.length() / (frame.thickness * n.length()));
+                    angles.push(moved.angle_between(n).to_degrees());
+                }
+            }
+        } else {
+            off += 1;
+            off_moved += usize::from(!stays_put);
+        }
+    }
+    let median = |v: &mut Vec<f32>| {
+        v.sort_by(f32::total_cmp);
+        v.get(v.len() / 2).copied()
+    };
+    let mut lines = vec![if on_moved == on && off_moved == 0 {
+        format!(
+            "the silhouette decision is right: {on} silhouette vertices moved, {off} others stayed"
+        )
+    } else {
+        format!(
+                "the silhouette decision is wrong: {on_moved} of {on} silhouette vertices moved, and {off_moved} of {off} vertices off the silhouette moved too"
+            )
+    }];
+    if let (Some(length), Some(angle)) = (median(&mut lengths), median(&mut angles)) {
+        lines.push(format!(
+            "a moved silhouette vertex, seen back in object space, moves {length:.2} × thickness (1 is right), {angle:.1}° from its normal (0 is right; median of {})",
+            lengths.len()
+        ));
+    }
+    lines
+}
+
+/// Diagnoses the surface vertex stages (`files`: the user's names for phong.vert and
+/// artsy.vert) from whole frames: random views of `models` with a non-uniformly scaled model,
+/// drawn with the shaders under test, and judged by the reference rasterizer with the correct
+/// matrices and with those each slip of the vertex stage puts in their place
+/// ([`slips::surface_frame`]). Only where the fragment shader of the same pipeline was found
+/// right (`fragment_right`), since a wrong fragment stage shows in these frames too.
+pub fn diagnose_surface(
+    renderer: &crate::gpu::render::Renderer,
+    models: &Models,
+    seed: u64,
+    files: [&str; 2],
+    fragment_right: [bool; 2],
+) -> Result<Vec<FileDiagnosis>> {
+    use crate::assets::ramps::{resolve_ramp, RampRole};
+    use crate::gpu::render::{FrameRequest, Style};
+    use crate::harness::frames::{verify_frame_as, FrameSpec, Precision};
+    const W: u32 = 128;
+    const H: u32 = 96;
+    let mut views = outline_views(seed ^ 0x5EED, models.len());
+    views.truncate(6);
+    let precision = Precision::of(&renderer.gpu.info);
+    let d = resolve_ramp(RampRole::Diffuse, "standard")?;
+    let s = resolve_ramp(RampRole::Specular, "standard")?;
+    let ramps = renderer.upload_ramps(&d, &s);
+    let mut out = Vec::new();
+    for ((file, style), right) in files
+        .into_iter()
+        .zip([Style::Phong, Style::Artsy])
+        .zip(fragment_right)
+    {
+        if !right {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "unjudged",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!(
+                    "{file} was not judged on its own: whole frames show it only together with the fragment shader of its pipeline, which is wrong; mend that first"
+                ),
+                terms: Vec::new(),
+                pictures: None,
+            });
+            continue;
+        }
+        // Pixels failed by the correct reference and by each slip set, over every view.
+        let candidates = slips::slips_of("phong.vert");
+        let mut frames = Vec::new();
+        for view in &views {
+            let (mesh, edges, gpu_model) = models.get(view.model % models.len());
+            let scene = view.scene();
+            let image = renderer.render(
+                gpu_model,
+                &ramps,
+                &FrameRequest {
+                    style,
+                    outline: false,
+                    width: W,
+                    height: H,
+                    scene: &scene,
+                },
+            )?;
+            frames.push((mesh, edges, scene, image));
+        }
+        let failed = |set: &[Slip]| {
+            frames.iter().any(|(mesh, edges, scene, image)| {
+                let spec = FrameSpec {
+                    mesh,
+                    edges,
+                    scene,
+                    style,
+                    outline: false,
+                    diffuse: &d,
+                    specular: &s,
+                    width: W,
+                    height: H,
+                };
+                let frame = slips::surface_frame(&scene.frame(W as f32 / H as f32), set);
+                !verify_frame_as(image, &spec, &frame, precision).passed()
+            })
+        };
+        if !failed(&[]) {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "pass",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!("{file}: right on every diagnostic frame"),
+                terms: Vec::new(),
+                pictures: None,
+            });
+            continue;
+        }
+        let sets = explaining(&candidates, |set| !failed(set));
+        let (slips, alternatives, sentence) = conclude(file, &sets);
+        out.push(FileDiagnosis {
+            file: file.to_string(),
+            verdict: "fail",
+            slips,
+            alternatives,
+            sentence,
+            terms: vec![format!(
+                "whole frames drawn with it differ from the reference's, while its fragment shader is right on every diagnostic case: the position or normal it passes on is wrong"
+            )],
+            pictures: None,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,143 @@
+//! The summary of a `verify` run as data: what ran, what failed, and the diagnosis. `verify`
+//! produces it; the report, the terminal table and `--json` each render it.
+
+use std::path::PathBuf;
+
+use serde_json::Value;
+
+use crate::gpu::program::ShaderSet;
+use crate::harness::diagnose::FileDiagnosis;
+
+/// Which files of the shader interface a run used from the user, and which stayed built in.
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct ShaderFiles {
+    /// The user's files, as their paths were given.
+    pub yours: Vec<String>,
+    /// The interface's files that stayed built in, by name.
+    pub built_in: Vec<String>,
+    /// Files of the user's folder that were not read (they are not part of the interface).
+    pub ignored: Vec<String>,
+}
+
+impl ShaderFiles {
+    /// The files of `set`.
+    pub fn of(set: &ShaderSet) -> ShaderFiles {
+        use crate::glsl::GlslFile;
+        use crate::gpu::shaders::ShaderFile;
+        match set {
+            ShaderSet::Wgsl(sources) => {
+                let user = sources.user_files();
+                ShaderFiles {
+                    yours: user.iter().map(|(_, p)| p.display().to_string()).collect(),
+                    built_in: ShaderFile::ALL
+                        .into_iter()
+                        .filter(|f| !user.iter().any(|(u, _)| u == f))
+                        .map(|f| f.file_name().to_string())
+                        .collect(),
+                    ignored: sources
+                        .ignored()
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect(),
+                }
+            }
+            ShaderSet::Glsl(sources) => ShaderFiles {
+                yours: GlslFile::ALL.map(|f| sources.origin(f)).to_vec(),
+                ..ShaderFiles::default()
+            },
+        }
+    }
+
+    /// One line for people: whose files were used.
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if !self.yours.is_empty() {
+            parts.push(format!("yours: {}", self.yours.join(", ")));
+        }
+        if !self.built_in.is_empty() {
+            let all = crate::gpu::shaders::ShaderFile::ALL.len();
+            parts.push(if self.built_in.len() == all {
+                format!("all {all} built in")
+            } else {
+                format!("built in: {}", self.built_in.join(", "))
+            });
+        }
+        if !self.ignored.is_empty() {
+            parts.push(format!("not read: {}", self.ignored.join(", ")));
+        }
+        parts.join("; ")
+    }
+}
+
+/// One check's outcome.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CheckSummary {
+    /// The check's name.
+    pub name: String,
+    /// What was checked ("samples", "pixels", "edge-quad vertices").
+    pub unit: String,
+    /// How many of them.
+    pub checked: u64,
+    /// Failing properties (0 or 1: a property stops at its first failure and shrinks it).
+    pub failures: u64,
+    /// Ambiguous results, accepted either way.
+    pub ambiguous: u64,
+    /// The failure message, if any.
+    pub message: Option<String>,
+    /// The failure record, if any.
+    pub record: Option<PathBuf>,
+    /// The failure record's contents: the file and quantity, the inputs by name, what the
+    /// shader produced, the reference, the interval allowed and the distance in ULP.
+    pub failure: Option<Value>,
+    /// Seconds taken.
+    pub seconds: f64,
+}
+
+/// The whole run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Summary {
+    /// False until every check has run.
+    pub complete: bool,
+    /// Whether every check that ran passed.
+    pub passed: bool,
+    /// The adapter.
+    pub adapter: Value,
+    /// The seed.
+    pub seed: u64,
+    /// `--cases`.
+    pub cases: u32,
+    /// Where the shaders came from.
+    pub shaders: String,
+    /// Which files of the shader interface were the user's and which stayed built in.
+    pub shader_files: ShaderFiles,
+    /// The models.
+    pub models: Vec<String>,
+    /// The checks, in order.
+    pub checks: Vec<CheckSummary>,
+    /// The checks that have not run (yet, or at all when the run stopped).
+    pub not_run: Vec<String>,
+    /// After a failure, what the diagnosis found for each file (see [`crate::harness::diagnose`]).
+    pub diagnosis: Vec<FileDiagnosis>,
+}
+
+impl Summary {
+    /// The summary of a run that has not started its checks: incomplete, adapter unknown.
+    pub fn empty(seed: u64, cases: u32) -> Summary {
+        Summary {
+            complete: false,
+            passed: true,
+            adapter: Value::Null,
+            seed,
+            cases,
+            shaders: String::new(),
+            shader_files: ShaderFiles::default(),
+            models: Vec::new(),
+            checks: Vec::new(),
+            not_run: crate::verify::CASE_SCALES
+                .iter()
+                .map(|(n, _, _)| n.to_string())
+                .collect(),
+            diagnosis: Vec::new(),
+        }
+    }
+}
