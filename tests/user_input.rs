@@ -397,3 +397,33 @@ fn the_edges_table_prints_names_as_written() {
         assert!(!stdout.contains('"'), "{stdout}");
     }
 }
+
+#[test]
+fn headless_commands_print_nothing_that_is_not_artrenders() {
+    for backend in backends() {
+        let dir = temp_dir(&format!("quiet-{backend}"));
+        let png = dir.join("x.png");
+        let run = |args: &[&str]| {
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_artrender"))
+                .args(args)
+                .env_remove("XDG_RUNTIME_DIR")
+                .env_remove("WAYLAND_DISPLAY")
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+            assert_eq!(out.status.code(), Some(0), "{backend}: {stderr}");
+            stderr
+        };
+        let p = png.to_str().unwrap();
+        let size = ["--width", "32", "--height", "24"];
+        let mut render = vec!["render", "--backend", backend, "-o", p];
+        render.extend(size);
+        assert_eq!(
+            run(&render),
+            "",
+            "{backend}: render's stderr should be empty"
+        );
+        let stderr = run(&["edges", "--model", "cube", "--backend", backend]);
+        assert_eq!(stderr, "", "{backend}: edges' stderr should be empty");
+    }
+}

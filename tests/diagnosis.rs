@@ -1,0 +1,260 @@
+//! The diagnosis names the slip: every slip of the catalogue has a GLSL variant of the exported
+//! solution with exactly that mistake, and `verify --glsl` must fail it and name that slip (and
+//! only it) for that file, and nothing for the files left correct. The WGSL wrong variants are
+//! diagnosed as their slips too, and the correct shaders get no diagnosis at all.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use artrender::reference::slips::CATALOGUE;
+use common::cli::{artrender, backends, edit_file, temp_dir, verify};
+use serde_json::Value;
+
+/// (slip, file, from, to): the exported solution's `file` with `from` replaced by `to`.
+const GLSL_VARIANTS: &[(&str, &str, &str, &str)] = &[
+    ("normal-not-normalised", "phong.frag", "vec3 n = normalize(normal_in_eye_space);", "vec3 n = normal_in_eye_space;"),
+    ("light-not-from-point", "phong.frag", "vec3 l = normalize(light_in_eye_space - position_in_eye_space);", "vec3 l = normalize(light_in_eye_space);"),
+    ("view-vector-reversed", "phong.frag", "vec3 v = normalize(-position_in_eye_space);", "vec3 v = normalize(position_in_eye_space);"),
+    ("half-vector-from-one", "phong.frag", "vec3 h = normalize(l + v);", "vec3 h = normalize(1 + v);"),
+    ("half-vector-not-normalised", "phong.frag", "vec3 h = normalize(l + v);", "vec3 h = l + v;"),
+    ("reflection-instead-of-half-vector", "phong.frag", "float x = max(dot(h, n), 0.0);", "float x = max(dot(reflect(-l, n), v), 0.0);"),
+    ("specular-base-unclamped", "phong.frag", "float x = max(dot(h, n), 0.0);", "float x = dot(h, n);"),
+    ("exponent-missing", "phong.frag", "pow(x, s)", "x"),
+    ("diffuse-unclamped", "phong.frag", "float diffuse = max(dot(n, l), 0.0);", "float diffuse = dot(n, l);"),
+    ("specular-without-ks-is", "phong.frag", "ks.rgb * Is.rgb * specular", "vec3(specular)"),
+    ("diffuse-without-kd-id", "phong.frag", "kd.rgb * Id.rgb * diffuse", "vec3(diffuse)"),
+    ("ambient-missing", "phong.frag", "ka.rgb * Ia.rgb + ", ""),
+    ("ka-kd-exchanged", "phong.frag", "ka.rgb * Ia.rgb + kd.rgb * Id.rgb", "kd.rgb * Ia.rgb + ka.rgb * Id.rgb"),
+    ("ia-id-exchanged", "phong.frag", "ka.rgb * Ia.rgb + kd.rgb * Id.rgb", "ka.rgb * Id.rgb + kd.rgb * Ia.rgb"),
+    ("diffuse-coord-not-rescaled", "artsy.frag", "vec2(0.5 * dot(n, l) + 0.5, 0.5)", "vec2(dot(n, l), 0.5)"),
+    ("diffuse-coord-clamped-first", "artsy.frag", "vec2(0.5 * dot(n, l) + 0.5, 0.5)", "vec2(0.5 * max(dot(n, l), 0.0) + 0.5, 0.5)"),
+    ("specular-coord-rescaled", "artsy.frag", "vec2(specular, 0.5)", "vec2(0.5 * specular + 0.5, 0.5)"),
+    ("ramps-exchanged", "artsy.frag", "vec3 d = texture(diffuse_ramp, vec2(0.5 * dot(n, l) + 0.5, 0.5)).rgb;\n    vec3 sp = texture(specular_ramp,", "vec3 d = texture(specular_ramp, vec2(0.5 * dot(n, l) + 0.5, 0.5)).rgb;\n    vec3 sp = texture(diffuse_ramp,"),
+    ("silhouette-in-object-space", "outline.vert", "bool silhouette = (dot(left, e) > 0.0) != (dot(right, e) > 0.0);", "bool silhouette = (dot(left_normal, -vertex) > 0.0) != (dot(right_normal, -vertex) > 0.0);"),
+    ("fixed-view-direction", "outline.vert", "vec3 e = -position_in_eye_space;", "vec3 e = vec3(0.0, 0.0, 1.0);"),
+    ("model-view-as-normal-matrix", "outline.vert", "vec3 left = (normal_matrix * vec4(left_normal, 0.0)).xyz;\n    vec3 right = (normal_matrix * vec4(right_normal, 0.0)).xyz;", "vec3 left = (model_view_matrix * vec4(left_normal, 0.0)).xyz;\n    vec3 right = (model_view_matrix * vec4(right_normal, 0.0)).xyz;"),
+    ("silhouette-test-inverted", "outline.vert", "!= (dot(right, e) > 0.0)", "== (dot(right, e) > 0.0)"),
+    ("displaced-in-eye-space", "outline.vert", "gl_Position = proj_matrix * (model_view_matrix * vec4(displaced, 1.0));", "vec4 p = model_view_matrix * vec4(vertex, 1.0);\n    if (silhouette) p.xyz += thickness * normal;\n    gl_Position = proj_matrix * p;"),
+    ("displaced-in-clip-space", "outline.vert", "gl_Position = proj_matrix * (model_view_matrix * vec4(displaced, 1.0));", "gl_Position = proj_matrix * (model_view_matrix * vec4(vertex, 1.0));\n    if (silhouette) gl_Position.xyz += thickness * normal;"),
+    ("eye-normal-on-object-vertex", "outline.vert", "vertex + thickness * normal", "vertex + thickness * (normal_matrix * vec4(normal, 0.0)).xyz"),
+    ("thickness-missing", "outline.vert", "vertex + thickness * normal", "vertex + normal"),
+    ("every-vertex-displaced", "outline.vert", "vec3 displaced = silhouette ? vertex + thickness * normal : vertex;", "vec3 displaced = vertex + thickness * normal;"),
+    ("surface-normals-through-model-view", "phong.vert", "normalize((normal_matrix * vec4(normal, 0.0)).xyz)", "normalize((model_view_matrix * vec4(normal, 0.0)).xyz)"),
+    ("no-vertex-displaced", "outline.vert", "vec3 displaced = silhouette ? vertex + thickness * normal : vertex;", "vec3 displaced = vertex;"),
+];
+
+/// The diagnosis of `file` in a summary.
+fn diagnosis_of<'a>(summary: &'a Value, file: &str) -> &'a Value {
+    summary["diagnosis"]
+        .as_array()
+        .expect("a diagnosis")
+        .iter()
+        .find(|d| d["file"] == file)
+        .unwrap_or_else(|| panic!("no diagnosis of {file}: {summary}"))
+}
+
+fn run(backend: &str, name: &str, flag: &str, dir: &Path) -> Value {
+    let report = temp_dir(&format!("diagnosis-report-{name}"));
+    let (out, s) = verify(
+        backend,
+        &report,
+        &["--cases", "10", "--seed", "9", flag, dir.to_str().unwrap()],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    s
+}
+
+#[test]
+fn every_slip_has_a_glsl_variant_diagnosed_as_it() {
+    let covered: BTreeSet<&str> = GLSL_VARIANTS.iter().map(|v| v.0).collect();
+    for row in CATALOGUE {
+        assert!(
+            covered.contains(row.name),
+            "no variant exercises {}",
+            row.name
+        );
+    }
+    for backend in backends() {
+        let mut wrong = Vec::new();
+        for (slip, file, from, to) in GLSL_VARIANTS {
+            let dir = temp_dir(&format!("diagnosis-{backend}-{slip}"));
+            assert!(
+                artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+                    .status
+                    .success()
+            );
+            edit_file(&dir, file, from, to);
+            let s = run(backend, slip, "--glsl", &dir);
+            let d = diagnosis_of(&s, file);
+            let named = d["slips"].clone();
+            eprintln!(
+                "{backend}: {slip} in {file}: {} {named}, alternatives {}",
+                d["verdict"], d["alternatives"]
+            );
+            let expected_verdict = if *slip == "no-vertex-displaced" {
+                "starter"
+            } else {
+                "fail"
+            };
+            if named != serde_json::json!([slip]) || d["verdict"] != expected_verdict {
+                wrong.push(format!("{slip} diagnosed as {named} ({})", d["verdict"]));
+            }
+            for other in [
+                "phong.frag",
+                "artsy.frag",
+                "outline.vert",
+                "phong.vert",
+                "artsy.vert",
+            ] {
+                if other != *file {
+                    assert_eq!(
+                        diagnosis_of(&s, other)["verdict"],
+                        "pass",
+                        "{slip}: {other}"
+                    );
+                }
+            }
+        }
+        assert!(wrong.is_empty(), "{backend}: {}", wrong.join("; "));
+    }
+}
+
+/// The WGSL wrong variants of `tests/verify.rs` and `tests/mutants.rs`: (slip, file, from, to,
+/// the diagnosed entry point).
+const WGSL_VARIANTS: &[(&str, &str, &str, &str, &str)] = &[
+    ("normal-not-normalised", "blinn_phong.wgsl", "let n = normalize(normal_eye);", "let n = normal_eye;", "fs_phong"),
+    ("diffuse-coord-not-rescaled", "ramp.wgsl", "return 0.5 * n_dot_l + 0.5;", "return n_dot_l;", "fs_artsy"),
+    ("specular-base-unclamped", "blinn_phong.wgsl", "let x = max(h_dot_n, 0.0);", "let x = h_dot_n;", "fs_phong"),
+    ("silhouette-in-object-space", "silhouette.wgsl", "let silhouette = is_silhouette(position_eye, eye_normal(frame.normal_matrix, left_normal), eye_normal(frame.normal_matrix, right_normal));", "let silhouette = is_silhouette(position, left_normal, right_normal);", "vs_outline"),
+    ("displaced-in-eye-space", "silhouette.wgsl", "return OutlineVertex(frame.proj * (frame.model_view * vec4f(displaced, 1.0)), displaced, silhouette);", "let eye = outline_displace(position_eye, normal, silhouette, frame.thickness);\n    return OutlineVertex(frame.proj * vec4f(eye, 1.0), displaced, silhouette);", "vs_outline"),
+    ("model-view-as-normal-matrix", "silhouette.wgsl", "eye_normal(frame.normal_matrix, left_normal), eye_normal(frame.normal_matrix, right_normal)", "eye_normal(frame.model_view, left_normal), eye_normal(frame.model_view, right_normal)", "vs_outline"),
+];
+
+#[test]
+fn the_wgsl_wrong_variants_are_diagnosed_as_their_slips() {
+    for backend in backends() {
+        for (slip, file, from, to, entry) in WGSL_VARIANTS {
+            let dir = temp_dir(&format!("diagnosis-wgsl-{backend}-{slip}"));
+            let text = std::fs::read_to_string(Path::new("shaders").join(file)).unwrap();
+            assert!(text.contains(from), "{file} lacks {from:?}");
+            std::fs::write(dir.join(file), text.replace(from, to)).unwrap();
+            let s = run(backend, slip, "--shader", &dir);
+            let d = diagnosis_of(&s, entry);
+            assert_eq!(
+                d["slips"],
+                serde_json::json!([slip]),
+                "{backend}: {slip}: {d}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_passing_run_has_no_diagnosis() {
+    let dir = temp_dir("diagnosis-solution");
+    assert!(
+        artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let report = temp_dir("diagnosis-solution-report");
+    let (out, s) = verify(
+        backends()[0],
+        &report,
+        &[
+            "--cases",
+            "10",
+            "--seed",
+            "9",
+            "--glsl",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(s["diagnosis"], serde_json::json!([]));
+}
+
+/// Runs `verify --glsl` on the exported solution with `edits` made to `file` and returns that
+/// file's diagnosis.
+fn diagnose_edited(name: &str, file: &str, edits: &[(&str, &str)]) -> Value {
+    let dir = temp_dir(&format!("diagnosis-{name}"));
+    assert!(
+        artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+            .status
+            .success()
+    );
+    for (from, to) in edits {
+        edit_file(&dir, file, from, to);
+    }
+    let s = run(backends()[0], name, "--glsl", &dir);
+    diagnosis_of(&s, file).clone()
+}
+
+#[test]
+fn two_slips_in_one_file_are_named_as_a_pair() {
+    let d = diagnose_edited(
+        "pair",
+        "phong.frag",
+        &[
+            (
+                "vec3 n = normalize(normal_in_eye_space);",
+                "vec3 n = normal_in_eye_space;",
+            ),
+            ("ks.rgb * Is.rgb * specular", "vec3(specular)"),
+        ],
+    );
+    assert_eq!(
+        d["slips"],
+        serde_json::json!(["normal-not-normalised", "specular-without-ks-is"]),
+        "{d}"
+    );
+    let sentence = d["sentence"].as_str().unwrap();
+    assert!(sentence.contains("; and "), "{sentence}");
+}
+
+#[test]
+fn a_mistake_outside_the_catalogue_is_said_to_be_one() {
+    let d = diagnose_edited(
+        "unknown",
+        "phong.frag",
+        &[("color = vec4(c, 1.0);", "color = vec4(c.bgr, 1.0);")],
+    );
+    assert_eq!(d["verdict"], "fail");
+    assert_eq!(d["slips"], serde_json::json!([]));
+    let sentence = d["sentence"].as_str().unwrap();
+    assert!(
+        sentence.contains("none of the known slips explains"),
+        "{sentence}"
+    );
+    assert!(!d["terms"].as_array().unwrap().is_empty(), "{d}");
+}
+
+#[test]
+fn an_unmodified_starter_fragment_shader_is_named_as_such() {
+    let d = diagnose_edited(
+        "starter",
+        "artsy.frag",
+        &[("color = vec4(c, 1.0);", "color = vec4(0.0, 0.0, 0.0, 1.0);")],
+    );
+    assert_eq!(d["verdict"], "starter", "{d}");
+    assert!(d["sentence"].as_str().unwrap().contains("starter"), "{d}");
+}
+
+#[test]
+fn the_readme_lists_every_slip_of_the_catalogue() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for row in CATALOGUE {
+        assert!(
+            readme.contains(&format!("| `{}` | ", row.name)),
+            "the README's catalogue lacks {}",
+            row.name
+        );
+    }
+}
