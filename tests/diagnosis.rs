@@ -113,13 +113,17 @@ fn every_slip_has_a_glsl_variant_diagnosed_as_it() {
                 "phong.vert",
                 "artsy.vert",
             ] {
-                if other != *file {
-                    assert_eq!(
-                        diagnosis_of(&s, other)["verdict"],
-                        "pass",
-                        "{slip}: {other}"
-                    );
-                }
+                // A surface vertex stage is judged only beside a right fragment shader.
+                let expected = match (*file, other) {
+                    (f, o) if f == o => continue,
+                    ("phong.frag", "phong.vert") | ("artsy.frag", "artsy.vert") => "unjudged",
+                    _ => "pass",
+                };
+                assert_eq!(
+                    diagnosis_of(&s, other)["verdict"],
+                    expected,
+                    "{slip}: {other}"
+                );
             }
         }
         assert!(wrong.is_empty(), "{backend}: {}", wrong.join("; "));
