@@ -11,6 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
 use artrender::error::{Error, Result};
+use artrender::glsl::dialect::Dialect;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
@@ -64,6 +65,9 @@ enum ShadersCommand {
         /// Write the course's GLSL files instead of the WGSL interface.
         #[arg(long)]
         glsl: bool,
+        /// With `--glsl`: the naming to write them in (course, course-2018).
+        #[arg(long, requires = "glsl", default_value = "course")]
+        dialect: String,
     },
 }
 
@@ -117,6 +121,14 @@ struct ShaderArgs {
     /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
     #[arg(long, value_name = "DIR")]
     glsl: Option<PathBuf>,
+    /// With `--glsl`: read the files in this naming (course, course-2018) instead of the one
+    /// their declarations name.
+    #[arg(long, requires = "glsl")]
+    dialect: Option<String>,
+    /// With `--glsl`: a construct accepted with a warning (deprecated or unportable) is an
+    /// error instead (exit 2).
+    #[arg(long, requires = "glsl")]
+    strict: bool,
 }
 
 impl ShaderArgs {
@@ -124,8 +136,11 @@ impl ShaderArgs {
     /// description of where it came from.
     fn load(&self) -> Result<(ShaderSet, String)> {
         if let Some(dir) = &self.glsl {
-            let glsl = GlslSources::from_dir(dir)?;
-            glsl.check()?;
+            let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
+            let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
+            for warning in glsl.check_with(self.strict)? {
+                eprintln!("{warning}");
+            }
             return Ok((ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display())));
         }
         let (sources, origin) = match &self.shader {
@@ -433,9 +448,9 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     Ok(summary.passed)
 }
 
-fn export_shaders(dir: &std::path::Path, glsl: bool) -> Result<()> {
+fn export_shaders(dir: &std::path::Path, glsl: bool, dialect: &str) -> Result<()> {
     let paths = if glsl {
-        GlslSources::solution().export(dir)?
+        GlslSources::solution_in(Dialect::by_name(dialect).map_err(Error::Usage)?).export(dir)?
     } else {
         ShaderSources::builtin().export(dir)?
     };
@@ -452,8 +467,8 @@ fn main() -> ExitCode {
         Command::Stages(args) => stages(args, cli.verbose).map(|()| true),
         Command::Edges(args) => edges(args, cli.verbose),
         Command::Verify(args) => verify(args, cli.verbose),
-        Command::Shaders(ShadersCommand::Export { dir, glsl }) => {
-            export_shaders(dir, *glsl).map(|()| true)
+        Command::Shaders(ShadersCommand::Export { dir, glsl, dialect }) => {
+            export_shaders(dir, *glsl, dialect).map(|()| true)
         }
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
     };

@@ -128,6 +128,9 @@ pub struct Summary {
     pub checks: Vec<CheckSummary>,
     /// The checks that have not run (yet, or at all when the run stopped).
     pub not_run: Vec<String>,
+    /// What the shaders' front end accepted with a warning, one `file:line:column: warning: ...`
+    /// line each.
+    pub warnings: Vec<String>,
 }
 
 impl Summary {
@@ -143,6 +146,7 @@ impl Summary {
             models: Vec::new(),
             checks: Vec::new(),
             not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
+            warnings: Vec::new(),
         }
     }
 }
@@ -252,6 +256,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         models: opts.frame_models.iter().map(|(n, _)| n.clone()).collect(),
         checks: Vec::new(),
         not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
+        warnings: opts.shaders.warnings(),
     };
     write_report(&opts.report, &summary)?;
     let renderer = Renderer::from_set(gpu, &opts.shaders)?;

@@ -1,18 +1,32 @@
-//! `artrender verify --glsl`: the course's own six GLSL files, as students write them. The
-//! exported solution passes on every adapter; GLSL versions of the wrong variants exit 1 with
-//! the report naming the check that caught them; a file that does not compile, or is missing,
-//! exits 2 naming the student's file and line.
+//! `artrender verify --glsl`: the course's own six GLSL files, as students write them, in
+//! either naming of the assignment (`course`, `course-2018`). The exported solution of each
+//! passes on every adapter; GLSL versions of the wrong variants exit 1 with the report naming
+//! the check that caught them; a file that does not compile, or is missing, exits 2 naming the
+//! student's file and line.
 
 mod common;
 
 use std::path::PathBuf;
 
+use artrender::glsl::dialect::{Dialect, COURSE, COURSE_2018};
 use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 
 /// Exports the GLSL solution into a fresh folder.
 fn exported(name: &str) -> PathBuf {
+    exported_in(name, &COURSE)
+}
+
+/// Exports the GLSL solution in `dialect` into a fresh folder.
+fn exported_in(name: &str, dialect: &Dialect) -> PathBuf {
     let dir = temp_dir(name).join("glsl");
-    let out = artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()]);
+    let out = artrender(&[
+        "shaders",
+        "export",
+        "--glsl",
+        "--dialect",
+        dialect.name,
+        dir.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -28,11 +42,12 @@ fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
     dir
 }
 
-#[test]
-fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
-    let dir = exported("solution");
+/// The exported solution in `dialect` passes `verify --glsl` on every adapter, every check
+/// checking something.
+fn solution_passes(dialect: &Dialect) {
+    let dir = exported_in(&format!("solution-{}", dialect.name), dialect);
     for backend in backends() {
-        let report = temp_dir(&format!("solution-{backend}"));
+        let report = temp_dir(&format!("solution-{}-{backend}", dialect.name));
         let (out, s) = verify(
             backend,
             &report,
@@ -53,7 +68,18 @@ fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
 }
 
 #[test]
-fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
+fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
+    solution_passes(&COURSE);
+}
+
+#[test]
+fn the_exported_2018_solution_passes_on_every_adapter_with_default_cases() {
+    solution_passes(&COURSE_2018);
+}
+
+/// The wrong variants, in `dialect` (each written in the course's names and renamed by the
+/// dialect's table, as the solution is), each caught by the check named.
+fn wrong_shaders_are_caught(dialect: &Dialect) {
     let mutants = [
         (
             "unnormalised",
@@ -109,20 +135,44 @@ fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
     ];
     let backend = backends()[0];
     for (name, file, from, to, check) in mutants {
-        let dir = planted(name, file, from, to);
-        assert_caught(backend, name, "--glsl", &dir, check);
+        let name = format!("{name}-{}", dialect.name);
+        let dir = exported_in(&name, dialect);
+        let (from, to) = (
+            dialect.rename_from(&COURSE, from),
+            dialect.rename_from(&COURSE, to),
+        );
+        edit_file(&dir, file, &from, &to);
+        assert_caught(backend, &name, "--glsl", &dir, check);
     }
+}
+
+#[test]
+fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
+    wrong_shaders_are_caught(&COURSE);
+}
+
+#[test]
+fn wrong_2018_shaders_exit_1_and_the_report_names_the_check() {
+    wrong_shaders_are_caught(&COURSE_2018);
 }
 
 /// Runs `verify --glsl` on `dir` and returns its stderr, which must be one line, exit 2.
 fn refused(dir: &std::path::Path) -> String {
-    let out = artrender(&[
+    refused_with(dir, &[])
+}
+
+/// [`refused`], with `extra` arguments.
+fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
+    let report = temp_dir("refused-report");
+    let mut args = vec![
         "verify",
         "--glsl",
         dir.to_str().unwrap(),
         "--report",
-        temp_dir("refused-report").to_str().unwrap(),
-    ]);
+        report.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = artrender(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
@@ -248,4 +298,46 @@ fn stages_and_render_draw_the_students_shaders() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("outline.vert:"), "{stderr}");
     assert!(!png.exists(), "nothing half-written");
+}
+
+#[test]
+fn two_namings_in_one_submission_are_refused_naming_both() {
+    let dir = planted(
+        "glsl-mixed",
+        "phong.frag",
+        "uniform vec3 light_in_eye_space;",
+        "uniform vec3 lightPosition;",
+    );
+    let d = dir.display();
+    assert_eq!(
+        refused(&dir),
+        format!("artrender: {d}/phong.frag:9:14: `lightPosition` is a name of the course-2018 dialect, but {d}/phong.vert:9:14 declares `model_view_matrix`, a name of the course dialect: use one naming in all six files (or choose one with --dialect)\n")
+    );
+}
+
+#[test]
+fn dialect_forces_a_naming_and_says_whose_a_name_is() {
+    let dir = exported("glsl-forced");
+    let d = dir.display();
+    assert_eq!(
+        refused_with(&dir, &["--dialect", "course-2018"]),
+        format!("artrender: {d}/phong.vert:9:14: uniform `model_view_matrix` is not one the course app sets (it sets modelViewMatrix, normalMatrix, projectionMatrix, thickness, lightPosition, Ia, Id, Is, ka, kd, ks, s, diffuseRamp, specularRamp); `model_view_matrix` is a name of the course dialect, and these files are read in the course-2018 dialect (--dialect chooses)\n")
+    );
+    assert_eq!(
+        refused_with(&dir, &["--dialect", "2018"]),
+        "artrender: unknown GLSL dialect '2018' (the dialects are course, course-2018)\n"
+    );
+    let out = artrender(&[
+        "shaders",
+        "export",
+        "--glsl",
+        "--dialect",
+        "camel",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "artrender: unknown GLSL dialect 'camel' (the dialects are course, course-2018)\n"
+    );
 }

@@ -4,7 +4,7 @@
 use std::borrow::Cow;
 
 use crate::error::{Error, Result};
-use crate::glsl::translate::{translate, Mode, Stage, Translated};
+use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
 use crate::glsl::{GlslFile, GlslSources};
 use crate::gpu::shaders::error_chain;
 use crate::gpu::Gpu;
@@ -29,20 +29,25 @@ fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> St
     }
 }
 
-/// Translates and compiles one file for `mode`; `varyings` are the vertex stage's outputs for a
-/// fragment stage. Every error names the student's `file:line:column`.
+/// Translates and compiles one file for `mode`; `link` tells a fragment stage what the vertex
+/// stage writes. Every error names the student's `file:line:column`.
 pub fn compile_stage(
     sources: &GlslSources,
     file: GlslFile,
     mode: Mode,
-    varyings: &[(String, u32)],
+    link: Link<'_>,
 ) -> Result<CompiledStage> {
     let origin = sources.origin(file);
-    let t = translate(sources.source(file), file.stage(), mode, varyings).map_err(|e| {
-        Error::Shader {
-            location: format!("{origin}:{}:{}", e.line, e.column),
-            message: e.message,
-        }
+    let t = translate(
+        sources.source(file),
+        file.stage(),
+        mode,
+        sources.dialect(),
+        link,
+    )
+    .map_err(|e| Error::Shader {
+        location: format!("{origin}:{}:{}", e.line, e.column),
+        message: e.message,
     })?;
     let stage = match file.stage() {
         Stage::Vertex => naga::ShaderStage::Vertex,

@@ -7,7 +7,7 @@ use wgpu::util::DeviceExt;
 
 use crate::error::Result;
 use crate::glsl::compile::{compile_stage, shader_module};
-use crate::glsl::{GlslFile, GlslSources, Mode};
+use crate::glsl::{GlslFile, GlslSources, Link, Mode};
 use crate::gpu::render::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
 };
@@ -62,7 +62,12 @@ impl GlslKernel {
             source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
         });
         let pipeline = |file: GlslFile| -> Result<wgpu::RenderPipeline> {
-            let stage = compile_stage(sources, file, Mode::Kernel { width: WIDTH }, &[])?;
+            let stage = compile_stage(
+                sources,
+                file,
+                Mode::Kernel { width: WIDTH },
+                Link::default(),
+            )?;
             let fragment = shader_module(gpu, file.file_name(), stage)?;
             Ok(
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

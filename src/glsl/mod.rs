@@ -1,17 +1,22 @@
 //! The course's own GLSL shaders: the six files students write, read from a folder, translated
-//! from the course's dialect ([`translate`]) and compiled with naga's GLSL front end
-//! ([`compile`]), so `verify --glsl` runs the same checks on them as on WGSL.
+//! from the course's dialect ([`translate`], with the names of [`dialect`]) and compiled with
+//! naga's GLSL front end ([`compile`]), so `verify --glsl` runs the same checks on them as on
+//! WGSL.
 
 pub mod compile;
+pub mod dialect;
 pub mod kernel;
 pub mod translate;
 
+use std::collections::BTreeSet;
+use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::gpu::program::Program;
 use compile::CompiledStage;
-pub use translate::{Mode, Stage};
+use dialect::{Dialect, COURSE, DIALECTS};
+pub use translate::{Link, Mode, Stage};
 
 /// One of the six files of the course's shader interface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -61,7 +66,8 @@ impl GlslFile {
         }
     }
 
-    /// artrender's own solution, in the course's dialect (`shaders/glsl/`).
+    /// artrender's own solution, in the course's dialect (`shaders/glsl/`); other dialects'
+    /// solutions are this one renamed by their table ([`Dialect::rename_from`]).
     pub fn solution(self) -> &'static str {
         match self {
             GlslFile::PhongVert => include_str!("../../shaders/glsl/phong.vert"),
@@ -91,25 +97,96 @@ pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
     }
 }
 
-/// The six GLSL files and where each came from.
+/// A construct accepted with a warning, at the student's `file:line:column`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct GlslWarning {
+    /// `file:line:column`.
+    pub location: String,
+    /// What is deprecated or unportable about it.
+    pub message: String,
+}
+
+impl fmt::Display for GlslWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: warning: {}", self.location, self.message)
+    }
+}
+
+/// The six GLSL files, where each came from, and the dialect they are read in.
 #[derive(Clone, Debug)]
 pub struct GlslSources {
     files: Vec<(GlslFile, String, Option<PathBuf>)>,
+    dialect: &'static Dialect,
 }
 
 impl GlslSources {
-    /// artrender's own solution.
+    /// artrender's own solution, in the course's dialect.
     pub fn solution() -> GlslSources {
+        GlslSources::solution_in(&COURSE)
+    }
+
+    /// artrender's own solution in `dialect`: the course's, renamed by the dialect's table.
+    pub fn solution_in(dialect: &'static Dialect) -> GlslSources {
         GlslSources {
             files: GlslFile::ALL
                 .iter()
-                .map(|f| (*f, f.solution().to_string(), None))
+                .map(|f| (*f, dialect.rename_from(&COURSE, f.solution()), None))
                 .collect(),
+            dialect,
         }
     }
 
-    /// The six files from `dir`; a missing one is an error that names it.
+    /// The dialect the files are read in.
+    pub fn dialect(&self) -> &'static Dialect {
+        self.dialect
+    }
+
+    /// These sources read in `dialect`, whatever their declarations say (`--dialect`).
+    pub fn with_dialect(mut self, dialect: &'static Dialect) -> GlslSources {
+        self.dialect = dialect;
+        self
+    }
+
+    /// The dialect the declarations of the files name: the one whose names they use (a name
+    /// both dialects share tells nothing), the course's where none tells. Names of two dialects
+    /// are an error naming one declaration of each. A file that cannot be read this far is
+    /// left to the translation, which says why.
+    fn detect(files: &[(GlslFile, String, Option<PathBuf>)]) -> Result<&'static Dialect> {
+        let mut first: Option<(&'static Dialect, String, String)> = None;
+        for (file, text, path) in files {
+            let origin = origin_of(*file, path.as_deref(), &COURSE);
+            for (name, line, column) in translate::declared_names(text) {
+                let Some(d) = DIALECTS.iter().copied().find(|d| d.tells(&name)) else {
+                    continue;
+                };
+                let here = format!("{origin}:{line}:{column}");
+                match &first {
+                    None => first = Some((d, here, name)),
+                    Some((fd, _, _)) if *fd == d => {}
+                    Some((fd, there, other)) => {
+                        return Err(Error::Shader {
+                            location: here,
+                            message: format!(
+                                "`{name}` is a name of the {} dialect, but {there} declares `{other}`, a name of the {} dialect: use one naming in all six files (or choose one with --dialect)",
+                                d.name, fd.name
+                            ),
+                        })
+                    }
+                }
+            }
+        }
+        Ok(first.map_or(&COURSE, |f| f.0))
+    }
+
+    /// The six files from `dir`, in the dialect their declarations name; a missing one is an
+    /// error that names it.
     pub fn from_dir(dir: &Path) -> Result<GlslSources> {
+        GlslSources::from_dir_in(dir, None)
+    }
+
+    /// The six files from `dir`, read in `dialect` (`--dialect`), or in the dialect their
+    /// declarations name where it is `None`.
+    pub fn from_dir_in(dir: &Path, dialect: Option<&'static Dialect>) -> Result<GlslSources> {
         if !dir.is_dir() {
             return Err(Error::Shader {
                 location: dir.display().to_string(),
@@ -134,7 +211,11 @@ impl GlslSources {
             })?;
             files.push((f, text, Some(path)));
         }
-        Ok(GlslSources { files })
+        let dialect = match dialect {
+            Some(d) => d,
+            None => GlslSources::detect(&files)?,
+        };
+        Ok(GlslSources { files, dialect })
     }
 
     /// These sources with `file` replaced by `text` (a variant under test).
@@ -157,17 +238,52 @@ impl GlslSources {
             .map_or("", |e| e.1.as_str())
     }
 
-    /// Where a file came from, for messages: the user's path, or `shaders/glsl/NAME`.
+    /// Where a file came from, for messages: the user's path, or `shaders/glsl/NAME` (for
+    /// another dialect, `shaders/glsl/DIALECT/NAME`, the built-in solution renamed).
     pub fn origin(&self, file: GlslFile) -> String {
-        match self
+        let path = self
             .files
             .iter()
             .find(|e| e.0 == file)
-            .and_then(|e| e.2.as_ref())
-        {
-            Some(p) => p.display().to_string(),
-            None => format!("shaders/glsl/{}", file.file_name()),
+            .and_then(|e| e.2.as_deref());
+        origin_of(file, path, self.dialect)
+    }
+
+    /// Every warning of every file, in every mode the harness translates it in, once each.
+    /// A file that does not translate gives none (its error comes from [`GlslSources::check`]).
+    pub fn warnings(&self) -> Vec<GlslWarning> {
+        let mut out = BTreeSet::new();
+        let mut add = |file: GlslFile, t: &translate::Translated| {
+            for w in &t.warnings {
+                out.insert(GlslWarning {
+                    location: format!("{}:{}:{}", self.origin(file), w.line, w.column),
+                    message: w.message.clone(),
+                });
+            }
+        };
+        for program in Program::ALL {
+            let ((vert, vm), (frag, fm)) = program_files(program);
+            let Ok(v) = translate::translate(
+                self.source(vert),
+                Stage::Vertex,
+                vm,
+                self.dialect,
+                Link::default(),
+            ) else {
+                continue;
+            };
+            add(vert, &v);
+            let link = Link {
+                varyings: &v.outputs,
+                vertex_file: vert.file_name(),
+            };
+            if let Ok(f) =
+                translate::translate(self.source(frag), Stage::Fragment, fm, self.dialect, link)
+            {
+                add(frag, &f);
+            }
         }
+        out.into_iter().collect()
     }
 
     /// Translates and compiles every file in every mode the harness uses, with no GPU, so a
@@ -184,17 +300,42 @@ impl GlslSources {
                 Mode::Kernel {
                     width: kernel::WIDTH,
                 },
-                &[],
+                Link::default(),
             )?;
         }
         Ok(())
     }
 
+    /// [`GlslSources::check`], then the warnings; under `strict` the first warning is an error
+    /// instead (exit 2), saying how many more there are.
+    pub fn check_with(&self, strict: bool) -> Result<Vec<GlslWarning>> {
+        self.check()?;
+        let warnings = self.warnings();
+        match warnings.first() {
+            Some(w) if strict => {
+                let more = match warnings.len() - 1 {
+                    0 => String::new(),
+                    1 => ", and 1 more warning".into(),
+                    n => format!(", and {n} more warnings"),
+                };
+                Err(Error::Shader {
+                    location: w.location.clone(),
+                    message: format!("{} (an error under --strict{more})", w.message),
+                })
+            }
+            _ => Ok(warnings),
+        }
+    }
+
     /// Translates and compiles the vertex and fragment stage of `program`.
     pub fn compile_program(&self, program: Program) -> Result<(CompiledStage, CompiledStage)> {
         let ((vert, vm), (frag, fm)) = program_files(program);
-        let v = compile::compile_stage(self, vert, vm, &[])?;
-        let f = compile::compile_stage(self, frag, fm, &v.outputs)?;
+        let v = compile::compile_stage(self, vert, vm, Link::default())?;
+        let link = Link {
+            varyings: &v.outputs,
+            vertex_file: vert.file_name(),
+        };
+        let f = compile::compile_stage(self, frag, fm, link)?;
         Ok((v, f))
     }
 
@@ -204,5 +345,14 @@ impl GlslSources {
             dir,
             GlslFile::ALL.map(|f| (f.file_name(), self.source(f).to_string())),
         )
+    }
+}
+
+/// Where a file came from: its path, or the built-in solution of `dialect`.
+fn origin_of(file: GlslFile, path: Option<&Path>, dialect: &Dialect) -> String {
+    match path {
+        Some(p) => p.display().to_string(),
+        None if *dialect == COURSE => format!("shaders/glsl/{}", file.file_name()),
+        None => format!("shaders/glsl/{}/{}", dialect.name, file.file_name()),
     }
 }

@@ -14,7 +14,14 @@
 //!   `sampler`, and `#define`s the student's name as `sampler2D(texture, sampler)`;
 //! - gives vertex inputs without a location the course app's location for their name, and
 //!   assigns varying locations by name (the vertex stage's outputs, in declaration order, with
-//!   `position_in_eye_space` at 0 and `normal_in_eye_space` at 1), the fragment output location 0.
+//!   the eye-space position at 0 and the eye-space normal at 1), the fragment output location 0;
+//! - renames the GLSL 1.x texture lookups (`texture2D`, ...) that GL drivers still compile at
+//!   `#version 330` to their 1.30 names, padded with spaces so every column stays, with a
+//!   warning; and declares a fragment input the vertex stage does not write, where nothing reads
+//!   it, as a private variable set to zero, with a warning.
+//!
+//! Which name means what is the [`Dialect`]'s table ([`crate::glsl::dialect`]): the translation
+//! itself knows only meanings, so every message speaks the student's own names.
 //!
 //! Everything added goes on lines after the `#version` line; every other line keeps its number,
 //! so [`Translated::original_line`] maps any error back to the student's own line.
@@ -25,8 +32,9 @@
 
 use std::fmt;
 
-mod lex;
+pub(crate) mod lex;
 
+use crate::glsl::dialect::{Block, Dialect, Kind, Meaning, Slot, SLOTS};
 use lex::{blank_directives, parse_statement, statements, strip_comments, tokens, Decl, Statement};
 
 /// The stage a file is compiled for.
@@ -75,6 +83,42 @@ impl fmt::Display for TranslateError {
     }
 }
 
+/// A construct GL drivers accept that the translation accepts too, but that is deprecated or
+/// not portable: where it is (1-based) and what is wrong with it.
+pub type Warning = TranslateError;
+
+/// The GLSL 1.x texture lookups a GL 3.3 core driver still compiles below `#version 420`
+/// (Mesa and NVIDIA do), and their GLSL 1.30 names. Each new name is no longer than the old,
+/// so the rename pads with spaces and keeps every column.
+pub const OLD_TEXTURE_FUNCTIONS: [(&str, &str); 13] = [
+    ("texture1D", "texture"),
+    ("texture1DProj", "textureProj"),
+    ("texture1DLod", "textureLod"),
+    ("texture1DProjLod", "textureProjLod"),
+    ("texture2D", "texture"),
+    ("texture2DProj", "textureProj"),
+    ("texture2DLod", "textureLod"),
+    ("texture2DProjLod", "textureProjLod"),
+    ("texture3D", "texture"),
+    ("texture3DProj", "textureProj"),
+    ("texture3DLod", "textureLod"),
+    ("textureCube", "texture"),
+    ("textureCubeLod", "textureLod"),
+];
+
+/// The first `#version` where the GLSL 1.x texture lookups are gone from the core profile.
+pub const OLD_TEXTURE_FUNCTIONS_REMOVED: u32 = 420;
+
+/// What a fragment stage is linked with: the vertex stage's outputs (name, location) and its
+/// file's name, for messages. Unused in [`Mode::Kernel`], which feeds the inputs itself.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Link<'a> {
+    /// The vertex stage's outputs.
+    pub varyings: &'a [(String, u32)],
+    /// The vertex stage's file name.
+    pub vertex_file: &'a str,
+}
+
 /// The translated text and how its lines map to the student's.
 #[derive(Clone, Debug)]
 pub struct Translated {
@@ -88,6 +132,8 @@ pub struct Translated {
     lines: u32,
     /// A vertex stage's outputs and the locations they were given.
     pub outputs: Vec<(String, u32)>,
+    /// What was accepted with a warning, at the student's lines.
+    pub warnings: Vec<Warning>,
 }
 
 impl Translated {
@@ -105,92 +151,81 @@ impl Translated {
     }
 }
 
-/// Where a uniform lives: its block (or the ramp group) and the types the course app's data
-/// can be read as.
-struct UniformSlot {
-    name: &'static str,
-    block: Block,
-    /// The course's type first; vec3 reads the first three components of a vec4 slot (std140
-    /// gives both a 16-byte alignment, so the offsets are the same).
-    types: &'static [&'static str],
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Block {
-    Frame,
-    Shading,
-    Ramp,
-}
-
-/// The course app's uniforms, in the member order of `Frame` and `Shading`
-/// (shaders/common.wgsl).
-const UNIFORMS: [UniformSlot; 14] = [
-    slot("model_view_matrix", Block::Frame, &["mat4"]),
-    slot("normal_matrix", Block::Frame, &["mat4"]),
-    slot("proj_matrix", Block::Frame, &["mat4"]),
-    slot("thickness", Block::Frame, &["float"]),
-    slot("light_in_eye_space", Block::Shading, &["vec3", "vec4"]),
-    slot("Ia", Block::Shading, &["vec4", "vec3"]),
-    slot("Id", Block::Shading, &["vec4", "vec3"]),
-    slot("Is", Block::Shading, &["vec4", "vec3"]),
-    slot("ka", Block::Shading, &["vec4", "vec3"]),
-    slot("kd", Block::Shading, &["vec4", "vec3"]),
-    slot("ks", Block::Shading, &["vec4", "vec3"]),
-    slot("s", Block::Shading, &["float"]),
-    slot("diffuse_ramp", Block::Ramp, &["sampler2D"]),
-    slot("specular_ramp", Block::Ramp, &["sampler2D"]),
-];
-
-const fn slot(name: &'static str, block: Block, types: &'static [&'static str]) -> UniformSlot {
-    UniformSlot { name, block, types }
-}
-
-/// The fields of a shading case (`ShadingCase` in shaders/common.wgsl) that feed each uniform
-/// or input of a fragment shader in [`Mode::Kernel`].
-const KERNEL_FIELDS: [(&str, &str); 10] = [
-    ("position_in_eye_space", "position_eye"),
-    ("normal_in_eye_space", "normal_eye"),
-    ("light_in_eye_space", "light"),
-    ("Ia", "ia"),
-    ("Id", "id"),
-    ("Is", "is"),
-    ("ka", "ka"),
-    ("kd", "kd"),
-    ("ks", "ks"),
-    ("s", "shininess"),
-];
-
-/// The course app's vertex attribute locations, by name.
-const ATTRIBUTES: [(&str, u32); 4] = [
-    ("vertex", 0),
-    ("normal", 1),
-    ("left_normal", 2),
-    ("right_normal", 3),
-];
-
-/// Varyings with a fixed location: the ones the fragment-capture pass reads.
-const FIXED_VARYINGS: [(&str, u32); 2] = [("position_in_eye_space", 0), ("normal_in_eye_space", 1)];
-
 /// The declarations a replacement for `statement` writes, on one line.
-fn declare(decls: &[Decl], render: impl Fn(&Decl) -> String) -> String {
-    decls.iter().map(render).collect::<Vec<_>>().join(" ")
+fn declare(decls: &[&Decl], render: impl Fn(&Decl) -> String) -> String {
+    decls
+        .iter()
+        .map(|d| render(d))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
-/// Translates one file of the course's dialect. `varyings` are the vertex stage's outputs
-/// (name, location), needed for a fragment stage in [`Mode::Render`] or [`Mode::Capture`].
+/// Whether `name` is used anywhere in `code` outside the byte range `skip` (its declaration):
+/// GL's "statically used".
+fn used_outside(code: &str, name: &str, skip: (usize, usize)) -> bool {
+    tokens(code, 0, code.len()).iter().any(|t| {
+        (t.at < skip.0 || t.at >= skip.1)
+            && (t.text == name
+                || t.text
+                    .strip_prefix(name)
+                    .is_some_and(|rest| rest.starts_with('.')))
+    })
+}
+
+/// A uniform the student declared, and what it is.
+struct Uniform<'a> {
+    decl: &'a Decl,
+    slot: &'static Slot,
+    /// Whether any code reads it (a fragment kernel has no value for some uniforms).
+    used: bool,
+}
+
+/// An input the student declared and what the kernel or capture needs to know of it.
+struct Input<'a> {
+    decl: &'a Decl,
+    /// Its meaning, where the dialect has one for its name.
+    meaning: Option<Meaning>,
+    /// Whether any code reads it.
+    used: bool,
+}
+
+/// The names of the `in`, `out` and `uniform` variables `source` declares, with their line and
+/// column; nothing for a file that cannot be read this far (its translation says why).
+pub fn declared_names(source: &str) -> Vec<(String, u32, u32)> {
+    let Ok(source) = lex::check_bom(source) else {
+        return Vec::new();
+    };
+    let code = strip_comments(source);
+    let Ok((blanked, _)) = blank_directives(&code) else {
+        return Vec::new();
+    };
+    statements(&blanked)
+        .into_iter()
+        .filter_map(|(s, e)| parse_statement(&blanked, s, e).ok())
+        .flatten()
+        .map(|d| (d.name, d.line, d.column))
+        .collect()
+}
+
+/// Translates one file in `dialect`. `link` tells a fragment stage in [`Mode::Render`] or
+/// [`Mode::Capture`] what the vertex stage writes.
 pub fn translate(
     source: &str,
     stage: Stage,
     mode: Mode,
-    varyings: &[(String, u32)],
+    dialect: &Dialect,
+    link: Link<'_>,
 ) -> Result<Translated, TranslateError> {
+    // A UTF-8 byte order mark is not part of the text GL compiles (see `lex::BOM`).
+    let source = lex::check_bom(source)?;
     let code = strip_comments(source);
     let at = |line: u32, message: String| TranslateError {
         line,
         column: 1,
         message,
     };
-    let (blanked, head) = blank_directives(&code)?;
+    let (blanked, version) = blank_directives(&code)?;
+    let head = version.line;
 
     let mut stmts = Vec::new();
     for (s, e) in statements(&blanked) {
@@ -209,111 +244,182 @@ pub fn translate(
         return Err(at(1, "no `void main()`".into()));
     }
 
+    // The GLSL 1.x texture lookups, renamed in place (the same length, padded with spaces).
+    let mut warnings = Vec::new();
+    let mut renamed = source.to_string();
+    let all = tokens(&blanked, 0, blanked.len());
+    for (k, t) in all.iter().enumerate() {
+        let Some((old, new)) = OLD_TEXTURE_FUNCTIONS.iter().find(|(o, _)| *o == t.text) else {
+            continue;
+        };
+        if all.get(k + 1).map(|t| t.text) != Some("(") {
+            continue;
+        }
+        let (line, column) = lex::position(&blanked, t.at);
+        if version.number >= OLD_TEXTURE_FUNCTIONS_REMOVED {
+            return Err(TranslateError {
+                line,
+                column,
+                message: format!(
+                    "`{old}` is a GLSL 1.x lookup that GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED} and later no longer have (at #version {}): use `{new}`",
+                    version.number
+                ),
+            });
+        }
+        warnings.push(Warning {
+            line,
+            column,
+            message: format!(
+                "`{old}` is deprecated since GLSL 1.30 and removed from the core profile at GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED}: read as `{new}` (write `{new}`: drivers need not compile `{old}`)"
+            ),
+        });
+        let padded = format!("{new:<width$}", width = old.len());
+        renamed.replace_range(t.at..t.at + old.len(), &padded);
+    }
+    let source = renamed.as_str();
+
     let wrap = mode != Mode::Render;
+    let kernel = matches!(mode, Mode::Kernel { .. });
+    if kernel && stage == Stage::Vertex {
+        return Err(at(1, "the kernel mode is for fragment shaders".into()));
+    }
     let mut prelude: Vec<String> = Vec::new();
     if wrap {
         prelude.push("#define main artrender_student_main".into());
     }
     let mut replacements: Vec<(usize, usize, String)> = Vec::new();
-    let mut uniforms: Vec<&Decl> = Vec::new();
-    let mut inputs: Vec<&Decl> = Vec::new();
+    let mut uniforms: Vec<Uniform> = Vec::new();
+    let mut inputs: Vec<Input> = Vec::new();
     let mut outputs_decl: Vec<&Decl> = Vec::new();
     let mut outputs: Vec<(String, u32)> = Vec::new();
-    let kernel = matches!(mode, Mode::Kernel { .. });
-    if kernel && stage == Stage::Vertex {
-        return Err(at(1, "the kernel mode is for fragment shaders".into()));
-    }
+    let other_dialect = |name: &str| -> String {
+        crate::glsl::dialect::DIALECTS
+            .iter()
+            .find(|d| *d != &dialect && d.slot(name).is_some())
+            .map(|d| {
+                format!(
+                    "; `{name}` is a name of the {} dialect, and these files are read in the {} dialect (--dialect chooses)",
+                    d.name, dialect.name
+                )
+            })
+            .unwrap_or_default()
+    };
 
     for st in &stmts {
-        let Some(first) = st.decls.first() else {
+        if st.decls.is_empty() {
             continue;
-        };
-        let replacement = match first.storage {
+        }
+        let used = |d: &Decl| used_outside(&blanked, &d.name, (st.start, st.end));
+        let decls: Vec<&Decl> = st.decls.iter().collect();
+        let replacement = match decls[0].storage {
             "uniform" => {
-                for d in &st.decls {
-                    let slot = UNIFORMS.iter().find(|u| u.name == d.name).ok_or_else(|| {
-                        d.error(format!(
-                            "uniform `{}` is not one the course app sets (it sets {})",
-                            d.name,
-                            UNIFORMS.map(|u| u.name).join(", ")
-                        ))
-                    })?;
-                    if !slot.types.contains(&d.ty.as_str()) {
+                for d in &decls {
+                    let slot = dialect
+                        .slot(&d.name)
+                        .filter(|s| matches!(s.kind, Kind::Uniform { .. }))
+                        .ok_or_else(|| {
+                            d.error(format!(
+                                "uniform `{}` is not one the course app sets (it sets {}){}",
+                                d.name,
+                                dialect.names_where(|k| matches!(k, Kind::Uniform { .. })),
+                                other_dialect(&d.name)
+                            ))
+                        })?;
+                    let Kind::Uniform { types, .. } = slot.kind else {
+                        unreachable!("filtered above")
+                    };
+                    if !types.contains(&d.ty.as_str()) {
                         return Err(d.error(format!(
                             "uniform `{}` is declared `{}`; the course app sets it as `{}`",
-                            d.name, d.ty, slot.types[0]
+                            d.name, d.ty, types[0]
                         )));
                     }
-                    if uniforms.iter().any(|u| u.name == d.name) {
+                    if uniforms.iter().any(|u| u.decl.name == d.name) {
                         return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
                     }
-                    uniforms.push(d);
+                    uniforms.push(Uniform {
+                        decl: d,
+                        slot,
+                        used: used(d),
+                    });
                 }
                 if kernel {
                     // Plain variables, set from the case buffer by the appended main.
-                    let plain: Vec<&Decl> =
-                        st.decls.iter().filter(|d| d.ty != "sampler2D").collect();
-                    plain
+                    let plain: Vec<&Decl> = decls
                         .iter()
-                        .map(|d| format!("{} {};", d.ty, d.name))
-                        .collect::<Vec<_>>()
-                        .join(" ")
+                        .copied()
+                        .filter(|d| d.ty != "sampler2D")
+                        .collect();
+                    declare(&plain, |d| format!("{} {};", d.ty, d.name))
                 } else {
                     String::new()
                 }
             }
-            "in" => {
-                for d in &st.decls {
-                    inputs.push(d);
-                }
-                match (stage, kernel) {
-                    (_, true) => declare(&st.decls, |d| format!("{} {};", d.ty, d.name)),
-                    (Stage::Vertex, false) => {
-                        let mut out = Vec::new();
-                        for d in &st.decls {
-                            let location = match d.location {
-                                Some(l) => l,
-                                None => ATTRIBUTES
-                                    .iter()
-                                    .find(|(n, _)| *n == d.name)
-                                    .map(|(_, l)| *l)
-                                    .ok_or_else(|| d.error(format!(
-                                            "vertex input `{}` has no location and is not one of the course app's attributes ({})",
-                                            d.name,
-                                            ATTRIBUTES.map(|a| a.0).join(", ")
-                                        )))?,
-                            };
-                            out.push(d.with_location(location));
-                        }
-                        out.join(" ")
+            "in" => match (stage, kernel) {
+                (Stage::Vertex, _) => {
+                    let mut out = Vec::new();
+                    for d in &decls {
+                        let location = match d.location {
+                            Some(l) => l,
+                            None => match dialect.slot(&d.name).map(|s| s.kind) {
+                                Some(Kind::Attribute { location }) => location,
+                                _ => {
+                                    return Err(d.error(format!(
+                                        "vertex input `{}` has no location and is not one of the course app's attributes ({}){}",
+                                        d.name,
+                                        dialect.names_where(|k| matches!(k, Kind::Attribute { .. })),
+                                        other_dialect(&d.name)
+                                    )))
+                                }
+                            },
+                        };
+                        out.push(d.with_location(location));
                     }
-                    (Stage::Fragment, false) => {
-                        let mut out = Vec::new();
-                        for d in &st.decls {
-                            let location = varyings
-                                .iter()
-                                .find(|(n, _)| *n == d.name)
-                                .map(|(_, l)| *l)
-                                .ok_or_else(|| {
-                                    d.error(format!(
-                                        "fragment input `{}` is not an output of the vertex shader",
-                                        d.name
-                                    ))
-                                })?;
-                            out.push(d.with_location(location));
-                        }
-                        out.join(" ")
-                    }
+                    out.join(" ")
                 }
-            }
+                (Stage::Fragment, _) => {
+                    let mut out = Vec::new();
+                    for d in &decls {
+                        let meaning = dialect.slot(&d.name).map(|s| s.meaning);
+                        let used = used(d);
+                        inputs.push(Input {
+                            decl: d,
+                            meaning,
+                            used,
+                        });
+                        let written = link.varyings.iter().find(|(n, _)| *n == d.name);
+                        out.push(match (kernel, written) {
+                            (true, _) => format!("{} {};", d.ty, d.name),
+                            (false, Some((_, location))) => d.with_location(*location),
+                            (false, None) if used => {
+                                return Err(d.error(format!(
+                                    "fragment input `{}` is read, but {} has no output `{}`: GL refuses to link a statically used input that no stage writes",
+                                    d.name, link.vertex_file, d.name
+                                )))
+                            }
+                            (false, None) => {
+                                warnings.push(d.error(format!(
+                                    "fragment input `{}` is not written by {} and never read: fed zero (GL links it; remove the declaration)",
+                                    d.name, link.vertex_file
+                                )));
+                                zeroed(d)
+                            }
+                        });
+                    }
+                    out.join(" ")
+                }
+            },
             _ => match stage {
                 Stage::Vertex => {
                     let mut out = Vec::new();
-                    for d in &st.decls {
-                        let fixed = FIXED_VARYINGS.iter().find(|(n, _)| *n == d.name);
+                    for d in &decls {
+                        let fixed = match dialect.slot(&d.name).map(|s| s.kind) {
+                            Some(Kind::Varying { location }) => Some(location),
+                            _ => None,
+                        };
                         let location = match fixed {
-                            Some((_, l)) => *l,
-                            None => (FIXED_VARYINGS.len() as u32..)
+                            Some(l) => l,
+                            None => (fixed_varyings() as u32..)
                                 .find(|l| !outputs.iter().any(|(_, u)| u == l))
                                 .unwrap_or(0),
                         };
@@ -323,13 +429,11 @@ pub fn translate(
                     out.join(" ")
                 }
                 Stage::Fragment => {
-                    for d in &st.decls {
-                        outputs_decl.push(d);
-                    }
+                    outputs_decl.extend(decls.iter().copied());
                     if wrap {
-                        declare(&st.decls, |d| format!("{} {};", d.ty, d.name))
+                        declare(&decls, |d| format!("{} {};", d.ty, d.name))
                     } else {
-                        declare(&st.decls, |d| {
+                        declare(&decls, |d| {
                             format!("layout(location = 0) out {} {};", d.ty, d.name)
                         })
                     }
@@ -357,16 +461,25 @@ pub fn translate(
 
     // The uniform blocks, in the layout of Frame and Shading, and the ramp bindings.
     let block_of = |block: Block, binding: u32, name: &str| -> Option<String> {
-        if kernel || !uniforms.iter().any(|u| slot_of(&u.name).block == block) {
+        let in_block = |s: &Slot| matches!(s.kind, Kind::Uniform { block: b, .. } if b == block);
+        if kernel || !uniforms.iter().any(|u| in_block(u.slot)) {
             return None;
         }
-        let members: Vec<String> = UNIFORMS
+        let members: Vec<String> = SLOTS
             .iter()
-            .filter(|s| s.block == block)
-            .map(|s| match uniforms.iter().find(|u| u.name == s.name) {
-                Some(u) => format!("{} {};", u.ty, u.name),
-                None => format!("{} artrender_unused_{};", s.types[0], s.name),
-            })
+            .enumerate()
+            .filter(|(_, s)| in_block(s))
+            .map(
+                |(k, s)| match uniforms.iter().find(|u| u.slot.meaning == s.meaning) {
+                    Some(u) => format!("{} {};", u.decl.ty, u.decl.name),
+                    None => {
+                        let Kind::Uniform { types, .. } = s.kind else {
+                            unreachable!("only uniforms are in a block")
+                        };
+                        format!("{} artrender_unused_{k};", types[0])
+                    }
+                },
+            )
             .collect();
         Some(format!(
             "layout(set = 0, binding = {binding}, std140) uniform {name} {{ {} }};",
@@ -375,25 +488,33 @@ pub fn translate(
     };
     prelude.extend(block_of(Block::Frame, 0, "ArtrenderFrame"));
     prelude.extend(block_of(Block::Shading, 1, "ArtrenderShading"));
-    let samplers: Vec<&&Decl> = uniforms.iter().filter(|u| u.ty == "sampler2D").collect();
+    let samplers: Vec<(&Decl, u32)> = uniforms
+        .iter()
+        .filter_map(|u| match u.slot.kind {
+            Kind::Uniform {
+                block: Block::Ramp(binding),
+                ..
+            } => Some((u.decl, binding)),
+            _ => None,
+        })
+        .collect();
     if !samplers.is_empty() {
         prelude.push("layout(set = 1, binding = 2) uniform sampler artrender_ramp_sampler;".into());
     }
-    for u in &samplers {
-        let binding = if u.name == "diffuse_ramp" { 0 } else { 1 };
+    for (d, binding) in &samplers {
         prelude.push(format!(
-            "layout(set = 1, binding = {binding}) uniform texture2D artrender_{}_texture;",
-            u.name
+            "layout(set = 1, binding = {binding}) uniform texture2D artrender_ramp_{binding};"
         ));
         prelude.push(format!(
-            "#define {0} sampler2D(artrender_{0}_texture, artrender_ramp_sampler)",
-            u.name
+            "#define {} sampler2D(artrender_ramp_{binding}, artrender_ramp_sampler)",
+            d.name
         ));
     }
 
     let appended = appended_main(
         stage,
         mode,
+        dialect,
         &inputs,
         &uniforms,
         outputs_decl.first().copied(),
@@ -432,7 +553,21 @@ pub fn translate(
         inserted: prelude.len() as u32,
         lines,
         outputs,
+        warnings,
     })
+}
+
+/// How many varyings have a fixed location (the first free location for the others).
+fn fixed_varyings() -> usize {
+    SLOTS
+        .iter()
+        .filter(|s| matches!(s.kind, Kind::Varying { .. }))
+        .count()
+}
+
+/// A declaration as a private variable of value zero (an input nothing reads or writes).
+fn zeroed(d: &Decl) -> String {
+    format!("{0} {1} = {0}(0);", d.ty, d.name)
 }
 
 /// The `main` appended in [`Mode::Capture`] and [`Mode::Kernel`], which calls the student's
@@ -440,8 +575,9 @@ pub fn translate(
 fn appended_main(
     stage: Stage,
     mode: Mode,
-    inputs: &[&Decl],
-    uniforms: &[&Decl],
+    dialect: &Dialect,
+    inputs: &[Input],
+    uniforms: &[Uniform],
     output: Option<&Decl>,
 ) -> Result<String, TranslateError> {
     let at = |line: u32, message: String| TranslateError {
@@ -450,14 +586,18 @@ fn appended_main(
         message,
     };
     let colour = output.map_or("color", |d| d.name.as_str());
+    let position = dialect.name_of(Meaning::EyePosition);
+    let normal = dialect.name_of(Meaning::EyeNormal);
     Ok(match (stage, mode) {
         (_, Mode::Render) => String::new(),
         (Stage::Fragment, Mode::Capture) => {
-            for (name, _) in FIXED_VARYINGS {
-                match inputs.iter().find(|d| d.name == name) {
-                    Some(d) if d.ty == "vec3" => {}
-                    Some(d) => {
-                        return Err(d.error(format!("`{name}` must be a vec3, as the course declares it")))
+            for name in [position, normal] {
+                match inputs.iter().find(|i| i.decl.name == name) {
+                    Some(i) if i.decl.ty == "vec3" => {}
+                    Some(i) => {
+                        return Err(i.decl.error(format!(
+                            "`{name}` must be a vec3, as the course declares it"
+                        )))
                     }
                     None => {
                         return Err(at(
@@ -476,11 +616,10 @@ fn appended_main(
                  layout(location = 2) out uvec4 artrender_normal;\n\
                  void main() {{\n\
                  \x20   artrender_student_main();\n\
-                 \x20   artrender_color = floatBitsToUint({});\n\
-                 \x20   artrender_position = floatBitsToUint(vec4(position_in_eye_space, 1.0));\n\
-                 \x20   artrender_normal = floatBitsToUint(vec4(normal_in_eye_space, 1.0));\n\
-                 }}\n",
-                colour
+                 \x20   artrender_color = floatBitsToUint({colour});\n\
+                 \x20   artrender_position = floatBitsToUint(vec4({position}, 1.0));\n\
+                 \x20   artrender_normal = floatBitsToUint(vec4({normal}, 1.0));\n\
+                 }}\n"
             )
         }
         (Stage::Vertex, Mode::Capture) => "#undef main\n\
@@ -492,22 +631,49 @@ fn appended_main(
              }\n"
             .to_string(),
         (Stage::Fragment, Mode::Kernel { width }) => {
-            let mut sets = Vec::new();
-            for d in inputs.iter().chain(uniforms.iter().filter(|u| u.ty != "sampler2D")) {
-                let field = KERNEL_FIELDS
+            let supplied = || {
+                SLOTS
                     .iter()
-                    .find(|(n, _)| *n == d.name)
-                    .map(|(_, f)| *f)
-                    .ok_or_else(|| d.error(format!(
+                    .zip(dialect.names)
+                    .filter(|(s, _)| s.kernel_field.is_some())
+                    .map(|(_, n)| n)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let mut sets = Vec::new();
+            let plain = inputs
+                .iter()
+                .map(|i| (i.decl, i.meaning, i.used))
+                .chain(
+                    uniforms
+                        .iter()
+                        .filter(|u| u.decl.ty != "sampler2D")
+                        .map(|u| (u.decl, Some(u.slot.meaning), u.used)),
+                );
+            for (d, meaning, used) in plain {
+                let field = meaning
+                    .and_then(|m| SLOTS.iter().find(|s| s.meaning == m))
+                    .and_then(|s| s.kernel_field);
+                let Some(field) = field else {
+                    if used {
+                        return Err(d.error(format!(
                             "the shading-kernel check supplies {}; it has no value for `{}`",
-                            KERNEL_FIELDS.map(|k| k.0).join(", "),
+                            supplied(),
                             d.name
-                        )))?;
+                        )));
+                    }
+                    // Never read: any value will do.
+                    sets.push(format!("    {0} = {1}(0);\n", d.name, d.ty));
+                    continue;
+                };
                 let swizzle = match d.ty.as_str() {
                     "vec3" => ".xyz",
                     "vec4" | "float" => "",
                     other => {
-                        return Err(d.error(format!("`{}` has type `{other}`, expected vec3 or vec4", d.name)))
+                        return Err(d.error(format!(
+                            "`{}` has type `{other}`, expected vec3 or vec4",
+                            d.name
+                        )))
                     }
                 };
                 sets.push(format!("    {} = c.{field}{swizzle};\n", d.name));
@@ -521,21 +687,13 @@ fn appended_main(
                  \x20   ArtrenderCase c = artrender_cases[uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)];\n\
                  {}\
                  \x20   artrender_student_main();\n\
-                 \x20   artrender_color = floatBitsToUint({});\n\
+                 \x20   artrender_color = floatBitsToUint({colour});\n\
                  }}\n",
                 sets.concat(),
-                colour
             )
         }
         (Stage::Vertex, Mode::Kernel { .. }) => unreachable!("refused above"),
     })
-}
-
-fn slot_of(name: &str) -> &'static UniformSlot {
-    UNIFORMS
-        .iter()
-        .find(|u| u.name == name)
-        .expect("only known uniforms are kept")
 }
 
 #[cfg(test)]

@@ -77,6 +77,15 @@ impl ShaderSet {
         matches!(self, ShaderSet::Wgsl(_))
     }
 
+    /// What the front end accepted with a warning, one `file:line:column: warning: ...` line
+    /// each (only the course's GLSL has any).
+    pub fn warnings(&self) -> Vec<String> {
+        match self {
+            ShaderSet::Wgsl(_) => Vec::new(),
+            ShaderSet::Glsl(s) => s.warnings().iter().map(ToString::to_string).collect(),
+        }
+    }
+
     /// Compiles the two stages of `program`.
     pub fn stages(&self, gpu: &Gpu, program: Program) -> Result<Stages> {
         match self {

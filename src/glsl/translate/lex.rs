@@ -5,19 +5,19 @@ use super::TranslateError;
 
 /// One `in`, `out` or `uniform` declaration of a single variable.
 #[derive(Clone, Debug)]
-pub(super) struct Decl {
-    pub(super) storage: &'static str,
-    pub(super) interpolation: Option<String>,
-    pub(super) location: Option<u32>,
-    pub(super) ty: String,
-    pub(super) name: String,
-    pub(super) line: u32,
-    pub(super) column: u32,
+pub(crate) struct Decl {
+    pub(crate) storage: &'static str,
+    pub(crate) interpolation: Option<String>,
+    pub(crate) location: Option<u32>,
+    pub(crate) ty: String,
+    pub(crate) name: String,
+    pub(crate) line: u32,
+    pub(crate) column: u32,
 }
 
 impl Decl {
     /// An error at this declaration's name.
-    pub(super) fn error(&self, message: impl Into<String>) -> TranslateError {
+    pub(crate) fn error(&self, message: impl Into<String>) -> TranslateError {
         TranslateError {
             line: self.line,
             column: self.column,
@@ -27,7 +27,7 @@ impl Decl {
 
     /// The declaration again, on one line, with `location`: `layout(location = L) [flat ]in
     /// vec3 name;`.
-    pub(super) fn with_location(&self, location: u32) -> String {
+    pub(crate) fn with_location(&self, location: u32) -> String {
         let interpolation = self
             .interpolation
             .as_ref()
@@ -41,14 +41,14 @@ impl Decl {
 }
 
 /// A top-level statement: its byte range and what it declares.
-pub(super) struct Statement {
-    pub(super) start: usize,
-    pub(super) end: usize,
-    pub(super) decls: Vec<Decl>,
+pub(crate) struct Statement {
+    pub(crate) start: usize,
+    pub(crate) end: usize,
+    pub(crate) decls: Vec<Decl>,
 }
 
 /// Comments replaced by spaces (newlines kept), so byte offsets and lines stay the same.
-pub(super) fn strip_comments(text: &str) -> String {
+pub(crate) fn strip_comments(text: &str) -> String {
     let b = text.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
@@ -80,7 +80,7 @@ pub(super) fn strip_comments(text: &str) -> String {
 }
 
 /// (line, column), 1-based, of a byte offset.
-pub(super) fn position(text: &str, offset: usize) -> (u32, u32) {
+pub(crate) fn position(text: &str, offset: usize) -> (u32, u32) {
     let before = &text[..offset];
     let line = before.matches('\n').count() as u32 + 1;
     let column = before.rfind('\n').map_or(offset, |n| offset - n - 1) as u32 + 1;
@@ -89,12 +89,12 @@ pub(super) fn position(text: &str, offset: usize) -> (u32, u32) {
 
 /// A token: an identifier or number, or one punctuation character.
 #[derive(Clone, Debug)]
-pub(super) struct Token<'a> {
-    pub(super) text: &'a str,
-    pub(super) at: usize,
+pub(crate) struct Token<'a> {
+    pub(crate) text: &'a str,
+    pub(crate) at: usize,
 }
 
-pub(super) fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
+pub(crate) fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
     let b = code.as_bytes();
     let mut out = Vec::new();
     let mut i = start;
@@ -125,7 +125,7 @@ pub(super) fn tokens(code: &str, start: usize, end: usize) -> Vec<Token<'_>> {
 
 /// Splits the code (comments and preprocessor lines blanked) into top-level statements: up to
 /// a `;` outside braces, or a function definition's closing brace.
-pub(super) fn statements(code: &str) -> Vec<(usize, usize)> {
+pub(crate) fn statements(code: &str) -> Vec<(usize, usize)> {
     let b = code.as_bytes();
     let mut out = Vec::new();
     let mut start: Option<usize> = None;
@@ -165,12 +165,12 @@ pub(super) fn statements(code: &str) -> Vec<(usize, usize)> {
     out
 }
 
-pub(super) const INTERPOLATION: [&str; 4] = ["flat", "smooth", "noperspective", "centroid"];
-pub(super) const PRECISION: [&str; 4] = ["highp", "mediump", "lowp", "invariant"];
+pub(crate) const INTERPOLATION: [&str; 4] = ["flat", "smooth", "noperspective", "centroid"];
+pub(crate) const PRECISION: [&str; 4] = ["highp", "mediump", "lowp", "invariant"];
 
 /// Parses one statement's declarations of `in`, `out` or `uniform` variables (none for any
 /// other statement).
-pub(super) fn parse_statement(
+pub(crate) fn parse_statement(
     code: &str,
     start: usize,
     end: usize,
@@ -293,16 +293,24 @@ pub(super) fn parse_statement(
     Ok(decls)
 }
 
+/// The `#version` directive: its line and number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Version {
+    pub(crate) line: u32,
+    pub(crate) number: u32,
+}
+
 /// The code (comments already blanked) with every preprocessor line blanked too, for the
-/// statement scan, and the line of `#version`, which must come first, once, and be 330 to 460.
-pub(super) fn blank_directives(code: &str) -> Result<(String, u32), TranslateError> {
+/// statement scan, and the `#version` directive, which must come first, once, and be 330 to 460
+/// of the core profile (the course app's context is a GL 3.3 core one).
+pub(crate) fn blank_directives(code: &str) -> Result<(String, Version), TranslateError> {
     let at = |line: u32, message: String| TranslateError {
         line,
         column: 1,
         message,
     };
     let mut blanked = String::with_capacity(code.len());
-    let mut version_line = None;
+    let mut version = None;
     let mut seen_code = false;
     for (k, line) in code.split_inclusive('\n').enumerate() {
         let n = k as u32 + 1;
@@ -310,20 +318,35 @@ pub(super) fn blank_directives(code: &str) -> Result<(String, u32), TranslateErr
         if let Some(directive) = trimmed.strip_prefix('#') {
             let words: Vec<&str> = directive.split_whitespace().collect();
             if words.first() == Some(&"version") {
-                if seen_code || version_line.is_some() {
+                if seen_code || version.is_some() {
                     return Err(at(n, "#version must come first, once".into()));
                 }
-                let v: u32 = words.get(1).and_then(|v| v.parse().ok()).unwrap_or(0);
-                if !(330..=460).contains(&v) {
+                let written = words[1..].join(" ");
+                let number: u32 = words.get(1).and_then(|v| v.parse().ok()).unwrap_or(0);
+                if !(330..=460).contains(&number) || words.len() > 3 {
                     return Err(at(
                         n,
                         format!(
-                            "#version {}: the course's dialect is #version 330 (330 to 460 are taken)",
-                            words.get(1).unwrap_or(&"")
+                            "#version {written}: the course's dialect is #version 330 (330 to 460 are taken)"
                         ),
                     ));
                 }
-                version_line = Some(n);
+                match words.get(2) {
+                    None | Some(&"core") => {}
+                    Some(&"compatibility") => {
+                        return Err(at(
+                            n,
+                            format!("#version {written}: the course app's GL context is a core profile, which compiles no compatibility-profile shader: write #version {number} or #version {number} core"),
+                        ))
+                    }
+                    Some(other) => {
+                        return Err(at(
+                            n,
+                            format!("#version {written}: `{other}` is not a profile (core, or none)"),
+                        ))
+                    }
+                }
+                version = Some(Version { line: n, number });
             }
             blanked.extend(line.chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
         } else {
@@ -333,11 +356,19 @@ pub(super) fn blank_directives(code: &str) -> Result<(String, u32), TranslateErr
             blanked.push_str(line);
         }
     }
-    let Some(head) = version_line else {
+    let Some(version) = version else {
         return Err(at(
             1,
-            "no #version line (the course's files start with #version 330)".into(),
+            "no #version line: GL reads a file without one as GLSL 1.10, where global `in` and `out` variables do not exist (the course's files start with #version 330)".into(),
         ));
     };
-    Ok((blanked, head))
+    Ok((blanked, version))
+}
+
+/// The UTF-8 byte order mark some editors write at the start of a file.
+pub(crate) const BOM: char = '\u{feff}';
+
+/// The text without a leading byte order mark.
+pub(crate) fn check_bom(text: &str) -> Result<&str, TranslateError> {
+    Ok(text.strip_prefix(BOM).unwrap_or(text))
 }
