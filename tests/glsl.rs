@@ -341,3 +341,122 @@ fn dialect_forces_a_naming_and_says_whose_a_name_is() {
         "artrender: unknown GLSL dialect 'camel' (the dialects are course, course-2018)\n"
     );
 }
+
+mod glsl_fixtures;
+
+/// Runs `verify --glsl` on `fixture`'s files, plainly and under `--strict`, and checks the
+/// verdict: the exit code, the warnings (on stderr and in the summary), or the one line of a
+/// refusal.
+fn fixture_verdict(name: &str) {
+    use glsl_fixtures::{Verdict, FIXTURES};
+    let fixture = FIXTURES.iter().find(|f| f.name == name).unwrap();
+    let dir = fixture.write(&temp_dir(&format!("fixture-{name}")));
+    let d = dir.display();
+    let backend = backends()[0];
+    let run = |strict: bool| {
+        let report = temp_dir(&format!("fixture-{name}-{strict}-report"));
+        let mut args = vec![
+            "verify",
+            "--json",
+            "--backend",
+            backend,
+            "--cases",
+            "2",
+            "--seed",
+            "5",
+            "--glsl",
+            dir.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        if strict {
+            args.push("--strict");
+        }
+        let out = artrender(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        (out, stderr, report)
+    };
+    for strict in [false, true] {
+        let (out, stderr, report) = run(strict);
+        let code = out.status.code();
+        match fixture.verdict {
+            Verdict::Accepted(warnings) | Verdict::Failing(warnings) => {
+                let expected: Vec<String> = warnings.iter().map(|w| format!("{d}/{w}")).collect();
+                if strict && !expected.is_empty() {
+                    let first = expected[0].replacen(": warning: ", ": ", 1);
+                    let more = match expected.len() - 1 {
+                        0 => String::new(),
+                        1 => ", and 1 more warning".into(),
+                        n => format!(", and {n} more warnings"),
+                    };
+                    assert_eq!(code, Some(2), "{name} --strict: {stderr}");
+                    assert_eq!(
+                        stderr,
+                        format!("artrender: {first} (an error under --strict{more})\n")
+                    );
+                    continue;
+                }
+                let passes = matches!(fixture.verdict, Verdict::Accepted(_));
+                assert_eq!(code, Some(if passes { 0 } else { 1 }), "{name}: {stderr}");
+                let printed: Vec<&str> = stderr
+                    .lines()
+                    .filter(|l| l.contains(": warning: "))
+                    .collect();
+                assert_eq!(printed, expected, "{name}: warnings on stderr");
+                let summary: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(report.join("summary.json")).unwrap(),
+                )
+                .unwrap();
+                assert_eq!(
+                    summary["warnings"],
+                    serde_json::json!(expected),
+                    "{name}: warnings in the summary"
+                );
+                assert_eq!(summary["complete"], true);
+            }
+            Verdict::Refused(error) => {
+                assert_eq!(code, Some(2), "{name}: {stderr}");
+                assert_eq!(stderr, format!("artrender: {d}/{error}\n"), "{name}");
+            }
+        }
+    }
+}
+
+macro_rules! fixture_tests {
+    ($($test:ident: $name:literal,)*) => {
+        $(
+            #[test]
+            fn $test() {
+                fixture_verdict($name);
+            }
+        )*
+        /// Every fixture has its test.
+        #[test]
+        fn every_fixture_has_a_test() {
+            let tested = [$($name),*];
+            for f in glsl_fixtures::FIXTURES {
+                assert!(tested.contains(&f.name), "{} has no test", f.name);
+            }
+        }
+    };
+}
+
+fixture_tests! {
+    version_330_core_is_accepted: "version-core",
+    precision_statements_are_accepted: "precision",
+    an_output_location_is_accepted: "output-location",
+    crlf_line_ends_are_accepted: "crlf",
+    a_byte_order_mark_is_refused_as_gl_refuses_it: "byte-order-mark",
+    a_missing_final_newline_is_accepted: "no-final-newline",
+    the_starters_comments_are_accepted: "starter-comments",
+    texture2d_is_accepted_with_a_warning: "texture2D",
+    texture2dlod_is_accepted_with_a_warning: "texture2DLod",
+    an_unused_input_nobody_writes_is_fed_zero_with_a_warning: "unused-input",
+    a_read_input_nobody_writes_is_read_as_zero_with_a_warning: "used-unwritten-input",
+    an_undeclared_name_is_refused: "undeclared",
+    a_missing_version_is_refused_saying_gl_reads_glsl_110: "no-version",
+    texture2d_at_version_420_is_refused: "texture2D-at-420",
+    version_300_es_is_refused_and_echoed_whole: "version-300-es",
+    a_compatibility_profile_is_refused: "compatibility-profile",
+    a_missing_semicolon_is_refused_at_its_line: "missing-semicolon",
+}

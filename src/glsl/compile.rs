@@ -29,6 +29,71 @@ fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> St
     }
 }
 
+/// naga's message in words about the student's code: no Rust names of tokens or errors.
+fn describe(kind: &naga::front::glsl::ErrorKind) -> String {
+    use naga::front::glsl::{ErrorKind as K, ExpectedToken};
+    match kind {
+        K::UnknownVariable(name) => format!("`{name}` is not declared"),
+        K::UnknownType(name) => format!("`{name}` is not a type"),
+        K::UnknownField(name) => format!("`.{name}`: no such field or component"),
+        K::VariableAlreadyDeclared(name) => format!("`{name}` is declared twice"),
+        K::InvalidToken(found, expected) => {
+            let expected: Vec<String> = expected
+                .iter()
+                .map(|e| match e {
+                    ExpectedToken::Token(t) => token(t),
+                    other => other.to_string(),
+                })
+                .collect();
+            format!("expected {}, found {}", expected.join(" or "), token(found))
+        }
+        K::PreprocessorError(e) => format!("preprocessor: {}", words(&format!("{e:?}"))),
+        K::EndOfFile => "the file ends in the middle of a statement".into(),
+        other => other.to_string(),
+    }
+}
+
+/// A token as the student wrote it, or in words.
+fn token(t: &naga::front::glsl::TokenValue) -> String {
+    use naga::front::glsl::TokenValue as T;
+    let text = match t {
+        T::Identifier(name) => return format!("`{name}`"),
+        T::FloatConstant(_) | T::IntConstant(_) | T::BoolConstant(_) => return "a number".into(),
+        T::TypeName(_) => return "a type name".into(),
+        T::Semicolon => ";",
+        T::Comma => ",",
+        T::Colon => ":",
+        T::Dot => ".",
+        T::LeftBrace => "{",
+        T::RightBrace => "}",
+        T::LeftParen => "(",
+        T::RightParen => ")",
+        T::LeftBracket => "[",
+        T::RightBracket => "]",
+        T::Assign => "=",
+        T::Plus => "+",
+        T::Dash => "-",
+        T::Star => "*",
+        T::Slash => "/",
+        T::Question => "?",
+        other => return words(&format!("{other:?}")),
+    };
+    format!("`{text}`")
+}
+
+/// A Rust-style `CamelCase` name (a unit variant's `Debug`) in lower-case words.
+fn words(name: &str) -> String {
+    let name = name.split('(').next().unwrap_or(name);
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_uppercase() && !out.is_empty() {
+            out.push(' ');
+        }
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}
+
 /// Translates and compiles one file for `mode`; `link` tells a fragment stage what the vertex
 /// stage writes. Every error names the student's `file:line:column`.
 pub fn compile_stage(
@@ -38,6 +103,18 @@ pub fn compile_stage(
     link: Link<'_>,
 ) -> Result<CompiledStage> {
     let origin = sources.origin(file);
+    // A kernel's fragment stage is linked with the vertex stage the course app pairs it with.
+    let paired;
+    let link = match (mode, file.vertex_pair()) {
+        (Mode::Kernel { .. }, Some(vert)) => {
+            paired = compile_stage(sources, vert, Mode::Render, Link::default())?.outputs;
+            Link {
+                varyings: &paired,
+                vertex_file: vert.file_name(),
+            }
+        }
+        _ => link,
+    };
     let t = translate(
         sources.source(file),
         file.stage(),
@@ -59,7 +136,7 @@ pub fn compile_stage(
             let first = errors.errors.first();
             Error::Shader {
                 location: locate(&origin, &t, first.and_then(|e| e.location(&t.text))),
-                message: first.map_or_else(|| "does not compile".into(), |e| e.kind.to_string()),
+                message: first.map_or_else(|| "does not compile".into(), |e| describe(&e.kind)),
             }
         })?;
     naga::valid::Validator::new(

@@ -66,6 +66,16 @@ impl GlslFile {
         }
     }
 
+    /// The vertex stage the course app links a fragment stage with; `None` for a vertex stage.
+    pub fn vertex_pair(self) -> Option<GlslFile> {
+        match self {
+            GlslFile::PhongFrag => Some(GlslFile::PhongVert),
+            GlslFile::ArtsyFrag => Some(GlslFile::ArtsyVert),
+            GlslFile::OutlineFrag => Some(GlslFile::OutlineVert),
+            _ => None,
+        }
+    }
+
     /// artrender's own solution, in the course's dialect (`shaders/glsl/`); other dialects'
     /// solutions are this one renamed by their table ([`Dialect::rename_from`]).
     pub fn solution(self) -> &'static str {

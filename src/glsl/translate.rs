@@ -17,8 +17,9 @@
 //!   the eye-space position at 0 and the eye-space normal at 1), the fragment output location 0;
 //! - renames the GLSL 1.x texture lookups (`texture2D`, ...) that GL drivers still compile at
 //!   `#version 330` to their 1.30 names, padded with spaces so every column stays, with a
-//!   warning; and declares a fragment input the vertex stage does not write, where nothing reads
-//!   it, as a private variable set to zero, with a warning.
+//!   warning; and declares a fragment input the vertex stage does not write as a private
+//!   variable set to zero, with a warning (GL links it: unread, it is harmless; read, its value
+//!   is undefined, and the checks judge what the shader makes of zero).
 //!
 //! Which name means what is the [`Dialect`]'s table ([`crate::glsl::dialect`]): the translation
 //! itself knows only meanings, so every message speaks the student's own names.
@@ -187,6 +188,8 @@ struct Input<'a> {
     meaning: Option<Meaning>,
     /// Whether any code reads it.
     used: bool,
+    /// Whether the vertex stage writes it.
+    written: bool,
 }
 
 /// The names of the `in`, `out` and `uniform` variables `source` declares, with their line and
@@ -382,28 +385,30 @@ pub fn translate(
                     for d in &decls {
                         let meaning = dialect.slot(&d.name).map(|s| s.meaning);
                         let used = used(d);
+                        let written = link.varyings.iter().find(|(n, _)| *n == d.name);
                         inputs.push(Input {
                             decl: d,
                             meaning,
                             used,
+                            written: written.is_some(),
                         });
-                        let written = link.varyings.iter().find(|(n, _)| *n == d.name);
                         out.push(match (kernel, written) {
-                            (true, _) => format!("{} {};", d.ty, d.name),
-                            (false, Some((_, location))) => d.with_location(*location),
-                            (false, None) if used => {
-                                return Err(d.error(format!(
-                                    "fragment input `{}` is read, but {} has no output `{}`: GL refuses to link a statically used input that no stage writes",
-                                    d.name, link.vertex_file, d.name
-                                )))
+                            (_, None) if used => {
+                                warnings.push(d.error(format!(
+                                    "fragment input `{}` is read, but {} does not write it: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero",
+                                    d.name, link.vertex_file
+                                )));
+                                zeroed(d)
                             }
-                            (false, None) => {
+                            (_, None) => {
                                 warnings.push(d.error(format!(
                                     "fragment input `{}` is not written by {} and never read: fed zero (GL links it; remove the declaration)",
                                     d.name, link.vertex_file
                                 )));
                                 zeroed(d)
                             }
+                            (true, Some(_)) => format!("{} {};", d.ty, d.name),
+                            (false, Some((_, location))) => d.with_location(*location),
                         });
                     }
                     out.join(" ")
@@ -565,7 +570,7 @@ fn fixed_varyings() -> usize {
         .count()
 }
 
-/// A declaration as a private variable of value zero (an input nothing reads or writes).
+/// A declaration as a private variable of value zero (an input no stage writes).
 fn zeroed(d: &Decl) -> String {
     format!("{0} {1} = {0}(0);", d.ty, d.name)
 }
@@ -641,8 +646,10 @@ fn appended_main(
                     .join(", ")
             };
             let mut sets = Vec::new();
+            // Inputs no stage writes are declared zero already; the uniforms are all set.
             let plain = inputs
                 .iter()
+                .filter(|i| i.written || i.meaning.is_some())
                 .map(|i| (i.decl, i.meaning, i.used))
                 .chain(
                     uniforms

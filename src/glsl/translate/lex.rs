@@ -228,7 +228,7 @@ pub(crate) fn parse_statement(
     let Some(ty) = toks.get(i) else {
         return Err(err(toks[0].at, format!("`{storage}` without a type")));
     };
-    if toks.iter().any(|t| t.text == "{") {
+    if toks.get(i + 1).is_some_and(|t| t.text == "{") {
         return Err(err(
             ty.at,
             format!(
@@ -283,10 +283,15 @@ pub(crate) fn parse_statement(
                 ))
             }
             Some(other) => {
+                // Most often a missing `;`: the next statement runs on. Point just after the
+                // name, on the declaration's own line.
                 return Err(err(
-                    toks[i + 1].at,
-                    format!("unexpected `{other}` after `{}`", name.text),
-                ))
+                    name.at + name.text.len(),
+                    format!(
+                        "expected `;` after the declaration of `{}`, found `{other}`",
+                        name.text
+                    ),
+                ));
             }
         }
     }
@@ -368,7 +373,15 @@ pub(crate) fn blank_directives(code: &str) -> Result<(String, Version), Translat
 /// The UTF-8 byte order mark some editors write at the start of a file.
 pub(crate) const BOM: char = '\u{feff}';
 
-/// The text without a leading byte order mark.
+/// The text, refused where it starts with a byte order mark: GL compilers take the text as
+/// bytes, and Mesa's preprocessor stops at the mark (a syntax error before `#version`).
 pub(crate) fn check_bom(text: &str) -> Result<&str, TranslateError> {
-    Ok(text.strip_prefix(BOM).unwrap_or(text))
+    if text.starts_with(BOM) {
+        return Err(TranslateError {
+            line: 1,
+            column: 1,
+            message: "the file starts with a byte order mark (U+FEFF), which GL compilers refuse (Mesa's preprocessor stops at it): save it as UTF-8 without a BOM".into(),
+        });
+    }
+    Ok(text)
 }

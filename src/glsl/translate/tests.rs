@@ -131,14 +131,6 @@ fn the_course_dialect_is_enforced_with_the_students_line() {
         "{e}"
     );
     let e = bad(
-        "#version 330\nin vec3 n;\nout vec4 color;\nvoid main() { color = vec4(n, 1.0); }\n",
-        Stage::Fragment,
-    );
-    assert_eq!(
-        e.to_string(),
-        "2:9: fragment input `n` is read, but phong.vert has no output `n`: GL refuses to link a statically used input that no stage writes"
-    );
-    let e = bad(
         "#version 330\nin vec3 texcoord;\nvoid main() {}\n",
         Stage::Vertex,
     );
@@ -232,16 +224,19 @@ fn an_unread_input_nobody_writes_is_fed_zero_with_a_warning() {
         t.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
         ["2:9: fragment input `tex_coords` is not written by phong.vert and never read: fed zero (GL links it; remove the declaration)"]
     );
-    // A member access is a use.
-    let e = translate(
+    // A member access is a use: GL links it too (Mesa does), its value undefined.
+    let t = translate(
         &frag.replace("vec4(1.0)", "vec4(tex_coords.xy, 0.0, 1.0)"),
         Stage::Fragment,
         Mode::Render,
         &COURSE,
         link(&vert().outputs),
     )
-    .unwrap_err();
-    assert_eq!((e.line, e.column), (2, 9));
+    .unwrap();
+    assert_eq!(
+        t.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+        ["2:9: fragment input `tex_coords` is read, but phong.vert does not write it: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero"]
+    );
 }
 
 #[test]
