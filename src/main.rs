@@ -138,10 +138,11 @@ impl ShaderArgs {
         if let Some(dir) = &self.glsl {
             let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
-            for warning in glsl.check_with(self.strict)? {
+            let (set, warnings) = glsl.compile_with(self.strict)?;
+            for warning in warnings {
                 eprintln!("{warning}");
             }
-            return Ok((ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display())));
+            return Ok((ShaderSet::Glsl(set), format!("GLSL {}", dir.display())));
         }
         let (sources, origin) = match &self.shader {
             Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),

@@ -311,7 +311,7 @@ fn gl_draw(gl: &Gl, program: glow::Program, dialect: &Dialect, ramps: &[Ramp; 2]
 /// The same frame through artrender's translation on `gpu`.
 fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Vec<u8> {
     let sources = GlslSources::from_dir(dir).unwrap();
-    let renderer = Renderer::from_set(gpu, &ShaderSet::Glsl(sources)).unwrap();
+    let renderer = Renderer::from_set(gpu, &ShaderSet::Glsl(sources.compile().unwrap())).unwrap();
     let model = renderer.upload_model(&resolve_model("sphere").unwrap());
     let gpu_ramps = renderer.upload_ramps(&ramps[0], &ramps[1]);
     let scene = Scene::course_default();

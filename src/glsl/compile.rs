@@ -1,13 +1,10 @@
 //! Compiling the translated GLSL with naga's GLSL front end, errors mapped back to the
 //! student's own file and line.
 
-use std::borrow::Cow;
-
 use crate::error::{Error, Result};
 use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
 use crate::glsl::{GlslFile, GlslSources};
 use crate::gpu::shaders::error_chain;
-use crate::gpu::Gpu;
 
 /// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
 /// with their locations.
@@ -152,25 +149,6 @@ pub fn compile_stage(
         module,
         outputs: t.outputs,
     })
-}
-
-/// Creates the device's shader module from a compiled stage, inside an error scope so a
-/// driver's refusal is an error, never a panic.
-pub fn shader_module(gpu: &Gpu, label: &str, stage: CompiledStage) -> Result<wgpu::ShaderModule> {
-    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = gpu
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(label),
-            source: wgpu::ShaderSource::Naga(Cow::Owned(stage.module)),
-        });
-    match pollster::block_on(scope.pop()) {
-        Some(e) => Err(Error::Shader {
-            location: label.to_string(),
-            message: e.to_string(),
-        }),
-        None => Ok(module),
-    }
 }
 
 #[cfg(test)]

@@ -1,13 +1,12 @@
 //! The shading check of a student's fragment shaders on arbitrary inputs, with no function
 //! boundary to call: each case is one pixel of a full-screen draw of the student's own
-//! `phong.frag` or `artsy.frag`, translated in [`Mode::Kernel`] so that its inputs and uniforms
+//! `phong.frag` or `artsy.frag`, translated in [`crate::glsl::Mode::Kernel`] so that its inputs and uniforms
 //! are set from a buffer of cases at the pixel's index. The colour comes back as bit patterns.
 
 use wgpu::util::DeviceExt;
 
 use crate::error::Result;
-use crate::glsl::compile::{compile_stage, shader_module};
-use crate::glsl::{GlslFile, GlslSources, Link, Mode};
+use crate::gpu::program::{naga_shader_module, Precompiled, StageModule};
 use crate::gpu::render::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
 };
@@ -34,8 +33,8 @@ pub struct GlslKernel {
 }
 
 impl GlslKernel {
-    /// Translates and compiles `phong.frag` and `artsy.frag` of `sources` as kernels.
-    pub fn new(gpu: &Gpu, sources: &GlslSources) -> Result<GlslKernel> {
+    /// The pipelines of the set's Phong and artsy shading kernels.
+    pub fn new(gpu: &Gpu, set: &Precompiled) -> Result<GlslKernel> {
         let device = &gpu.device;
         let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glsl kernel cases"),
@@ -61,17 +60,11 @@ impl GlslKernel {
             // The student's fragment stage has no inputs in kernel mode.
             source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
         });
-        let pipeline = |file: GlslFile| -> Result<wgpu::RenderPipeline> {
-            let stage = compile_stage(
-                sources,
-                file,
-                Mode::Kernel { width: WIDTH },
-                Link::default(),
-            )?;
-            let fragment = shader_module(gpu, file.file_name(), stage)?;
+        let pipeline = |stage: &StageModule| -> Result<wgpu::RenderPipeline> {
+            let fragment = naga_shader_module(gpu, stage)?;
             Ok(
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(file.file_name()),
+                    label: Some(&stage.label),
                     layout: Some(&layout),
                     vertex: wgpu::VertexState {
                         module: &vertex,
@@ -97,8 +90,16 @@ impl GlslKernel {
                 }),
             )
         };
-        let phong = pipeline(GlslFile::PhongFrag)?;
-        let artsy = pipeline(GlslFile::ArtsyFrag)?;
+        let [phong, artsy] = [0, 1].map(|k| {
+            set.kernels
+                .get(k)
+                .ok_or_else(|| crate::error::Error::Shader {
+                    location: "GLSL".into(),
+                    message: "the set has no Phong and artsy shading kernels".into(),
+                })
+        });
+        let phong = pipeline(phong?)?;
+        let artsy = pipeline(artsy?)?;
         gpu.take_error()?;
         Ok(GlslKernel {
             gpu: gpu.clone(),

@@ -13,7 +13,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::gpu::program::Program;
+use crate::gpu::program::{Precompiled, Program, StageModule};
 use compile::CompiledStage;
 use dialect::{Dialect, COURSE, DIALECTS};
 pub use translate::{Link, Mode, Stage};
@@ -300,26 +300,43 @@ impl GlslSources {
     /// shader that does not compile is reported (at the student's `file:line:column`) before any
     /// GPU work.
     pub fn check(&self) -> Result<()> {
-        for program in Program::ALL {
-            self.compile_program(program)?;
-        }
-        for frag in [GlslFile::PhongFrag, GlslFile::ArtsyFrag] {
-            compile::compile_stage(
-                self,
-                frag,
-                Mode::Kernel {
-                    width: kernel::WIDTH,
-                },
-                Link::default(),
-            )?;
-        }
-        Ok(())
+        self.compile().map(drop)
     }
 
-    /// [`GlslSources::check`], then the warnings; under `strict` the first warning is an error
-    /// instead (exit 2), saying how many more there are.
-    pub fn check_with(&self, strict: bool) -> Result<Vec<GlslWarning>> {
-        self.check()?;
+    /// Every program's stages and the shading kernels as naga modules, and the warnings: what
+    /// the GPU side ([`crate::gpu::program::ShaderSet::Glsl`]) builds pipelines from. Every error names the student's
+    /// `file:line:column`.
+    pub fn compile(&self) -> Result<Precompiled> {
+        let stage = |file: GlslFile, s: CompiledStage| StageModule {
+            label: file.file_name().to_string(),
+            module: s.module,
+        };
+        let mut programs = Vec::new();
+        for program in Program::ALL {
+            let ((vert, _), (frag, _)) = program_files(program);
+            let (v, f) = self.compile_program(program)?;
+            programs.push((program, stage(vert, v), stage(frag, f)));
+        }
+        let kernel = |frag: GlslFile| -> Result<StageModule> {
+            let mode = Mode::Kernel {
+                width: kernel::WIDTH,
+            };
+            Ok(stage(
+                frag,
+                compile::compile_stage(self, frag, mode, Link::default())?,
+            ))
+        };
+        Ok(Precompiled {
+            programs,
+            kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
+            warnings: self.warnings().iter().map(ToString::to_string).collect(),
+        })
+    }
+
+    /// [`GlslSources::compile`], and the warnings; under `strict` the first warning is an
+    /// error instead (exit 2), saying how many more there are.
+    pub fn compile_with(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let set = self.compile()?;
         let warnings = self.warnings();
         match warnings.first() {
             Some(w) if strict => {
@@ -333,7 +350,7 @@ impl GlslSources {
                     message: format!("{} (an error under --strict{more})", w.message),
                 })
             }
-            _ => Ok(warnings),
+            _ => Ok((set, warnings)),
         }
     }
 

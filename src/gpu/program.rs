@@ -1,10 +1,12 @@
-//! The shaders a set of pipelines is built from: artrender's WGSL interface, or the course's
-//! six GLSL files. Each pipeline asks for its [`Program`]'s two stages; everything else about
-//! the pipeline (layouts, vertex buffers, GL state) is the same for both.
+//! The shaders a set of pipelines is built from: artrender's WGSL interface, or stages another
+//! front end has already compiled to naga modules (the course's six GLSL files, which
+//! [`crate::glsl`] turns into a [`Precompiled`] set). Each pipeline asks for its [`Program`]'s
+//! two stages; everything else about the pipeline (layouts, vertex buffers, GL state) is the
+//! same for both. The GPU side knows nothing of GLSL: the arrow runs from `glsl` to `gpu`.
 
-use crate::error::Result;
-use crate::glsl::compile::shader_module;
-use crate::glsl::{program_files, GlslSources};
+use std::borrow::Cow;
+
+use crate::error::{Error, Result};
 use crate::gpu::render::compile;
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
@@ -14,8 +16,51 @@ use crate::gpu::Gpu;
 pub enum ShaderSet {
     /// artrender's WGSL files (built in, or replaced with `--shader`).
     Wgsl(ShaderSources),
-    /// The course's GLSL files (`--glsl`).
-    Glsl(GlslSources),
+    /// Stages compiled by another front end (`--glsl`).
+    Glsl(Precompiled),
+}
+
+/// One stage as a naga module (entry point `main`), and the label it goes by (the file it was
+/// compiled from).
+#[derive(Clone, Debug)]
+pub struct StageModule {
+    /// The file's name, the label of the device's module.
+    pub label: String,
+    /// The validated module.
+    pub module: naga::Module,
+}
+
+/// A shader set compiled outside the GPU side, and what the harness must know of it.
+#[derive(Clone, Debug)]
+pub struct Precompiled {
+    /// Each program's vertex and fragment stage.
+    pub programs: Vec<(Program, StageModule, StageModule)>,
+    /// The Phong and the artsy fragment stage, in that order, as shading kernels: their inputs
+    /// and uniforms set from a storage buffer of cases (group 0, binding 0) at the pixel's
+    /// index, the colour out as bit patterns to one `Rgba32Uint` target.
+    pub kernels: Vec<StageModule>,
+    /// What the front end accepted with a warning, one `file:line:column: warning: ...` line
+    /// each.
+    pub warnings: Vec<String>,
+}
+
+/// Creates the device's shader module from a naga module, inside an error scope so a driver's
+/// refusal is an error, never a panic.
+pub fn naga_shader_module(gpu: &Gpu, stage: &StageModule) -> Result<wgpu::ShaderModule> {
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&stage.label),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(stage.module.clone())),
+        });
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(Error::Shader {
+            location: stage.label.clone(),
+            message: e.to_string(),
+        }),
+        None => Ok(module),
+    }
 }
 
 impl From<ShaderSources> for ShaderSet {
@@ -82,7 +127,7 @@ impl ShaderSet {
     pub fn warnings(&self) -> Vec<String> {
         match self {
             ShaderSet::Wgsl(_) => Vec::new(),
-            ShaderSet::Glsl(s) => s.warnings().iter().map(ToString::to_string).collect(),
+            ShaderSet::Glsl(s) => s.warnings.clone(),
         }
     }
 
@@ -109,13 +154,19 @@ impl ShaderSet {
                     fs,
                 })
             }
-            ShaderSet::Glsl(sources) => {
-                let ((vert, _), (frag, _)) = program_files(program);
-                let (v, f) = sources.compile_program(program)?;
+            ShaderSet::Glsl(set) => {
+                let (_, v, f) = set
+                    .programs
+                    .iter()
+                    .find(|(p, _, _)| *p == program)
+                    .ok_or_else(|| Error::Shader {
+                        location: format!("{program:?}"),
+                        message: "not among the precompiled programs".into(),
+                    })?;
                 Ok(Stages {
-                    vertex: shader_module(gpu, vert.file_name(), v)?,
+                    vertex: naga_shader_module(gpu, v)?,
                     vs: "main",
-                    fragment: shader_module(gpu, frag.file_name(), f)?,
+                    fragment: naga_shader_module(gpu, f)?,
                     fs: "main",
                 })
             }

@@ -94,9 +94,7 @@ pub(crate) fn shader_dir(args: &ViewerArgs) -> Option<&Path> {
 /// built-in WGSL, a `--shaders` folder, or the course's GLSL of a `--glsl` folder.
 pub(crate) fn load_shaders(args: &ViewerArgs) -> Result<ShaderSet> {
     if let Some(dir) = &args.glsl {
-        let glsl = GlslSources::from_dir(dir)?;
-        glsl.check()?;
-        return Ok(ShaderSet::Glsl(glsl));
+        return Ok(ShaderSet::Glsl(GlslSources::from_dir(dir)?.compile()?));
     }
     let shaders = match &args.shaders {
         Some(dir) => ShaderSources::from_path(dir)?,
