@@ -13,7 +13,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::gpu::program::{Precompiled, Program, StageModule};
+use crate::gpu::program::{Precompiled, Program, StageModule, Stopped};
 use compile::CompiledStage;
 use dialect::{Dialect, COURSE, DIALECTS};
 pub use translate::{Link, Mode, Stage};
@@ -73,6 +73,17 @@ impl GlslFile {
             GlslFile::ArtsyFrag => Some(GlslFile::ArtsyVert),
             GlslFile::OutlineFrag => Some(GlslFile::OutlineVert),
             _ => None,
+        }
+    }
+
+    /// The checks of `verify` whose pipelines have this file as a stage: the Phong and artsy
+    /// files feed the shading kernel (a fragment stage with its vertex stage's outputs), the
+    /// per-pixel fragment check and whole frames; the outline's feed the edge check and whole
+    /// frames (`outline.frag` is also stage 1's black fragment stage).
+    pub fn checks(self) -> &'static [&'static str] {
+        match self {
+            GlslFile::OutlineVert | GlslFile::OutlineFrag => &["edges", "frames"],
+            _ => &["shading-kernel", "fragments", "frames"],
         }
     }
 
@@ -330,7 +341,60 @@ impl GlslSources {
             programs,
             kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
             warnings: self.warnings().iter().map(ToString::to_string).collect(),
+            stopped: Vec::new(),
         })
+    }
+
+    /// [`GlslSources::compile_with`], where a file that does not compile stops only the checks
+    /// that need it ([`GlslFile::checks`]): it is replaced by the solution's file of the same
+    /// dialect, so the pipelines build, and listed in [`Precompiled::stopped`] with its error
+    /// and those checks. An error that names none of the six files stops everything.
+    pub fn compile_partial(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let solution = GlslSources::solution_in(self.dialect);
+        let mut sources = self.clone();
+        let mut stopped = Vec::new();
+        loop {
+            match sources.compile_with(strict) {
+                Ok((mut set, warnings)) => {
+                    set.stopped = stopped;
+                    return Ok((set, warnings));
+                }
+                Err(e) => {
+                    let line = e.to_string();
+                    let Some(file) = GlslFile::ALL.into_iter().find(|f| {
+                        let origin = format!("{}:", sources.origin(*f));
+                        !stopped.iter().any(|s: &Stopped| s.file == f.file_name())
+                            && (line.starts_with(&origin)
+                                || line.starts_with(&format!("{} (", sources.origin(*f))))
+                    }) else {
+                        return Err(e);
+                    };
+                    stopped.push(Stopped {
+                        file: file.file_name().to_string(),
+                        error: line,
+                        checks: file.checks().iter().map(|c| c.to_string()).collect(),
+                    });
+                    let path = sources.path(file);
+                    sources = sources.with(file, solution.source(file));
+                    sources.set_path(file, path);
+                }
+            }
+        }
+    }
+
+    /// Where a file was read from.
+    fn path(&self, file: GlslFile) -> Option<PathBuf> {
+        self.files
+            .iter()
+            .find(|e| e.0 == file)
+            .and_then(|e| e.2.clone())
+    }
+
+    /// Keeps the origin of a file replaced by a stand-in, so messages still name it.
+    fn set_path(&mut self, file: GlslFile, path: Option<PathBuf>) {
+        if let Some(entry) = self.files.iter_mut().find(|e| e.0 == file) {
+            entry.2 = path;
+        }
     }
 
     /// [`GlslSources::compile`], and the warnings; under `strict` the first warning is an
@@ -381,5 +445,63 @@ fn origin_of(file: GlslFile, path: Option<&Path>, dialect: &Dialect) -> String {
         Some(p) => p.display().to_string(),
         None if *dialect == COURSE => format!("shaders/glsl/{}", file.file_name()),
         None => format!("shaders/glsl/{}/{}", dialect.name, file.file_name()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::program::ShaderSet;
+
+    #[test]
+    fn a_broken_file_stops_only_the_checks_that_need_it() {
+        let broken = GlslSources::solution().with(
+            GlslFile::OutlineVert,
+            GlslFile::OutlineVert
+                .solution()
+                .replace("uniform float thickness;", "uniform float thickness"),
+        );
+        assert!(broken.compile_with(false).is_err());
+        let (set, warnings) = broken.compile_partial(false).unwrap();
+        assert!(warnings.is_empty());
+        assert_eq!(
+            set.stopped,
+            [Stopped {
+                file: "outline.vert".into(),
+                error: "shaders/glsl/outline.vert:13:24: expected `;` after the declaration of `thickness`, found `void`".into(),
+                checks: vec!["edges".into(), "frames".into()],
+            }]
+        );
+        let set = ShaderSet::Glsl(set);
+        assert_eq!(
+            set.stopped_by("edges").map(|s| s.file.as_str()),
+            Some("outline.vert")
+        );
+        assert_eq!(set.stopped_by("fragments"), None);
+        assert_eq!(set.stopped_by("shading-kernel"), None);
+        // Two broken files: both named, every check they need stopped.
+        let both = broken.with(
+            GlslFile::PhongFrag,
+            GlslFile::PhongFrag
+                .solution()
+                .replace("normalize(", "normalise("),
+        );
+        let (set, _) = both.compile_partial(false).unwrap();
+        let files: Vec<&str> = set.stopped.iter().map(|s| s.file.as_str()).collect();
+        assert_eq!(files, ["phong.frag", "outline.vert"]);
+        assert!(
+            set.stopped[0]
+                .error
+                .starts_with("shaders/glsl/phong.frag:18:14: Unknown function"),
+            "{}",
+            set.stopped[0].error
+        );
+        // The solution stops nothing.
+        assert!(GlslSources::solution()
+            .compile_partial(true)
+            .unwrap()
+            .0
+            .stopped
+            .is_empty());
     }
 }

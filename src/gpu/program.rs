@@ -42,6 +42,20 @@ pub struct Precompiled {
     /// What the front end accepted with a warning, one `file:line:column: warning: ...` line
     /// each.
     pub warnings: Vec<String>,
+    /// Files that did not compile, each replaced by a stand-in so the pipelines build, and the
+    /// checks that need them (which must not run: they would see the stand-in).
+    pub stopped: Vec<Stopped>,
+}
+
+/// A file that did not compile and the checks it stops.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Stopped {
+    /// The file's name.
+    pub file: String,
+    /// Its error, one line: `file:line:column: message`.
+    pub error: String,
+    /// The checks of `verify` that need it.
+    pub checks: Vec<String>,
 }
 
 /// Creates the device's shader module from a naga module, inside an error scope so a driver's
@@ -128,6 +142,18 @@ impl ShaderSet {
         match self {
             ShaderSet::Wgsl(_) => Vec::new(),
             ShaderSet::Glsl(s) => s.warnings.clone(),
+        }
+    }
+
+    /// The file that stops `check` (a check of `verify`), where one does: the checks that need
+    /// only the other files still run.
+    pub fn stopped_by(&self, check: &str) -> Option<&Stopped> {
+        match self {
+            ShaderSet::Wgsl(_) => None,
+            ShaderSet::Glsl(s) => s
+                .stopped
+                .iter()
+                .find(|f| f.checks.iter().any(|c| c == check)),
         }
     }
 
