@@ -459,4 +459,12 @@ fixture_tests! {
     version_300_es_is_refused_and_echoed_whole: "version-300-es",
     a_compatibility_profile_is_refused: "compatibility-profile",
     a_missing_semicolon_is_refused_at_its_line: "missing-semicolon",
+    an_assignment_to_a_uniform_is_refused: "assigned-uniform",
+    an_assignment_to_an_input_is_refused: "assigned-input",
+    a_type_mismatch_is_refused_in_words: "type-mismatch",
+    a_call_no_overload_takes_is_refused_in_words: "no-overload",
+    gl_fragcolor_is_accepted_with_a_warning: "gl_FragColor",
+    gl_fragcolor_at_version_420_is_refused: "gl_FragColor-at-420",
+    varying_is_accepted_with_a_warning: "varying",
+    varying_at_version_420_is_refused: "varying-at-420",
 }

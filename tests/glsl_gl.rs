@@ -398,7 +398,8 @@ fn pictures_agree(gpu: &Gpu) {
         resolve_ramp(RampRole::Specular, "toon").unwrap(),
     ];
     let root = common::cli::temp_dir(&format!("glsl-gl-pictures-{}", common_slug(gpu)));
-    // The solution in both dialects, and the artsy shader written with texture2D.
+    // The solution in both dialects, the artsy shader written with texture2D, and the Phong
+    // files with GLSL 1.20's `varying`.
     let texture2d = FIXTURES.iter().find(|f| f.name == "texture2D").unwrap();
     let mut cases = Vec::new();
     for dialect in [&COURSE, &COURSE_2018] {
@@ -407,6 +408,8 @@ fn pictures_agree(gpu: &Gpu) {
         cases.push((dialect, dir));
     }
     cases.push((&COURSE, texture2d.write(&root)));
+    let varying = FIXTURES.iter().find(|f| f.name == "varying").unwrap();
+    cases.push((&COURSE, varying.write(&root)));
     for (dialect, dir) in &cases {
         let programs = link_all(&gl, dir).unwrap();
         for (style, program) in [(Style::Phong, programs[0]), (Style::Artsy, programs[1])] {

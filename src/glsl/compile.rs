@@ -46,9 +46,99 @@ fn describe(kind: &naga::front::glsl::ErrorKind) -> String {
         }
         K::PreprocessorError(e) => format!("preprocessor: {}", words(&format!("{e:?}"))),
         K::EndOfFile => "the file ends in the middle of a statement".into(),
+        K::SemanticError(message) => {
+            let name = message
+                .strip_prefix("Unknown function '")
+                .and_then(|m| m.strip_suffix('\''));
+            match name {
+                Some(name) if BUILTINS.contains(&name) => {
+                    format!("no overload of `{name}` takes these arguments")
+                }
+                _ => message.to_string(),
+            }
+        }
         other => other.to_string(),
     }
 }
+
+/// A validation error in words about the student's code: no handles of naga's IR.
+fn validation_words(e: &naga::valid::ValidationError) -> String {
+    use naga::valid::{FunctionError as F, ValidationError as V};
+    if let V::Function { source, .. } = e {
+        match source {
+            F::InvalidStoreTypes { .. } => {
+                return "the value assigned is not of the type of what it is assigned to (GL refuses this too)".into()
+            }
+            F::InvalidStorePointer(_) => {
+                return "this cannot be assigned to: uniforms and inputs are read-only (GL refuses this too)".into()
+            }
+            _ => {}
+        }
+    }
+    // Otherwise naga's own chain, with the IR's handles (`[12]`) and function wrapper taken out.
+    let chain = error_chain(e);
+    let mut out = String::with_capacity(chain.len());
+    let mut rest = chain.as_str();
+    while let Some(open) = rest.find(" [") {
+        out.push_str(&rest[..open]);
+        let after = &rest[open + 2..];
+        match after.find(']') {
+            Some(close) if after[..close].chars().all(|c| c.is_ascii_digit()) => {
+                rest = &after[close + 1..];
+            }
+            _ => {
+                out.push_str(" [");
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    match out.split_once(" is invalid: ") {
+        Some((head, tail)) if head.starts_with("Function") => tail.to_string(),
+        _ => out,
+    }
+}
+
+/// GLSL's built-in functions that students call: naga says "Unknown function" for a call of one
+/// with arguments no overload takes.
+const BUILTINS: [&str; 36] = [
+    "texture",
+    "textureLod",
+    "textureProj",
+    "textureSize",
+    "texelFetch",
+    "normalize",
+    "dot",
+    "cross",
+    "length",
+    "distance",
+    "reflect",
+    "refract",
+    "max",
+    "min",
+    "clamp",
+    "mix",
+    "step",
+    "smoothstep",
+    "pow",
+    "exp",
+    "exp2",
+    "log",
+    "log2",
+    "sqrt",
+    "inversesqrt",
+    "abs",
+    "sign",
+    "floor",
+    "ceil",
+    "fract",
+    "mod",
+    "sin",
+    "cos",
+    "tan",
+    "faceforward",
+    "transpose",
+];
 
 /// A token as the student wrote it, or in words.
 fn token(t: &naga::front::glsl::TokenValue) -> String {
@@ -141,9 +231,17 @@ pub fn compile_stage(
         naga::valid::Capabilities::all(),
     )
     .validate(&module)
-    .map_err(|e| Error::Shader {
-        location: locate(&origin, &t, e.location(&t.text)),
-        message: error_chain(e.as_inner()),
+    .map_err(|e| {
+        // The most specific span: the statement or expression, not the function around it.
+        let span = e
+            .spans()
+            .filter_map(|(span, _)| span.to_range().map(|r| (r.len(), *span)))
+            .min_by_key(|(len, _)| *len)
+            .map(|(_, span)| span.location(&t.text));
+        Error::Shader {
+            location: locate(&origin, &t, span),
+            message: validation_words(e.as_inner()),
+        }
     })?;
     Ok(CompiledStage {
         module,

@@ -273,13 +273,16 @@ impl GlslSources {
     /// Every warning of every file, in every mode the harness translates it in, once each.
     /// A file that does not translate gives none (its error comes from [`GlslSources::check`]).
     pub fn warnings(&self) -> Vec<GlslWarning> {
+        // In the files' order, then by line and column; each once.
         let mut out = BTreeSet::new();
         let mut add = |file: GlslFile, t: &translate::Translated| {
+            let index = GlslFile::ALL.iter().position(|f| *f == file);
             for w in &t.warnings {
-                out.insert(GlslWarning {
+                let warning = GlslWarning {
                     location: format!("{}:{}:{}", self.origin(file), w.line, w.column),
                     message: w.message.clone(),
-                });
+                };
+                out.insert((index, w.line, w.column, warning));
             }
         };
         for program in Program::ALL {
@@ -304,7 +307,7 @@ impl GlslSources {
                 add(frag, &f);
             }
         }
-        out.into_iter().collect()
+        out.into_iter().map(|(_, _, _, w)| w).collect()
     }
 
     /// Translates and compiles every file in every mode the harness uses, with no GPU, so a

@@ -107,6 +107,9 @@ pub const OLD_TEXTURE_FUNCTIONS: [(&str, &str); 13] = [
     ("textureCubeLod", "textureLod"),
 ];
 
+/// What `gl_FragColor` is renamed to: a name of the same length, so every column stays.
+const FRAG_COLOR: &str = "artrender_fc";
+
 /// The first `#version` where the GLSL 1.x texture lookups are gone from the core profile.
 pub const OLD_TEXTURE_FUNCTIONS_REMOVED: u32 = 420;
 
@@ -173,6 +176,44 @@ fn used_outside(code: &str, name: &str, skip: (usize, usize)) -> bool {
     })
 }
 
+/// GLSL's type names a local declaration of a variable may start with.
+const TYPES: [&str; 16] = [
+    "float", "int", "uint", "bool", "vec2", "vec3", "vec4", "ivec2", "ivec3", "ivec4", "mat2",
+    "mat3", "mat4", "bvec2", "bvec3", "bvec4",
+];
+
+/// Where the code outside `skip` assigns to `name` (`name = `, `name.x = `, `name += `,
+/// `name++`, `++name`), unless it declares a variable of that name of its own (a local that
+/// hides it): the byte offset of the name.
+fn assigned_at(code: &str, name: &str, skip: (usize, usize)) -> Option<usize> {
+    let toks = tokens(code, 0, code.len());
+    let text = |k: usize| toks.get(k).map_or("", |t| t.text);
+    let outside = |k: usize| toks[k].at < skip.0 || toks[k].at >= skip.1;
+    let is_name = |k: usize| {
+        text(k) == name
+            || text(k)
+                .strip_prefix(name)
+                .is_some_and(|rest| rest.starts_with('.'))
+    };
+    let hidden =
+        (1..toks.len()).any(|k| outside(k) && text(k) == name && TYPES.contains(&text(k - 1)));
+    if hidden {
+        return None;
+    }
+    (0..toks.len()).find_map(|k| {
+        if !outside(k) || !is_name(k) {
+            return None;
+        }
+        let (a, b) = (text(k + 1), text(k + 2));
+        let before = (k >= 2).then(|| (text(k - 2), text(k - 1)));
+        let assigns = (a == "=" && b != "=")
+            || (["+", "-", "*", "/"].contains(&a) && b == "=")
+            || ((a == "+" && b == "+") || (a == "-" && b == "-"))
+            || matches!(before, Some(("+", "+")) | Some(("-", "-")));
+        assigns.then_some(toks[k].at)
+    })
+}
+
 /// A uniform the student declared, and what it is.
 struct Uniform<'a> {
     decl: &'a Decl,
@@ -227,8 +268,71 @@ pub fn translate(
         column: 1,
         message,
     };
-    let (blanked, version) = blank_directives(&code)?;
+    let (mut blanked, version) = blank_directives(&code)?;
     let head = version.line;
+    let mut warnings = Vec::new();
+    let mut renamed = source.to_string();
+    let removed = |t: &lex::Token, code: &str, what: &str, instead: &str| {
+        let (line, column) = lex::position(code, t.at);
+        TranslateError {
+            line,
+            column,
+            message: format!(
+                "`{}` is {what} that GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED} and later no longer have (at #version {}): use {instead}",
+                t.text, version.number
+            ),
+        }
+    };
+    let deprecated = |t: &lex::Token, code: &str, new: &str, write: &str| {
+        let (line, column) = lex::position(code, t.at);
+        Warning {
+            line,
+            column,
+            message: format!(
+                "`{}` is deprecated since GLSL 1.30 and removed from the core profile at GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED}: read as {new} ({write}: drivers need not compile `{}`)",
+                t.text, t.text
+            ),
+        }
+    };
+
+    // GLSL 1.20's storage words, which GL drivers still take below #version 420 (Mesa does):
+    // renamed in place, padded with spaces, before the declarations are read.
+    let mut words = Vec::new();
+    for t in tokens(&blanked, 0, blanked.len()) {
+        let new = match (t.text, stage) {
+            ("varying", Stage::Vertex) => "out",
+            ("varying", Stage::Fragment) | ("attribute", Stage::Vertex) => "in",
+            ("attribute", Stage::Fragment) => {
+                let (line, column) = lex::position(&blanked, t.at);
+                return Err(TranslateError {
+                    line,
+                    column,
+                    message: "`attribute` declares a vertex input, and this is a fragment shader: write `in`".into(),
+                });
+            }
+            _ => continue,
+        };
+        if version.number >= OLD_TEXTURE_FUNCTIONS_REMOVED {
+            return Err(removed(
+                &t,
+                &blanked,
+                "a GLSL 1.20 storage word",
+                &format!("`{new}`"),
+            ));
+        }
+        warnings.push(deprecated(
+            &t,
+            &blanked,
+            &format!("`{new}`"),
+            &format!("write `{new}`"),
+        ));
+        words.push((t.at, t.text.len(), new));
+    }
+    for (at, len, new) in words {
+        let padded = format!("{new:<len$}");
+        blanked.replace_range(at..at + len, &padded);
+        renamed.replace_range(at..at + len, &padded);
+    }
 
     let mut stmts = Vec::new();
     for (s, e) in statements(&blanked) {
@@ -247,38 +351,65 @@ pub fn translate(
         return Err(at(1, "no `void main()`".into()));
     }
 
-    // The GLSL 1.x texture lookups, renamed in place (the same length, padded with spaces).
-    let mut warnings = Vec::new();
-    let mut renamed = source.to_string();
+    // The GLSL 1.x texture lookups, renamed in place (the same length, padded with spaces), and
+    // GLSL 1.20's fragment colour, `gl_FragColor`, as a name of the same length.
     let all = tokens(&blanked, 0, blanked.len());
+    let mut frag_color = None;
     for (k, t) in all.iter().enumerate() {
+        if t.text == "gl_FragColor" && stage == Stage::Fragment {
+            if version.number >= OLD_TEXTURE_FUNCTIONS_REMOVED {
+                return Err(removed(
+                    t,
+                    &blanked,
+                    "GLSL 1.20's fragment colour",
+                    "an `out vec4` variable",
+                ));
+            }
+            if frag_color.is_none() {
+                frag_color = Some(lex::position(&blanked, t.at));
+                warnings.push(deprecated(
+                    t,
+                    &blanked,
+                    "the fragment output",
+                    "declare `out vec4 color;` and write `color`",
+                ));
+            }
+            renamed.replace_range(t.at..t.at + t.text.len(), FRAG_COLOR);
+            continue;
+        }
         let Some((old, new)) = OLD_TEXTURE_FUNCTIONS.iter().find(|(o, _)| *o == t.text) else {
             continue;
         };
         if all.get(k + 1).map(|t| t.text) != Some("(") {
             continue;
         }
-        let (line, column) = lex::position(&blanked, t.at);
         if version.number >= OLD_TEXTURE_FUNCTIONS_REMOVED {
-            return Err(TranslateError {
-                line,
-                column,
-                message: format!(
-                    "`{old}` is a GLSL 1.x lookup that GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED} and later no longer have (at #version {}): use `{new}`",
-                    version.number
-                ),
-            });
+            return Err(removed(
+                t,
+                &blanked,
+                "a GLSL 1.x lookup",
+                &format!("`{new}`"),
+            ));
         }
-        warnings.push(Warning {
-            line,
-            column,
-            message: format!(
-                "`{old}` is deprecated since GLSL 1.30 and removed from the core profile at GLSL {OLD_TEXTURE_FUNCTIONS_REMOVED}: read as `{new}` (write `{new}`: drivers need not compile `{old}`)"
-            ),
-        });
+        warnings.push(deprecated(
+            t,
+            &blanked,
+            &format!("`{new}`"),
+            &format!("write `{new}`"),
+        ));
         let padded = format!("{new:<width$}", width = old.len());
         renamed.replace_range(t.at..t.at + old.len(), &padded);
     }
+    // The output `gl_FragColor` stands for, declared in the prelude.
+    let frag_color_decl = frag_color.map(|(line, column)| Decl {
+        storage: "out",
+        interpolation: None,
+        location: None,
+        ty: "vec4".into(),
+        name: FRAG_COLOR.into(),
+        line,
+        column,
+    });
     let source = renamed.as_str();
 
     let wrap = mode != Mode::Render;
@@ -340,6 +471,17 @@ pub fn translate(
                     if uniforms.iter().any(|u| u.decl.name == d.name) {
                         return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
                     }
+                    if let Some(at) = assigned_at(&blanked, &d.name, (st.start, st.end)) {
+                        let (line, column) = lex::position(&blanked, at);
+                        return Err(TranslateError {
+                            line,
+                            column,
+                            message: format!(
+                                "`{}` is a uniform, which a shader cannot assign to: the course app sets it (GL refuses this too)",
+                                d.name
+                            ),
+                        });
+                    }
                     uniforms.push(Uniform {
                         decl: d,
                         slot,
@@ -385,6 +527,17 @@ pub fn translate(
                     for d in &decls {
                         let meaning = dialect.slot(&d.name).map(|s| s.meaning);
                         let used = used(d);
+                        if let Some(at) = assigned_at(&blanked, &d.name, (st.start, st.end)) {
+                            let (line, column) = lex::position(&blanked, at);
+                            return Err(TranslateError {
+                                line,
+                                column,
+                                message: format!(
+                                    "`{}` is an input, which a shader cannot assign to: copy it into a local variable (GL refuses this too)",
+                                    d.name
+                                ),
+                            });
+                        }
                         let written = link.varyings.iter().find(|(n, _)| *n == d.name);
                         inputs.push(Input {
                             decl: d,
@@ -453,6 +606,20 @@ pub fn translate(
         replacements.push((st.start, st.end, format!("{replacement}{keep}")));
     }
 
+    if let Some(d) = &frag_color_decl {
+        if let Some(o) = outputs_decl.first() {
+            return Err(o.error(format!(
+                "this shader writes `gl_FragColor` and declares the output `{}`: GL refuses both in one shader",
+                o.name
+            )));
+        }
+        outputs_decl.push(d);
+        prelude.push(if wrap {
+            format!("vec4 {FRAG_COLOR};")
+        } else {
+            format!("layout(location = 0) out vec4 {FRAG_COLOR};")
+        });
+    }
     if stage == Stage::Fragment {
         match outputs_decl.as_slice() {
             [d] if d.ty == "vec4" => {}

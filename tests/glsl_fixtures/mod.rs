@@ -221,4 +221,63 @@ pub const FIXTURES: &[Fixture] = &[
         edits: &[Replace("outline.vert", "uniform float thickness;", "uniform float thickness")],
         verdict: Refused("outline.vert:13:24: expected `;` after the declaration of `thickness`, found `void`"),
     },
+
+    Fixture {
+        name: "assigned-uniform",
+        edits: &[Replace("phong.frag", "    color = vec4(c, 1.0);", "    s = 2.0;\n    color = vec4(c, 1.0);")],
+        verdict: Refused("phong.frag:27:5: `s` is a uniform, which a shader cannot assign to: the course app sets it (GL refuses this too)"),
+    },
+    Fixture {
+        name: "assigned-input",
+        edits: &[Replace("phong.frag", "    color = vec4(c, 1.0);", "    normal_in_eye_space.x += 1.0;\n    color = vec4(c, 1.0);")],
+        verdict: Refused("phong.frag:27:5: `normal_in_eye_space` is an input, which a shader cannot assign to: copy it into a local variable (GL refuses this too)"),
+    },
+    Fixture {
+        name: "type-mismatch",
+        edits: &[Replace("phong.frag", "    color = vec4(c, 1.0);", "    color = c;")],
+        verdict: Refused("phong.frag:27:13: the value assigned is not of the type of what it is assigned to (GL refuses this too)"),
+    },
+    Fixture {
+        name: "no-overload",
+        edits: &[Replace("artsy.frag", "texture(diffuse_ramp, vec2(0.5 * dot(n, l) + 0.5, 0.5))", "texture(diffuse_ramp, 0.5 * dot(n, l) + 0.5)")],
+        verdict: Refused("artsy.frag:27:14: no overload of `texture` takes these arguments"),
+    },
+    Fixture {
+        name: "gl_FragColor",
+        edits: &[
+            Replace("outline.frag", "out vec4 color;\n", ""),
+            Replace("outline.frag", "    color = vec4(0.0, 0.0, 0.0, 1.0);", "    gl_FragColor = vec4(0.0, 0.0, 0.0, 1.0);"),
+        ],
+        verdict: Accepted(&[
+            "outline.frag:7:5: warning: `gl_FragColor` is deprecated since GLSL 1.30 and removed from the core profile at GLSL 420: read as the fragment output (declare `out vec4 color;` and write `color`: drivers need not compile `gl_FragColor`)",
+        ]),
+    },
+    Fixture {
+        name: "gl_FragColor-at-420",
+        edits: &[
+            Replace("outline.frag", "#version 330", "#version 420"),
+            Replace("outline.frag", "out vec4 color;\n", ""),
+            Replace("outline.frag", "    color = vec4(0.0, 0.0, 0.0, 1.0);", "    gl_FragColor = vec4(0.0, 0.0, 0.0, 1.0);"),
+        ],
+        verdict: Refused("outline.frag:7:5: `gl_FragColor` is GLSL 1.20's fragment colour that GLSL 420 and later no longer have (at #version 420): use an `out vec4` variable"),
+    },
+    Fixture {
+        name: "varying",
+        edits: &[
+            Replace("phong.vert", "out vec3 normal_in_eye_space;", "varying vec3 normal_in_eye_space;"),
+            Replace("phong.frag", "in vec3 normal_in_eye_space;", "varying vec3 normal_in_eye_space;"),
+        ],
+        verdict: Accepted(&[
+            "phong.vert:12:1: warning: `varying` is deprecated since GLSL 1.30 and removed from the core profile at GLSL 420: read as `out` (write `out`: drivers need not compile `varying`)",
+            "phong.frag:7:1: warning: `varying` is deprecated since GLSL 1.30 and removed from the core profile at GLSL 420: read as `in` (write `in`: drivers need not compile `varying`)",
+        ]),
+    },
+    Fixture {
+        name: "varying-at-420",
+        edits: &[
+            Replace("phong.vert", "#version 330", "#version 420"),
+            Replace("phong.vert", "out vec3 normal_in_eye_space;", "varying vec3 normal_in_eye_space;"),
+        ],
+        verdict: Refused("phong.vert:12:1: `varying` is a GLSL 1.20 storage word that GLSL 420 and later no longer have (at #version 420): use `out`"),
+    },
 ];

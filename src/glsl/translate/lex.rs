@@ -208,6 +208,16 @@ pub(crate) fn parse_statement(
             i += 1;
         } else if PRECISION.contains(&t) {
             i += 1;
+        } else if t == "varying" || t == "attribute" {
+            let instead = if t == "varying" {
+                "`out` in the vertex shader, `in` in the fragment shader"
+            } else {
+                "`in`"
+            };
+            return Err(err(
+                toks[i].at,
+                format!("`{t}` is GLSL 1.20's, and the core profile has no such word at #version 330: write {instead}"),
+            ));
         } else {
             storage = match t {
                 "uniform" => Some("uniform"),
