@@ -223,17 +223,17 @@ fn an_unknown_function_names_its_line_and_column() {
 }
 
 #[test]
-fn a_uniform_the_course_app_does_not_set_is_named() {
+fn a_name_of_the_course_app_left_undeclared_is_named() {
     let dir = planted(
         "glsl-uniform",
         "phong.frag",
         "uniform float s;",
         "uniform float shininess;",
     );
-    let stderr = refused(&dir);
-    assert!(
-        stderr.contains("phong.frag:12:15: uniform `shininess` is not one the course app sets"),
-        "{stderr}"
+    let d = dir.display();
+    assert_eq!(
+        refused(&dir),
+        format!("artrender: {d}/phong.frag:25:46: `s` is not declared (the course app sets a uniform of that name: declare `uniform float s;`)\n")
     );
 }
 
@@ -463,6 +463,8 @@ fixture_tests! {
     an_assignment_to_an_input_is_refused: "assigned-input",
     a_type_mismatch_is_refused_in_words: "type-mismatch",
     a_call_no_overload_takes_is_refused_in_words: "no-overload",
+    an_extra_uniform_is_read_as_zero_with_a_warning: "extra-uniform",
+    a_uniform_the_app_does_not_set_gets_a_verdict: "renamed-uniform",
     gl_fragcolor_is_accepted_with_a_warning: "gl_FragColor",
     gl_fragcolor_at_version_420_is_refused: "gl_FragColor-at-420",
     varying_is_accepted_with_a_warning: "varying",

@@ -2,6 +2,7 @@
 //! student's own file and line.
 
 use crate::error::{Error, Result};
+use crate::glsl::dialect::{Dialect, Kind};
 use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
 use crate::glsl::{GlslFile, GlslSources};
 use crate::gpu::shaders::error_chain;
@@ -27,10 +28,22 @@ fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> St
 }
 
 /// naga's message in words about the student's code: no Rust names of tokens or errors.
-fn describe(kind: &naga::front::glsl::ErrorKind) -> String {
+fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect) -> String {
     use naga::front::glsl::{ErrorKind as K, ExpectedToken};
     match kind {
-        K::UnknownVariable(name) => format!("`{name}` is not declared"),
+        K::UnknownVariable(name) => match dialect.slot(name).map(|s| s.kind) {
+            Some(Kind::Uniform { types, .. }) => format!(
+                "`{name}` is not declared (the course app sets a uniform of that name: declare `uniform {} {name};`)",
+                types[0]
+            ),
+            Some(Kind::Attribute { location }) => format!(
+                "`{name}` is not declared (the course app's attribute {location}: declare `layout(location = {location}) in vec3 {name};`)"
+            ),
+            Some(Kind::Varying { .. }) => format!(
+                "`{name}` is not declared (the course's varying: declare `in vec3 {name};` or `out vec3 {name};`)"
+            ),
+            None => format!("`{name}` is not declared"),
+        },
         K::UnknownType(name) => format!("`{name}` is not a type"),
         K::UnknownField(name) => format!("`.{name}`: no such field or component"),
         K::VariableAlreadyDeclared(name) => format!("`{name}` is declared twice"),
@@ -223,7 +236,10 @@ pub fn compile_stage(
             let first = errors.errors.first();
             Error::Shader {
                 location: locate(&origin, &t, first.and_then(|e| e.location(&t.text))),
-                message: first.map_or_else(|| "does not compile".into(), |e| describe(&e.kind)),
+                message: first.map_or_else(
+                    || "does not compile".into(),
+                    |e| describe(&e.kind, sources.dialect()),
+                ),
             }
         })?;
     naga::valid::Validator::new(

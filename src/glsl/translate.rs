@@ -447,30 +447,8 @@ pub fn translate(
         let decls: Vec<&Decl> = st.decls.iter().collect();
         let replacement = match decls[0].storage {
             "uniform" => {
+                let mut parts = Vec::new();
                 for d in &decls {
-                    let slot = dialect
-                        .slot(&d.name)
-                        .filter(|s| matches!(s.kind, Kind::Uniform { .. }))
-                        .ok_or_else(|| {
-                            d.error(format!(
-                                "uniform `{}` is not one the course app sets (it sets {}){}",
-                                d.name,
-                                dialect.names_where(|k| matches!(k, Kind::Uniform { .. })),
-                                other_dialect(&d.name)
-                            ))
-                        })?;
-                    let Kind::Uniform { types, .. } = slot.kind else {
-                        unreachable!("filtered above")
-                    };
-                    if !types.contains(&d.ty.as_str()) {
-                        return Err(d.error(format!(
-                            "uniform `{}` is declared `{}`; the course app sets it as `{}`",
-                            d.name, d.ty, types[0]
-                        )));
-                    }
-                    if uniforms.iter().any(|u| u.decl.name == d.name) {
-                        return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
-                    }
                     if let Some(at) = assigned_at(&blanked, &d.name, (st.start, st.end)) {
                         let (line, column) = lex::position(&blanked, at);
                         return Err(TranslateError {
@@ -482,23 +460,60 @@ pub fn translate(
                             ),
                         });
                     }
-                    uniforms.push(Uniform {
-                        decl: d,
-                        slot,
-                        used: used(d),
-                    });
+                    if uniforms.iter().any(|u| u.decl.name == d.name) {
+                        return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
+                    }
+                    let slot = dialect
+                        .slot(&d.name)
+                        .filter(|s| matches!(s.kind, Kind::Uniform { .. }));
+                    let types = match slot.map(|s| s.kind) {
+                        Some(Kind::Uniform { types, .. }) => types,
+                        _ => &[][..],
+                    };
+                    // What the course app cannot set, GL leaves at zero: so does the
+                    // translation, with a warning. A texture has no zero to stand in.
+                    let unset = match slot {
+                        None => Some(format!(
+                            "uniform `{}` is not one the course app sets (it sets {}){}",
+                            d.name,
+                            dialect.names_where(|k| matches!(k, Kind::Uniform { .. })),
+                            other_dialect(&d.name)
+                        )),
+                        Some(_) if !types.contains(&d.ty.as_str()) => Some(format!(
+                            "uniform `{}` is declared `{}`; the course app sets it as `{}`",
+                            d.name, d.ty, types[0]
+                        )),
+                        Some(_) => None,
+                    };
+                    match (slot, unset) {
+                        // Another naming's name: the wrong dialect, not an extra uniform.
+                        (None, Some(why)) if !other_dialect(&d.name).is_empty() => {
+                            return Err(d.error(why));
+                        }
+                        (Some(slot), None) => {
+                            uniforms.push(Uniform {
+                                decl: d,
+                                slot,
+                                used: used(d),
+                            });
+                            // In a kernel, a plain variable the appended main sets.
+                            if kernel && d.ty != "sampler2D" {
+                                parts.push(format!("{} {};", d.ty, d.name));
+                            }
+                        }
+                        (_, Some(why)) if d.ty.starts_with("sampler") => {
+                            return Err(d.error(why));
+                        }
+                        (_, Some(why)) => {
+                            warnings.push(
+                                d.error(format!("{why}, so GL leaves it zero: read as zero")),
+                            );
+                            parts.push(zeroed(d));
+                        }
+                        (None, None) => unreachable!("a uniform with no slot is unset"),
+                    }
                 }
-                if kernel {
-                    // Plain variables, set from the case buffer by the appended main.
-                    let plain: Vec<&Decl> = decls
-                        .iter()
-                        .copied()
-                        .filter(|d| d.ty != "sampler2D")
-                        .collect();
-                    declare(&plain, |d| format!("{} {};", d.ty, d.name))
-                } else {
-                    String::new()
-                }
+                parts.join(" ")
             }
             "in" => match (stage, kernel) {
                 (Stage::Vertex, _) => {

@@ -280,4 +280,24 @@ pub const FIXTURES: &[Fixture] = &[
         ],
         verdict: Refused("phong.vert:12:1: `varying` is a GLSL 1.20 storage word that GLSL 420 and later no longer have (at #version 420): use `out`"),
     },
+
+    Fixture {
+        name: "extra-uniform",
+        edits: &[Replace("phong.frag", "uniform float s;\n", "uniform float s;\nuniform float time;\n")],
+        verdict: Accepted(&[
+            "phong.frag:13:15: warning: uniform `time` is not one the course app sets (it sets model_view_matrix, normal_matrix, proj_matrix, thickness, light_in_eye_space, Ia, Id, Is, ka, kd, ks, s, diffuse_ramp, specular_ramp), so GL leaves it zero: read as zero",
+        ]),
+    },
+    Fixture {
+        name: "renamed-uniform",
+        // The exponent under another name: the app never sets it, pow(x, 0) is 1, and the
+        // specular term is wrong, which the checks see.
+        edits: &[
+            Replace("phong.frag", "uniform float s;", "uniform float shininess;"),
+            Replace("phong.frag", "pow(x, s)", "pow(x, shininess)"),
+        ],
+        verdict: Failing(&[
+            "phong.frag:12:15: warning: uniform `shininess` is not one the course app sets (it sets model_view_matrix, normal_matrix, proj_matrix, thickness, light_in_eye_space, Ia, Id, Is, ka, kd, ks, s, diffuse_ramp, specular_ramp), so GL leaves it zero: read as zero",
+        ]),
+    },
 ];

@@ -112,22 +112,28 @@ fn the_course_dialect_is_enforced_with_the_students_line() {
     let bad = |src: &str, stage: Stage| {
         translate(src, stage, Mode::Render, &COURSE, link(&[])).unwrap_err()
     };
+    // What the course app does not set, GL leaves zero: read as zero, with a warning.
+    let warned = |src: &str, stage: Stage| {
+        let t = translate(src, stage, Mode::Render, &COURSE, link(&[])).unwrap();
+        t.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>()
+    };
+    assert_eq!(
+        warned("#version 330\n\nuniform vec4 light;\nout vec4 color;\nvoid main() { color = light; }\n", Stage::Fragment),
+        ["3:14: uniform `light` is not one the course app sets (it sets model_view_matrix, normal_matrix, proj_matrix, thickness, light_in_eye_space, Ia, Id, Is, ka, kd, ks, s, diffuse_ramp, specular_ramp), so GL leaves it zero: read as zero"]
+    );
+    assert_eq!(
+        warned("#version 330\nuniform mat3 normal_matrix;\nvoid main() {}\n", Stage::Vertex),
+        ["2:14: uniform `normal_matrix` is declared `mat3`; the course app sets it as `mat4`, so GL leaves it zero: read as zero"]
+    );
+    // A texture has no zero.
     let e = bad(
-        "#version 330\n\nuniform vec4 light;\nvoid main() {}\n",
+        "#version 330\nuniform sampler2D normal_map;\nout vec4 color;\nvoid main() { color = vec4(1.0); }\n",
         Stage::Fragment,
     );
-    assert_eq!((e.line, e.column), (3, 14));
+    assert_eq!((e.line, e.column), (2, 19));
     assert!(
-        e.message.contains("`light` is not one the course app sets"),
-        "{e}"
-    );
-    let e = bad(
-        "#version 330\nuniform mat3 normal_matrix;\nvoid main() {}\n",
-        Stage::Vertex,
-    );
-    assert_eq!(e.line, 2);
-    assert!(
-        e.message.contains("the course app sets it as `mat4`"),
+        e.message
+            .starts_with("uniform `normal_map` is not one the course app sets"),
         "{e}"
     );
     let e = bad(
