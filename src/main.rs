@@ -10,7 +10,8 @@ use clap::{Args, Parser, Subcommand};
 
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
-use artrender::error::Result;
+use artrender::error::{Error, Result};
+use artrender::glsl::dialect::Dialect;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
@@ -67,6 +68,9 @@ enum ShadersCommand {
         /// Write the course's GLSL files instead of the WGSL interface.
         #[arg(long)]
         glsl: bool,
+        /// With `--glsl`: the naming to write them in (course, course-2018).
+        #[arg(long, requires = "glsl", default_value = "course")]
+        dialect: String,
         /// Overwrite files that differ from what would be written (your edits are lost).
         #[arg(long)]
         force: bool,
@@ -123,16 +127,45 @@ struct ShaderArgs {
     /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
     #[arg(long, value_name = "DIR")]
     glsl: Option<PathBuf>,
+    /// With `--glsl`: read the files in this naming (course, course-2018) instead of the one
+    /// their declarations name.
+    #[arg(long, requires = "glsl")]
+    dialect: Option<String>,
+    /// With `--glsl`: a construct accepted with a warning (deprecated or unportable) is an
+    /// error instead (exit 2).
+    #[arg(long, requires = "glsl")]
+    strict: bool,
 }
 
 impl ShaderArgs {
     /// The shader set these arguments name, read and checked with naga (no GPU), and a
     /// description of where it came from.
     fn load(&self) -> Result<(ShaderSet, String)> {
+        self.load_for(false)
+    }
+
+    /// [`ShaderArgs::load`]; with `partial` (verify), a GLSL file that does not compile stops
+    /// only the checks that need it: its error is printed, and the set records what it stops.
+    fn load_for(&self, partial: bool) -> Result<(ShaderSet, String)> {
         if let Some(dir) = &self.glsl {
-            let glsl = GlslSources::from_dir(dir)?;
-            glsl.check()?;
-            return Ok((ShaderSet::Glsl(glsl), format!("GLSL {}", dir.display())));
+            let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
+            let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
+            let (set, warnings) = if partial {
+                glsl.compile_partial(self.strict)?
+            } else {
+                glsl.compile_with(self.strict)?
+            };
+            for warning in warnings {
+                eprintln!("{warning}");
+            }
+            for stopped in &set.stopped {
+                eprintln!(
+                    "artrender: {} (it stops {}; the other checks run)",
+                    stopped.error,
+                    stopped.checks.join(", ")
+                );
+            }
+            return Ok((ShaderSet::Glsl(set), format!("GLSL {}", dir.display())));
         }
         let (sources, origin) = match &self.shader {
             Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),
@@ -451,7 +484,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         let m = load(&args.models)?;
         (m.clone(), m)
     };
-    let (shaders, shader_origin) = args.shaders.load()?;
+    let (shaders, shader_origin) = args.shaders.load_for(true)?;
     let seed = args.seed.unwrap_or_else(|| {
         std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -503,16 +536,30 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         }
         println!(
             "{}: report in {}",
-            if summary.passed { "passed" } else { "FAILED" },
+            if summary.passed && summary.stopped.is_empty() {
+                "passed"
+            } else {
+                "FAILED"
+            },
             args.report.join("index.html").display()
         );
+    }
+    if let Some(first) = summary.stopped.first() {
+        // A file that does not compile is an input error, whatever the other checks found.
+        return Err(Error::Shader {
+            location: first.file.clone(),
+            message: format!(
+                "does not compile, so {} did not run (see above; the report lists every file and check)",
+                first.checks.join(", ")
+            ),
+        });
     }
     Ok(summary.passed)
 }
 
-fn export_shaders(dir: &std::path::Path, glsl: bool, force: bool) -> Result<()> {
+fn export_shaders(dir: &std::path::Path, glsl: bool, dialect: &str, force: bool) -> Result<()> {
     let files: Vec<(&str, String)> = if glsl {
-        let solution = GlslSources::solution();
+        let solution = GlslSources::solution_in(Dialect::by_name(dialect).map_err(Error::Usage)?);
         artrender::glsl::GlslFile::ALL
             .iter()
             .map(|f| (f.file_name(), solution.source(*f).to_string()))
@@ -555,9 +602,12 @@ fn main() -> ExitCode {
         Command::Stages(args) => stages(args, cli.verbose).map(|()| true),
         Command::Edges(args) => edges(args, cli.verbose),
         Command::Verify(args) => verify(args, cli.verbose),
-        Command::Shaders(ShadersCommand::Export { dir, glsl, force }) => {
-            export_shaders(dir, *glsl, *force).map(|()| true)
-        }
+        Command::Shaders(ShadersCommand::Export {
+            dir,
+            glsl,
+            dialect,
+            force,
+        }) => export_shaders(dir, *glsl, dialect, *force).map(|()| true),
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
     };
     match result {

@@ -143,9 +143,10 @@ fn files_section(dir: &Path, summary: &Summary) -> String {
             })
             .unwrap_or_default();
         panels.push_str(&format!(
-            "<div class=\"file {verdict}\"><h3>{file} <span class=\"verdict\">{verdict}</span></h3>\
+            "<div class=\"file {class}\"><h3>{file} <span class=\"verdict\">{verdict}</span></h3>\
              <p class=\"diagnosis\">{sentence}</p>{slips}<ul class=\"terms\">{terms}</ul>{pictures}</div>",
             verdict = escape(d.verdict),
+            class = d.verdict.replace(' ', "-"),
             file = escape(&d.file),
             sentence = escape(&d.sentence),
         ));
@@ -184,6 +185,28 @@ fn html(dir: &Path, summary: &Summary) -> String {
             escape(&summary.not_run.join(", "))
         )
     };
+    let stopped: String = summary
+        .stopped
+        .iter()
+        .map(|s| {
+            format!(
+                "<p class=\"stopped\">{} does not compile, so {} did not run: <code>{}</code></p>",
+                escape(&s.file),
+                escape(&s.checks.join(", ")),
+                escape(&s.error)
+            )
+        })
+        .collect();
+    let warnings = if summary.warnings.is_empty() {
+        String::new()
+    } else {
+        let items: String = summary
+            .warnings
+            .iter()
+            .map(|w| format!("<li><code>{}</code></li>", escape(w)))
+            .collect();
+        format!("<section id=\"warnings\"><h2>Warnings</h2><ul>{items}</ul></section>")
+    };
     let failures: String = summary
         .checks
         .iter()
@@ -218,7 +241,7 @@ pre {{ background: #f4f4f4; padding: .6em; overflow-x: auto; }}
 .stack img.reference {{ display: none; }} .stack.showing-reference img.gpu {{ display: none; }}
 .stack.showing-reference img.reference {{ display: inline; }}
 .file {{ border: 1px solid #999; padding: .4em 1em; margin: .6em 0; }}
-.file.fail {{ border-left: .5em solid #c33; }} .file.starter {{ border-left: .5em solid #c90; }} .file.pass {{ border-left: .5em solid #3a3; }}
+.file.fail, .file.does-not-compile {{ border-left: .5em solid #c33; }} .file.starter {{ border-left: .5em solid #c90; }} .file.pass {{ border-left: .5em solid #3a3; }}
 .verdict {{ text-transform: uppercase; font-size: 80%; }}
 .course {{ display: flex; gap: 1em; flex-wrap: wrap; }} .course img {{ width: 512px; border: 1px solid #666; }}
 </style>
@@ -240,7 +263,9 @@ function flip(button) {{
 <p class="banner {class}" id="status" data-complete="{complete}">{status}</p>
 <p>Adapter: {adapter}<br>Seed: {seed} · cases: {cases} · shaders: {shaders} · models: {models}</p>
 <p id="shader-files">Shader files: {shader_files}</p>
+{stopped}
 {files}
+{warnings}
 <h2>Checks</h2>
 <table id="checks"><tr><th>check</th><th>checked</th><th>ambiguous</th><th>failures</th><th>time</th><th>verdict</th></tr>{rows}</table>
 {not_run}

@@ -41,8 +41,8 @@ impl ShaderFiles {
                         .collect(),
                 }
             }
-            ShaderSet::Glsl(sources) => ShaderFiles {
-                yours: GlslFile::ALL.map(|f| sources.origin(f)).to_vec(),
+            ShaderSet::Glsl(_) => ShaderFiles {
+                yours: GlslFile::ALL.map(|f| f.file_name().to_string()).to_vec(),
                 ..ShaderFiles::default()
             },
         }
@@ -116,8 +116,24 @@ pub struct Summary {
     pub checks: Vec<CheckSummary>,
     /// The checks that have not run (yet, or at all when the run stopped).
     pub not_run: Vec<String>,
+    /// What the shaders' front end accepted with a warning, one `file:line:column: warning: ...`
+    /// line each.
+    pub warnings: Vec<String>,
+    /// Files that did not compile, and the checks each stopped (the others ran).
+    pub stopped: Vec<StoppedFile>,
     /// After a failure, what the diagnosis found for each file (see [`crate::harness::diagnose`]).
     pub diagnosis: Vec<FileDiagnosis>,
+}
+
+/// A file that did not compile.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct StoppedFile {
+    /// The file's name.
+    pub file: String,
+    /// Its error: `file:line:column: message`.
+    pub error: String,
+    /// The checks that did not run because of it.
+    pub checks: Vec<String>,
 }
 
 impl Summary {
@@ -137,6 +153,8 @@ impl Summary {
                 .iter()
                 .map(|(n, _, _)| n.to_string())
                 .collect(),
+            warnings: Vec::new(),
+            stopped: Vec::new(),
             diagnosis: Vec::new(),
         }
     }

@@ -28,7 +28,7 @@ use crate::harness::properties::{
 };
 use crate::reference::mesh::Mesh;
 use crate::report::write_report;
-pub use crate::summary::{CheckSummary, ShaderFiles, Summary};
+pub use crate::summary::{CheckSummary, ShaderFiles, StoppedFile, Summary};
 
 /// What to verify and how much.
 #[derive(Clone, Debug)]
@@ -200,6 +200,8 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         models: opts.frame_models.iter().map(|(n, _)| n.clone()).collect(),
         checks: Vec::new(),
         not_run: CASE_SCALES.iter().map(|(n, _, _)| n.to_string()).collect(),
+        warnings: opts.shaders.warnings(),
+        stopped: stopped_files(&opts.shaders),
         diagnosis: Vec::new(),
     };
     // Records and pictures of an earlier run's failures would sit beside this run's verdict.
@@ -228,6 +230,10 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     };
     let total = CASE_SCALES.len();
     for (index, (name, per, batch)) in CASE_SCALES.iter().enumerate() {
+        if opts.shaders.stopped_by(name).is_some() {
+            // It would check the stand-in of a file that did not compile: it stays not run.
+            continue;
+        }
         let cases = per * opts.cases;
         let mut cfg =
             PropertyConfig::new(format!("{name}-{}", slug(&gpu.info)), cases, *batch, None);
@@ -289,12 +295,43 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         // environment error, with the report showing what ran and what did not.
         gpu.check_alive()?;
     }
-    if !summary.passed {
+    if !summary.passed || !summary.stopped.is_empty() {
         summary.diagnosis = diagnose(gpu, opts, &renderer, shading, &capture, &models)?;
+        // A file that did not compile was replaced by a stand-in: say so, not what the
+        // stand-in did.
+        for d in &mut summary.diagnosis {
+            if let Some(s) = summary.stopped.iter().find(|s| s.file == d.file) {
+                *d = FileDiagnosis {
+                    file: d.file.clone(),
+                    verdict: "does not compile",
+                    slips: Vec::new(),
+                    alternatives: Vec::new(),
+                    sentence: s.error.clone(),
+                    terms: Vec::new(),
+                    pictures: None,
+                };
+            }
+        }
     }
     summary.complete = true;
     write_report(&opts.report, &summary)?;
     Ok(summary)
+}
+
+/// The files of `set` that did not compile, with the checks each stopped.
+fn stopped_files(set: &ShaderSet) -> Vec<StoppedFile> {
+    match set {
+        ShaderSet::Wgsl(_) => Vec::new(),
+        ShaderSet::Glsl(p) => p
+            .stopped
+            .iter()
+            .map(|s| StoppedFile {
+                file: s.file.clone(),
+                error: s.error.clone(),
+                checks: s.checks.clone(),
+            })
+            .collect(),
+    }
 }
 
 /// The diagnosis of a failed run: each colour's fragment shader and the outline vertex stage,

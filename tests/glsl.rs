@@ -1,18 +1,32 @@
-//! `artrender verify --glsl`: the course's own six GLSL files, as students write them. The
-//! exported solution passes on every adapter; GLSL versions of the wrong variants exit 1 with
-//! the report naming the check that caught them; a file that does not compile, or is missing,
-//! exits 2 naming the student's file and line.
+//! `artrender verify --glsl`: the course's own six GLSL files, as students write them, in
+//! either naming of the assignment (`course`, `course-2018`). The exported solution of each
+//! passes on every adapter; GLSL versions of the wrong variants exit 1 with the report naming
+//! the check that caught them; a file that does not compile, or is missing, exits 2 naming the
+//! student's file and line.
 
 mod common;
 
 use std::path::PathBuf;
 
+use artrender::glsl::dialect::{Dialect, COURSE, COURSE_2018};
 use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 
 /// Exports the GLSL solution into a fresh folder.
 fn exported(name: &str) -> PathBuf {
+    exported_in(name, &COURSE)
+}
+
+/// Exports the GLSL solution in `dialect` into a fresh folder.
+fn exported_in(name: &str, dialect: &Dialect) -> PathBuf {
     let dir = temp_dir(name).join("glsl");
-    let out = artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()]);
+    let out = artrender(&[
+        "shaders",
+        "export",
+        "--glsl",
+        "--dialect",
+        dialect.name,
+        dir.to_str().unwrap(),
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -28,11 +42,12 @@ fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
     dir
 }
 
-#[test]
-fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
-    let dir = exported("solution");
+/// The exported solution in `dialect` passes `verify --glsl` on every adapter, every check
+/// checking something.
+fn solution_passes(dialect: &Dialect) {
+    let dir = exported_in(&format!("solution-{}", dialect.name), dialect);
     for backend in backends() {
-        let report = temp_dir(&format!("solution-{backend}"));
+        let report = temp_dir(&format!("solution-{}-{backend}", dialect.name));
         let (out, s) = verify(
             backend,
             &report,
@@ -53,7 +68,18 @@ fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
 }
 
 #[test]
-fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
+fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
+    solution_passes(&COURSE);
+}
+
+#[test]
+fn the_exported_2018_solution_passes_on_every_adapter_with_default_cases() {
+    solution_passes(&COURSE_2018);
+}
+
+/// The wrong variants, in `dialect` (each written in the course's names and renamed by the
+/// dialect's table, as the solution is), each caught by the check named.
+fn wrong_shaders_are_caught(dialect: &Dialect) {
     let mutants = [
         (
             "unnormalised",
@@ -109,20 +135,44 @@ fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
     ];
     let backend = backends()[0];
     for (name, file, from, to, check) in mutants {
-        let dir = planted(name, file, from, to);
-        assert_caught(backend, name, "--glsl", &dir, check);
+        let name = format!("{name}-{}", dialect.name);
+        let dir = exported_in(&name, dialect);
+        let (from, to) = (
+            dialect.rename_from(&COURSE, from),
+            dialect.rename_from(&COURSE, to),
+        );
+        edit_file(&dir, file, &from, &to);
+        assert_caught(backend, &name, "--glsl", &dir, check);
     }
+}
+
+#[test]
+fn wrong_glsl_shaders_exit_1_and_the_report_names_the_check() {
+    wrong_shaders_are_caught(&COURSE);
+}
+
+#[test]
+fn wrong_2018_shaders_exit_1_and_the_report_names_the_check() {
+    wrong_shaders_are_caught(&COURSE_2018);
 }
 
 /// Runs `verify --glsl` on `dir` and returns its stderr, which must be one line, exit 2.
 fn refused(dir: &std::path::Path) -> String {
-    let out = artrender(&[
+    refused_with(dir, &[])
+}
+
+/// [`refused`], with `extra` arguments.
+fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
+    let report = temp_dir("refused-report");
+    let mut args = vec![
         "verify",
         "--glsl",
         dir.to_str().unwrap(),
         "--report",
-        temp_dir("refused-report").to_str().unwrap(),
-    ]);
+        report.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = artrender(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
@@ -173,17 +223,17 @@ fn an_unknown_function_names_its_line_and_column() {
 }
 
 #[test]
-fn a_uniform_the_course_app_does_not_set_is_named() {
+fn a_name_of_the_course_app_left_undeclared_is_named() {
     let dir = planted(
         "glsl-uniform",
         "phong.frag",
         "uniform float s;",
         "uniform float shininess;",
     );
-    let stderr = refused(&dir);
-    assert!(
-        stderr.contains("phong.frag:12:15: uniform `shininess` is not one the course app sets"),
-        "{stderr}"
+    let d = dir.display();
+    assert_eq!(
+        refused(&dir),
+        format!("artrender: {d}/phong.frag:25:46: `s` is not declared (the course app sets a uniform of that name: declare `uniform float s;`)\n")
     );
 }
 
@@ -248,4 +298,232 @@ fn stages_and_render_draw_the_students_shaders() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("outline.vert:"), "{stderr}");
     assert!(!png.exists(), "nothing half-written");
+}
+
+#[test]
+fn two_namings_in_one_submission_are_refused_naming_both() {
+    let dir = planted(
+        "glsl-mixed",
+        "phong.frag",
+        "uniform vec3 light_in_eye_space;",
+        "uniform vec3 lightPosition;",
+    );
+    let d = dir.display();
+    assert_eq!(
+        refused(&dir),
+        format!("artrender: {d}/phong.frag:9:14: `lightPosition` is a name of the course-2018 dialect, but {d}/phong.vert:9:14 declares `model_view_matrix`, a name of the course dialect: use one naming in all six files (or choose one with --dialect)\n")
+    );
+}
+
+#[test]
+fn dialect_forces_a_naming_and_says_whose_a_name_is() {
+    let dir = exported("glsl-forced");
+    let d = dir.display();
+    assert_eq!(
+        refused_with(&dir, &["--dialect", "course-2018"]),
+        format!("artrender: {d}/phong.vert:9:14: uniform `model_view_matrix` is not one the course app sets (it sets modelViewMatrix, normalMatrix, projectionMatrix, thickness, lightPosition, Ia, Id, Is, ka, kd, ks, s, diffuseRamp, specularRamp); `model_view_matrix` is a name of the course dialect, and these files are read in the course-2018 dialect (--dialect chooses)\n")
+    );
+    assert_eq!(
+        refused_with(&dir, &["--dialect", "2018"]),
+        "artrender: unknown GLSL dialect '2018' (the dialects are course, course-2018)\n"
+    );
+    let out = artrender(&[
+        "shaders",
+        "export",
+        "--glsl",
+        "--dialect",
+        "camel",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "artrender: unknown GLSL dialect 'camel' (the dialects are course, course-2018)\n"
+    );
+}
+
+mod glsl_fixtures;
+
+/// Runs `verify --glsl` on `fixture`'s files, plainly and under `--strict`, and checks the
+/// verdict: the exit code, the warnings (on stderr and in the summary), or the one line of a
+/// refusal.
+fn fixture_verdict(name: &str) {
+    use glsl_fixtures::{Verdict, FIXTURES};
+    let fixture = FIXTURES.iter().find(|f| f.name == name).unwrap();
+    let dir = fixture.write(&temp_dir(&format!("fixture-{name}")));
+    let d = dir.display();
+    let backend = backends()[0];
+    let run = |strict: bool| {
+        let report = temp_dir(&format!("fixture-{name}-{strict}-report"));
+        let mut args = vec![
+            "verify",
+            "--json",
+            "--backend",
+            backend,
+            "--cases",
+            "2",
+            "--seed",
+            "5",
+            "--glsl",
+            dir.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        if strict {
+            args.push("--strict");
+        }
+        let out = artrender(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        (out, stderr, report)
+    };
+    for strict in [false, true] {
+        let (out, stderr, report) = run(strict);
+        let code = out.status.code();
+        match fixture.verdict {
+            Verdict::Accepted(warnings) | Verdict::Failing(warnings) => {
+                let expected: Vec<String> = warnings.iter().map(|w| format!("{d}/{w}")).collect();
+                if strict && !expected.is_empty() {
+                    let first = expected[0].replacen(": warning: ", ": ", 1);
+                    let more = match expected.len() - 1 {
+                        0 => String::new(),
+                        1 => ", and 1 more warning".into(),
+                        n => format!(", and {n} more warnings"),
+                    };
+                    assert_eq!(code, Some(2), "{name} --strict: {stderr}");
+                    assert_eq!(
+                        stderr,
+                        format!("artrender: {first} (an error under --strict{more})\n")
+                    );
+                    continue;
+                }
+                let passes = matches!(fixture.verdict, Verdict::Accepted(_));
+                assert_eq!(code, Some(if passes { 0 } else { 1 }), "{name}: {stderr}");
+                let printed: Vec<&str> = stderr
+                    .lines()
+                    .filter(|l| l.contains(": warning: "))
+                    .collect();
+                assert_eq!(printed, expected, "{name}: warnings on stderr");
+                let summary: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(report.join("summary.json")).unwrap(),
+                )
+                .unwrap();
+                assert_eq!(
+                    summary["warnings"],
+                    serde_json::json!(expected),
+                    "{name}: warnings in the summary"
+                );
+                assert_eq!(summary["complete"], true);
+            }
+            Verdict::Refused(error) => {
+                assert_eq!(code, Some(2), "{name}: {stderr}");
+                assert_eq!(stderr, format!("artrender: {d}/{error}\n"), "{name}");
+            }
+        }
+    }
+}
+
+macro_rules! fixture_tests {
+    ($($test:ident: $name:literal,)*) => {
+        $(
+            #[test]
+            fn $test() {
+                fixture_verdict($name);
+            }
+        )*
+        /// Every fixture has its test.
+        #[test]
+        fn every_fixture_has_a_test() {
+            let tested = [$($name),*];
+            for f in glsl_fixtures::FIXTURES {
+                assert!(tested.contains(&f.name), "{} has no test", f.name);
+            }
+        }
+    };
+}
+
+fixture_tests! {
+    version_330_core_is_accepted: "version-core",
+    precision_statements_are_accepted: "precision",
+    an_output_location_is_accepted: "output-location",
+    crlf_line_ends_are_accepted: "crlf",
+    a_byte_order_mark_is_refused_as_gl_refuses_it: "byte-order-mark",
+    a_missing_final_newline_is_accepted: "no-final-newline",
+    the_starters_comments_are_accepted: "starter-comments",
+    texture2d_is_accepted_with_a_warning: "texture2D",
+    texture2dlod_is_accepted_with_a_warning: "texture2DLod",
+    an_unused_input_nobody_writes_is_fed_zero_with_a_warning: "unused-input",
+    a_read_input_nobody_writes_is_read_as_zero_with_a_warning: "used-unwritten-input",
+    an_undeclared_name_is_refused: "undeclared",
+    a_missing_version_is_refused_saying_gl_reads_glsl_110: "no-version",
+    texture2d_at_version_420_is_refused: "texture2D-at-420",
+    version_300_es_is_refused_and_echoed_whole: "version-300-es",
+    a_compatibility_profile_is_refused: "compatibility-profile",
+    a_missing_semicolon_is_refused_at_its_line: "missing-semicolon",
+    an_assignment_to_a_uniform_is_refused: "assigned-uniform",
+    an_assignment_to_an_input_is_refused: "assigned-input",
+    a_type_mismatch_is_refused_in_words: "type-mismatch",
+    a_call_no_overload_takes_is_refused_in_words: "no-overload",
+    an_extra_uniform_is_read_as_zero_with_a_warning: "extra-uniform",
+    a_uniform_the_app_does_not_set_gets_a_verdict: "renamed-uniform",
+    gl_fragcolor_is_accepted_with_a_warning: "gl_FragColor",
+    gl_fragcolor_at_version_420_is_refused: "gl_FragColor-at-420",
+    varying_is_accepted_with_a_warning: "varying",
+    varying_at_version_420_is_refused: "varying-at-420",
+}
+
+#[test]
+fn a_file_that_does_not_compile_stops_only_the_checks_that_need_it() {
+    let dir = planted(
+        "glsl-partial",
+        "outline.vert",
+        "uniform float thickness;",
+        "uniform float thickness",
+    );
+    let backend = backends()[0];
+    let report = temp_dir("glsl-partial-report");
+    let out = artrender(&[
+        "verify",
+        "--json",
+        "--backend",
+        backend,
+        "--cases",
+        "10",
+        "--seed",
+        "4",
+        "--glsl",
+        dir.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the summary");
+    let ran: Vec<&str> = s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(ran, ["shading-kernel", "fragments"], "{s}");
+    assert!(s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["failures"] == 0 && c["checked"].as_u64().unwrap() > 0));
+    assert_eq!(s["not_run"], serde_json::json!(["edges", "frames"]));
+    assert_eq!(s["stopped"][0]["file"], "outline.vert", "{s}");
+    assert_eq!(
+        s["stopped"][0]["checks"],
+        serde_json::json!(["edges", "frames"])
+    );
+    let outline = s["diagnosis"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["file"] == "outline.vert")
+        .expect("outline.vert's panel");
+    assert_eq!(outline["verdict"], "does not compile");
+    assert!(stderr.contains("outline.vert:"), "{stderr}");
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(html.contains("outline.vert does not compile, so edges, frames did not run"));
 }

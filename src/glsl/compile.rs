@@ -1,13 +1,11 @@
 //! Compiling the translated GLSL with naga's GLSL front end, errors mapped back to the
 //! student's own file and line.
 
-use std::borrow::Cow;
-
 use crate::error::{Error, Result};
-use crate::glsl::translate::{translate, Mode, Stage, Translated};
+use crate::glsl::dialect::{Dialect, Kind};
+use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
 use crate::glsl::{GlslFile, GlslSources};
 use crate::gpu::shaders::error_chain;
-use crate::gpu::Gpu;
 
 /// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
 /// with their locations.
@@ -29,20 +27,204 @@ fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> St
     }
 }
 
-/// Translates and compiles one file for `mode`; `varyings` are the vertex stage's outputs for a
-/// fragment stage. Every error names the student's `file:line:column`.
+/// naga's message in words about the student's code: no Rust names of tokens or errors.
+fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect) -> String {
+    use naga::front::glsl::{ErrorKind as K, ExpectedToken};
+    match kind {
+        K::UnknownVariable(name) => match dialect.slot(name).map(|s| s.kind) {
+            Some(Kind::Uniform { types, .. }) => format!(
+                "`{name}` is not declared (the course app sets a uniform of that name: declare `uniform {} {name};`)",
+                types[0]
+            ),
+            Some(Kind::Attribute { location }) => format!(
+                "`{name}` is not declared (the course app's attribute {location}: declare `layout(location = {location}) in vec3 {name};`)"
+            ),
+            Some(Kind::Varying { .. }) => format!(
+                "`{name}` is not declared (the course's varying: declare `in vec3 {name};` or `out vec3 {name};`)"
+            ),
+            None => format!("`{name}` is not declared"),
+        },
+        K::UnknownType(name) => format!("`{name}` is not a type"),
+        K::UnknownField(name) => format!("`.{name}`: no such field or component"),
+        K::VariableAlreadyDeclared(name) => format!("`{name}` is declared twice"),
+        K::InvalidToken(found, expected) => {
+            let expected: Vec<String> = expected
+                .iter()
+                .map(|e| match e {
+                    ExpectedToken::Token(t) => token(t),
+                    other => other.to_string(),
+                })
+                .collect();
+            format!("expected {}, found {}", expected.join(" or "), token(found))
+        }
+        K::PreprocessorError(e) => format!("preprocessor: {}", words(&format!("{e:?}"))),
+        K::EndOfFile => "the file ends in the middle of a statement".into(),
+        K::SemanticError(message) => {
+            let name = message
+                .strip_prefix("Unknown function '")
+                .and_then(|m| m.strip_suffix('\''));
+            match name {
+                Some(name) if BUILTINS.contains(&name) => {
+                    format!("no overload of `{name}` takes these arguments")
+                }
+                _ => message.to_string(),
+            }
+        }
+        other => other.to_string(),
+    }
+}
+
+/// A validation error in words about the student's code: no handles of naga's IR.
+fn validation_words(e: &naga::valid::ValidationError) -> String {
+    use naga::valid::{FunctionError as F, ValidationError as V};
+    if let V::Function { source, .. } = e {
+        match source {
+            F::InvalidStoreTypes { .. } => {
+                return "the value assigned is not of the type of what it is assigned to (GL refuses this too)".into()
+            }
+            F::InvalidStorePointer(_) => {
+                return "this cannot be assigned to: uniforms and inputs are read-only (GL refuses this too)".into()
+            }
+            _ => {}
+        }
+    }
+    // Otherwise naga's own chain, with the IR's handles (`[12]`) and function wrapper taken out.
+    let chain = error_chain(e);
+    let mut out = String::with_capacity(chain.len());
+    let mut rest = chain.as_str();
+    while let Some(open) = rest.find(" [") {
+        out.push_str(&rest[..open]);
+        let after = &rest[open + 2..];
+        match after.find(']') {
+            Some(close) if after[..close].chars().all(|c| c.is_ascii_digit()) => {
+                rest = &after[close + 1..];
+            }
+            _ => {
+                out.push_str(" [");
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    match out.split_once(" is invalid: ") {
+        Some((head, tail)) if head.starts_with("Function") => tail.to_string(),
+        _ => out,
+    }
+}
+
+/// GLSL's built-in functions that students call: naga says "Unknown function" for a call of one
+/// with arguments no overload takes.
+const BUILTINS: [&str; 36] = [
+    "texture",
+    "textureLod",
+    "textureProj",
+    "textureSize",
+    "texelFetch",
+    "normalize",
+    "dot",
+    "cross",
+    "length",
+    "distance",
+    "reflect",
+    "refract",
+    "max",
+    "min",
+    "clamp",
+    "mix",
+    "step",
+    "smoothstep",
+    "pow",
+    "exp",
+    "exp2",
+    "log",
+    "log2",
+    "sqrt",
+    "inversesqrt",
+    "abs",
+    "sign",
+    "floor",
+    "ceil",
+    "fract",
+    "mod",
+    "sin",
+    "cos",
+    "tan",
+    "faceforward",
+    "transpose",
+];
+
+/// A token as the student wrote it, or in words.
+fn token(t: &naga::front::glsl::TokenValue) -> String {
+    use naga::front::glsl::TokenValue as T;
+    let text = match t {
+        T::Identifier(name) => return format!("`{name}`"),
+        T::FloatConstant(_) | T::IntConstant(_) | T::BoolConstant(_) => return "a number".into(),
+        T::TypeName(_) => return "a type name".into(),
+        T::Semicolon => ";",
+        T::Comma => ",",
+        T::Colon => ":",
+        T::Dot => ".",
+        T::LeftBrace => "{",
+        T::RightBrace => "}",
+        T::LeftParen => "(",
+        T::RightParen => ")",
+        T::LeftBracket => "[",
+        T::RightBracket => "]",
+        T::Assign => "=",
+        T::Plus => "+",
+        T::Dash => "-",
+        T::Star => "*",
+        T::Slash => "/",
+        T::Question => "?",
+        other => return words(&format!("{other:?}")),
+    };
+    format!("`{text}`")
+}
+
+/// A Rust-style `CamelCase` name (a unit variant's `Debug`) in lower-case words.
+fn words(name: &str) -> String {
+    let name = name.split('(').next().unwrap_or(name);
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_uppercase() && !out.is_empty() {
+            out.push(' ');
+        }
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}
+
+/// Translates and compiles one file for `mode`; `link` tells a fragment stage what the vertex
+/// stage writes. Every error names the student's `file:line:column`.
 pub fn compile_stage(
     sources: &GlslSources,
     file: GlslFile,
     mode: Mode,
-    varyings: &[(String, u32)],
+    link: Link<'_>,
 ) -> Result<CompiledStage> {
     let origin = sources.origin(file);
-    let t = translate(sources.source(file), file.stage(), mode, varyings).map_err(|e| {
-        Error::Shader {
-            location: format!("{origin}:{}:{}", e.line, e.column),
-            message: e.message,
+    // A kernel's fragment stage is linked with the vertex stage the course app pairs it with.
+    let paired;
+    let link = match (mode, file.vertex_pair()) {
+        (Mode::Kernel { .. }, Some(vert)) => {
+            paired = compile_stage(sources, vert, Mode::Render, Link::default())?.outputs;
+            Link {
+                varyings: &paired,
+                vertex_file: vert.file_name(),
+            }
         }
+        _ => link,
+    };
+    let t = translate(
+        sources.source(file),
+        file.stage(),
+        mode,
+        sources.dialect(),
+        link,
+    )
+    .map_err(|e| Error::Shader {
+        location: format!("{origin}:{}:{}", e.line, e.column),
+        message: e.message,
     })?;
     let stage = match file.stage() {
         Stage::Vertex => naga::ShaderStage::Vertex,
@@ -54,7 +236,10 @@ pub fn compile_stage(
             let first = errors.errors.first();
             Error::Shader {
                 location: locate(&origin, &t, first.and_then(|e| e.location(&t.text))),
-                message: first.map_or_else(|| "does not compile".into(), |e| e.kind.to_string()),
+                message: first.map_or_else(
+                    || "does not compile".into(),
+                    |e| describe(&e.kind, sources.dialect()),
+                ),
             }
         })?;
     naga::valid::Validator::new(
@@ -62,33 +247,22 @@ pub fn compile_stage(
         naga::valid::Capabilities::all(),
     )
     .validate(&module)
-    .map_err(|e| Error::Shader {
-        location: locate(&origin, &t, e.location(&t.text)),
-        message: error_chain(e.as_inner()),
+    .map_err(|e| {
+        // The most specific span: the statement or expression, not the function around it.
+        let span = e
+            .spans()
+            .filter_map(|(span, _)| span.to_range().map(|r| (r.len(), *span)))
+            .min_by_key(|(len, _)| *len)
+            .map(|(_, span)| span.location(&t.text));
+        Error::Shader {
+            location: locate(&origin, &t, span),
+            message: validation_words(e.as_inner()),
+        }
     })?;
     Ok(CompiledStage {
         module,
         outputs: t.outputs,
     })
-}
-
-/// Creates the device's shader module from a compiled stage, inside an error scope so a
-/// driver's refusal is an error, never a panic.
-pub fn shader_module(gpu: &Gpu, label: &str, stage: CompiledStage) -> Result<wgpu::ShaderModule> {
-    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = gpu
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(label),
-            source: wgpu::ShaderSource::Naga(Cow::Owned(stage.module)),
-        });
-    match pollster::block_on(scope.pop()) {
-        Some(e) => Err(Error::Shader {
-            location: label.to_string(),
-            message: e.to_string(),
-        }),
-        None => Ok(module),
-    }
 }
 
 #[cfg(test)]

@@ -1,17 +1,22 @@
 //! The course's own GLSL shaders: the six files students write, read from a folder, translated
-//! from the course's dialect ([`translate`]) and compiled with naga's GLSL front end
-//! ([`compile`]), so `verify --glsl` runs the same checks on them as on WGSL.
+//! from the course's dialect ([`translate`], with the names of [`dialect`]) and compiled with
+//! naga's GLSL front end ([`compile`]), so `verify --glsl` runs the same checks on them as on
+//! WGSL.
 
 pub mod compile;
+pub mod dialect;
 pub mod kernel;
 pub mod translate;
 
+use std::collections::BTreeSet;
+use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::gpu::program::Program;
+use crate::gpu::program::{Precompiled, Program, StageModule, Stopped};
 use compile::CompiledStage;
-pub use translate::{Mode, Stage};
+use dialect::{Dialect, COURSE, DIALECTS};
+pub use translate::{Link, Mode, Stage};
 
 /// One of the six files of the course's shader interface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -61,7 +66,29 @@ impl GlslFile {
         }
     }
 
-    /// artrender's own solution, in the course's dialect (`shaders/glsl/`).
+    /// The vertex stage the course app links a fragment stage with; `None` for a vertex stage.
+    pub fn vertex_pair(self) -> Option<GlslFile> {
+        match self {
+            GlslFile::PhongFrag => Some(GlslFile::PhongVert),
+            GlslFile::ArtsyFrag => Some(GlslFile::ArtsyVert),
+            GlslFile::OutlineFrag => Some(GlslFile::OutlineVert),
+            _ => None,
+        }
+    }
+
+    /// The checks of `verify` whose pipelines have this file as a stage: the Phong and artsy
+    /// files feed the shading kernel (a fragment stage with its vertex stage's outputs), the
+    /// per-pixel fragment check and whole frames; the outline's feed the edge check and whole
+    /// frames (`outline.frag` is also stage 1's black fragment stage).
+    pub fn checks(self) -> &'static [&'static str] {
+        match self {
+            GlslFile::OutlineVert | GlslFile::OutlineFrag => &["edges", "frames"],
+            _ => &["shading-kernel", "fragments", "frames"],
+        }
+    }
+
+    /// artrender's own solution, in the course's dialect (`shaders/glsl/`); other dialects'
+    /// solutions are this one renamed by their table ([`Dialect::rename_from`]).
     pub fn solution(self) -> &'static str {
         match self {
             GlslFile::PhongVert => include_str!("../../shaders/glsl/phong.vert"),
@@ -91,25 +118,96 @@ pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
     }
 }
 
-/// The six GLSL files and where each came from.
+/// A construct accepted with a warning, at the student's `file:line:column`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct GlslWarning {
+    /// `file:line:column`.
+    pub location: String,
+    /// What is deprecated or unportable about it.
+    pub message: String,
+}
+
+impl fmt::Display for GlslWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: warning: {}", self.location, self.message)
+    }
+}
+
+/// The six GLSL files, where each came from, and the dialect they are read in.
 #[derive(Clone, Debug)]
 pub struct GlslSources {
     files: Vec<(GlslFile, String, Option<PathBuf>)>,
+    dialect: &'static Dialect,
 }
 
 impl GlslSources {
-    /// artrender's own solution.
+    /// artrender's own solution, in the course's dialect.
     pub fn solution() -> GlslSources {
+        GlslSources::solution_in(&COURSE)
+    }
+
+    /// artrender's own solution in `dialect`: the course's, renamed by the dialect's table.
+    pub fn solution_in(dialect: &'static Dialect) -> GlslSources {
         GlslSources {
             files: GlslFile::ALL
                 .iter()
-                .map(|f| (*f, f.solution().to_string(), None))
+                .map(|f| (*f, dialect.rename_from(&COURSE, f.solution()), None))
                 .collect(),
+            dialect,
         }
     }
 
-    /// The six files from `dir`; a missing one is an error that names it.
+    /// The dialect the files are read in.
+    pub fn dialect(&self) -> &'static Dialect {
+        self.dialect
+    }
+
+    /// These sources read in `dialect`, whatever their declarations say (`--dialect`).
+    pub fn with_dialect(mut self, dialect: &'static Dialect) -> GlslSources {
+        self.dialect = dialect;
+        self
+    }
+
+    /// The dialect the declarations of the files name: the one whose names they use (a name
+    /// both dialects share tells nothing), the course's where none tells. Names of two dialects
+    /// are an error naming one declaration of each. A file that cannot be read this far is
+    /// left to the translation, which says why.
+    fn detect(files: &[(GlslFile, String, Option<PathBuf>)]) -> Result<&'static Dialect> {
+        let mut first: Option<(&'static Dialect, String, String)> = None;
+        for (file, text, path) in files {
+            let origin = origin_of(*file, path.as_deref(), &COURSE);
+            for (name, line, column) in translate::declared_names(text) {
+                let Some(d) = DIALECTS.iter().copied().find(|d| d.tells(&name)) else {
+                    continue;
+                };
+                let here = format!("{origin}:{line}:{column}");
+                match &first {
+                    None => first = Some((d, here, name)),
+                    Some((fd, _, _)) if *fd == d => {}
+                    Some((fd, there, other)) => {
+                        return Err(Error::Shader {
+                            location: here,
+                            message: format!(
+                                "`{name}` is a name of the {} dialect, but {there} declares `{other}`, a name of the {} dialect: use one naming in all six files (or choose one with --dialect)",
+                                d.name, fd.name
+                            ),
+                        })
+                    }
+                }
+            }
+        }
+        Ok(first.map_or(&COURSE, |f| f.0))
+    }
+
+    /// The six files from `dir`, in the dialect their declarations name; a missing one is an
+    /// error that names it.
     pub fn from_dir(dir: &Path) -> Result<GlslSources> {
+        GlslSources::from_dir_in(dir, None)
+    }
+
+    /// The six files from `dir`, read in `dialect` (`--dialect`), or in the dialect their
+    /// declarations name where it is `None`.
+    pub fn from_dir_in(dir: &Path, dialect: Option<&'static Dialect>) -> Result<GlslSources> {
         if !dir.is_dir() {
             return Err(Error::Shader {
                 location: dir.display().to_string(),
@@ -134,7 +232,11 @@ impl GlslSources {
             })?;
             files.push((f, text, Some(path)));
         }
-        Ok(GlslSources { files })
+        let dialect = match dialect {
+            Some(d) => d,
+            None => GlslSources::detect(&files)?,
+        };
+        Ok(GlslSources { files, dialect })
     }
 
     /// These sources with `file` replaced by `text` (a variant under test).
@@ -157,44 +259,177 @@ impl GlslSources {
             .map_or("", |e| e.1.as_str())
     }
 
-    /// Where a file came from, for messages: the user's path, or `shaders/glsl/NAME`.
+    /// Where a file came from, for messages: the user's path, or `shaders/glsl/NAME` (for
+    /// another dialect, `shaders/glsl/DIALECT/NAME`, the built-in solution renamed).
     pub fn origin(&self, file: GlslFile) -> String {
-        match self
+        let path = self
             .files
             .iter()
             .find(|e| e.0 == file)
-            .and_then(|e| e.2.as_ref())
-        {
-            Some(p) => p.display().to_string(),
-            None => format!("shaders/glsl/{}", file.file_name()),
+            .and_then(|e| e.2.as_deref());
+        origin_of(file, path, self.dialect)
+    }
+
+    /// Every warning of every file, in every mode the harness translates it in, once each.
+    /// A file that does not translate gives none (its error comes from [`GlslSources::check`]).
+    pub fn warnings(&self) -> Vec<GlslWarning> {
+        // In the files' order, then by line and column; each once.
+        let mut out = BTreeSet::new();
+        let mut add = |file: GlslFile, t: &translate::Translated| {
+            let index = GlslFile::ALL.iter().position(|f| *f == file);
+            for w in &t.warnings {
+                let warning = GlslWarning {
+                    location: format!("{}:{}:{}", self.origin(file), w.line, w.column),
+                    message: w.message.clone(),
+                };
+                out.insert((index, w.line, w.column, warning));
+            }
+        };
+        for program in Program::ALL {
+            let ((vert, vm), (frag, fm)) = program_files(program);
+            let Ok(v) = translate::translate(
+                self.source(vert),
+                Stage::Vertex,
+                vm,
+                self.dialect,
+                Link::default(),
+            ) else {
+                continue;
+            };
+            add(vert, &v);
+            let link = Link {
+                varyings: &v.outputs,
+                vertex_file: vert.file_name(),
+            };
+            if let Ok(f) =
+                translate::translate(self.source(frag), Stage::Fragment, fm, self.dialect, link)
+            {
+                add(frag, &f);
+            }
         }
+        out.into_iter().map(|(_, _, _, w)| w).collect()
     }
 
     /// Translates and compiles every file in every mode the harness uses, with no GPU, so a
     /// shader that does not compile is reported (at the student's `file:line:column`) before any
     /// GPU work.
     pub fn check(&self) -> Result<()> {
+        self.compile().map(drop)
+    }
+
+    /// Every program's stages and the shading kernels as naga modules, and the warnings: what
+    /// the GPU side ([`crate::gpu::program::ShaderSet::Glsl`]) builds pipelines from. Every error names the student's
+    /// `file:line:column`.
+    pub fn compile(&self) -> Result<Precompiled> {
+        let stage = |file: GlslFile, s: CompiledStage| StageModule {
+            label: file.file_name().to_string(),
+            module: s.module,
+        };
+        let mut programs = Vec::new();
         for program in Program::ALL {
-            self.compile_program(program)?;
+            let ((vert, _), (frag, _)) = program_files(program);
+            let (v, f) = self.compile_program(program)?;
+            programs.push((program, stage(vert, v), stage(frag, f)));
         }
-        for frag in [GlslFile::PhongFrag, GlslFile::ArtsyFrag] {
-            compile::compile_stage(
-                self,
+        let kernel = |frag: GlslFile| -> Result<StageModule> {
+            let mode = Mode::Kernel {
+                width: kernel::WIDTH,
+            };
+            Ok(stage(
                 frag,
-                Mode::Kernel {
-                    width: kernel::WIDTH,
-                },
-                &[],
-            )?;
+                compile::compile_stage(self, frag, mode, Link::default())?,
+            ))
+        };
+        Ok(Precompiled {
+            programs,
+            kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
+            warnings: self.warnings().iter().map(ToString::to_string).collect(),
+            stopped: Vec::new(),
+        })
+    }
+
+    /// [`GlslSources::compile_with`], where a file that does not compile stops only the checks
+    /// that need it ([`GlslFile::checks`]): it is replaced by the solution's file of the same
+    /// dialect, so the pipelines build, and listed in [`Precompiled::stopped`] with its error
+    /// and those checks. An error that names none of the six files stops everything.
+    pub fn compile_partial(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let solution = GlslSources::solution_in(self.dialect);
+        let mut sources = self.clone();
+        let mut stopped = Vec::new();
+        loop {
+            match sources.compile_with(strict) {
+                Ok((mut set, warnings)) => {
+                    set.stopped = stopped;
+                    return Ok((set, warnings));
+                }
+                Err(e) => {
+                    let line = e.to_string();
+                    let Some(file) = GlslFile::ALL.into_iter().find(|f| {
+                        let origin = format!("{}:", sources.origin(*f));
+                        !stopped.iter().any(|s: &Stopped| s.file == f.file_name())
+                            && (line.starts_with(&origin)
+                                || line.starts_with(&format!("{} (", sources.origin(*f))))
+                    }) else {
+                        return Err(e);
+                    };
+                    stopped.push(Stopped {
+                        file: file.file_name().to_string(),
+                        error: line,
+                        checks: file.checks().iter().map(|c| c.to_string()).collect(),
+                    });
+                    let path = sources.path(file);
+                    sources = sources.with(file, solution.source(file));
+                    sources.set_path(file, path);
+                }
+            }
         }
-        Ok(())
+    }
+
+    /// Where a file was read from.
+    fn path(&self, file: GlslFile) -> Option<PathBuf> {
+        self.files
+            .iter()
+            .find(|e| e.0 == file)
+            .and_then(|e| e.2.clone())
+    }
+
+    /// Keeps the origin of a file replaced by a stand-in, so messages still name it.
+    fn set_path(&mut self, file: GlslFile, path: Option<PathBuf>) {
+        if let Some(entry) = self.files.iter_mut().find(|e| e.0 == file) {
+            entry.2 = path;
+        }
+    }
+
+    /// [`GlslSources::compile`], and the warnings; under `strict` the first warning is an
+    /// error instead (exit 2), saying how many more there are.
+    pub fn compile_with(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let set = self.compile()?;
+        let warnings = self.warnings();
+        match warnings.first() {
+            Some(w) if strict => {
+                let more = match warnings.len() - 1 {
+                    0 => String::new(),
+                    1 => ", and 1 more warning".into(),
+                    n => format!(", and {n} more warnings"),
+                };
+                Err(Error::Shader {
+                    location: w.location.clone(),
+                    message: format!("{} (an error under --strict{more})", w.message),
+                })
+            }
+            _ => Ok((set, warnings)),
+        }
     }
 
     /// Translates and compiles the vertex and fragment stage of `program`.
     pub fn compile_program(&self, program: Program) -> Result<(CompiledStage, CompiledStage)> {
         let ((vert, vm), (frag, fm)) = program_files(program);
-        let v = compile::compile_stage(self, vert, vm, &[])?;
-        let f = compile::compile_stage(self, frag, fm, &v.outputs)?;
+        let v = compile::compile_stage(self, vert, vm, Link::default())?;
+        let link = Link {
+            varyings: &v.outputs,
+            vertex_file: vert.file_name(),
+        };
+        let f = compile::compile_stage(self, frag, fm, link)?;
         Ok((v, f))
     }
 
@@ -204,5 +439,72 @@ impl GlslSources {
             dir,
             GlslFile::ALL.map(|f| (f.file_name(), self.source(f).to_string())),
         )
+    }
+}
+
+/// Where a file came from: its path, or the built-in solution of `dialect`.
+fn origin_of(file: GlslFile, path: Option<&Path>, dialect: &Dialect) -> String {
+    match path {
+        Some(p) => p.display().to_string(),
+        None if *dialect == COURSE => format!("shaders/glsl/{}", file.file_name()),
+        None => format!("shaders/glsl/{}/{}", dialect.name, file.file_name()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::program::ShaderSet;
+
+    #[test]
+    fn a_broken_file_stops_only_the_checks_that_need_it() {
+        let broken = GlslSources::solution().with(
+            GlslFile::OutlineVert,
+            GlslFile::OutlineVert
+                .solution()
+                .replace("uniform float thickness;", "uniform float thickness"),
+        );
+        assert!(broken.compile_with(false).is_err());
+        let (set, warnings) = broken.compile_partial(false).unwrap();
+        assert!(warnings.is_empty());
+        assert_eq!(
+            set.stopped,
+            [Stopped {
+                file: "outline.vert".into(),
+                error: "shaders/glsl/outline.vert:13:24: expected `;` after the declaration of `thickness`, found `void`".into(),
+                checks: vec!["edges".into(), "frames".into()],
+            }]
+        );
+        let set = ShaderSet::Glsl(set);
+        assert_eq!(
+            set.stopped_by("edges").map(|s| s.file.as_str()),
+            Some("outline.vert")
+        );
+        assert_eq!(set.stopped_by("fragments"), None);
+        assert_eq!(set.stopped_by("shading-kernel"), None);
+        // Two broken files: both named, every check they need stopped.
+        let both = broken.with(
+            GlslFile::PhongFrag,
+            GlslFile::PhongFrag
+                .solution()
+                .replace("normalize(", "normalise("),
+        );
+        let (set, _) = both.compile_partial(false).unwrap();
+        let files: Vec<&str> = set.stopped.iter().map(|s| s.file.as_str()).collect();
+        assert_eq!(files, ["phong.frag", "outline.vert"]);
+        assert!(
+            set.stopped[0]
+                .error
+                .starts_with("shaders/glsl/phong.frag:18:14: Unknown function"),
+            "{}",
+            set.stopped[0].error
+        );
+        // The solution stops nothing.
+        assert!(GlslSources::solution()
+            .compile_partial(true)
+            .unwrap()
+            .0
+            .stopped
+            .is_empty());
     }
 }
