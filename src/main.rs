@@ -150,22 +150,29 @@ impl ShaderArgs {
         if let Some(dir) = &self.glsl {
             let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
-            let (set, warnings) = if partial {
-                glsl.compile_partial(self.strict)?
+            // Under --strict the first error or warning stops the run, as before any GPU work.
+            let (set, warnings) = if partial && !self.strict {
+                let (set, warnings) = glsl.compile_partial(self.strict)?;
+                // Where nothing could run, the first error is the whole answer, as before any
+                // GPU work.
+                let all = artrender::verify::CASE_SCALES.iter().all(|(check, _, _)| {
+                    set.stopped
+                        .iter()
+                        .any(|s| s.checks.iter().any(|c| c == check))
+                });
+                if let (true, Some(first)) = (all, set.stopped.first()) {
+                    return Err(Error::Usage(first.error.clone()));
+                }
+                (set, warnings)
             } else {
                 glsl.compile_with(self.strict)?
             };
             for warning in warnings {
                 eprintln!("{warning}");
             }
-            for stopped in &set.stopped {
-                eprintln!(
-                    "artrender: {} (it stops {}; the other checks run)",
-                    stopped.error,
-                    stopped.checks.join(", ")
-                );
-            }
-            return Ok((ShaderSet::Glsl(set), format!("GLSL {}", dir.display())));
+
+            let origin = format!("GLSL {} ({} naming)", dir.display(), set.dialect);
+            return Ok((ShaderSet::Glsl(set), origin));
         }
         let (sources, origin) = match &self.shader {
             Some(p) => (ShaderSources::from_path(p)?, p.display().to_string()),
@@ -451,7 +458,7 @@ fn edges(args: &EdgesArgs, verbose: bool) -> Result<bool> {
             .take(10)
         {
             println!(
-                "mismatch at edge {} (vertex {}): {:?}",
+                "mismatch at edge {} (vertex {}): {}",
                 m.vertex / 4,
                 m.vertex,
                 m.error
@@ -544,15 +551,20 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
             args.report.join("index.html").display()
         );
     }
-    if let Some(first) = summary.stopped.first() {
-        // A file that does not compile is an input error, whatever the other checks found.
-        return Err(Error::Shader {
-            location: first.file.clone(),
-            message: format!(
-                "does not compile, so {} did not run (see above; the report lists every file and check)",
-                first.checks.join(", ")
-            ),
-        });
+    if let Some((last, rest)) = summary.stopped.split_last() {
+        // A file that does not compile is an input error, whatever the other checks found:
+        // its own line, as when it stops the run, after what it stopped.
+        for s in &summary.stopped {
+            eprintln!(
+                "{} does not compile: {} did not run; the other checks did",
+                s.file,
+                s.checks.join(", ")
+            );
+        }
+        for s in rest {
+            eprintln!("artrender: {}", s.error);
+        }
+        return Err(Error::Usage(last.error.clone()));
     }
     Ok(summary.passed)
 }

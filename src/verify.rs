@@ -297,6 +297,16 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     }
     if !summary.passed || !summary.stopped.is_empty() {
         summary.diagnosis = diagnose(gpu, opts, &renderer, shading, &capture, &models)?;
+        if let ShaderSet::Glsl(p) = &opts.shaders {
+            // The catalogue speaks the course's names; the student reads their own.
+            let ours = crate::glsl::dialect::Dialect::by_name(p.dialect)
+                .unwrap_or(&crate::glsl::dialect::COURSE);
+            let theirs = |text: &str| ours.rename_from(&crate::glsl::dialect::COURSE, text);
+            for d in &mut summary.diagnosis {
+                d.sentence = theirs(&d.sentence);
+                d.terms = d.terms.iter().map(|t| theirs(t)).collect();
+            }
+        }
         // A file that did not compile was replaced by a stand-in: say so, not what the
         // stand-in did.
         for d in &mut summary.diagnosis {

@@ -262,3 +262,43 @@ fn the_readme_lists_every_slip_of_the_catalogue() {
         );
     }
 }
+
+#[test]
+fn a_camel_case_student_reads_their_own_names() {
+    let dir = temp_dir("diagnosis-2018");
+    let out = artrender(&[
+        "shaders",
+        "export",
+        "--glsl",
+        "--dialect",
+        "course-2018",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    edit_file(
+        &dir,
+        "phong.frag",
+        "vec3 l = normalize(lightPosition - Position);",
+        "vec3 l = normalize(lightPosition);",
+    );
+    let s = run(backends()[0], "2018", "--glsl", &dir);
+    let d = diagnosis_of(&s, "phong.frag");
+    assert_eq!(
+        d["slips"],
+        serde_json::json!(["light-not-from-point"]),
+        "{d}"
+    );
+    let sentence = d["sentence"].as_str().unwrap();
+    assert!(
+        sentence.contains("normalize(lightPosition - Position)"),
+        "{sentence}"
+    );
+    assert!(!sentence.contains("light_in_eye_space"), "{sentence}");
+    assert!(
+        s["shaders"]
+            .as_str()
+            .unwrap()
+            .ends_with("(course-2018 naming)"),
+        "{s}"
+    );
+}

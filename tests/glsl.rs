@@ -175,8 +175,17 @@ fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
     let out = artrender(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    let ours = ours(&stderr);
+    assert_eq!(ours.len(), 1, "{stderr}");
+    ours[0].to_string()
+}
+
+/// artrender's own lines of stderr (those it prints as messages, not progress).
+fn ours(stderr: &str) -> Vec<&str> {
     stderr
+        .lines()
+        .filter(|l| l.starts_with("artrender:"))
+        .collect()
 }
 
 #[test]
@@ -233,7 +242,7 @@ fn a_name_of_the_course_app_left_undeclared_is_named() {
     let d = dir.display();
     assert_eq!(
         refused(&dir),
-        format!("artrender: {d}/phong.frag:25:46: `s` is not declared (the course app sets a uniform of that name: declare `uniform float s;`)\n")
+        format!("artrender: {d}/phong.frag:25:46: `s` is not declared (the course app sets a uniform of that name: declare `uniform float s;`)")
     );
 }
 
@@ -311,7 +320,7 @@ fn two_namings_in_one_submission_are_refused_naming_both() {
     let d = dir.display();
     assert_eq!(
         refused(&dir),
-        format!("artrender: {d}/phong.frag:9:14: `lightPosition` is a name of the course-2018 dialect, but {d}/phong.vert:9:14 declares `model_view_matrix`, a name of the course dialect: use one naming in all six files (or choose one with --dialect)\n")
+        format!("artrender: {d}/phong.frag:9:14: `lightPosition` is a name of the course-2018 dialect, but {d}/phong.vert:9:14 declares `model_view_matrix`, a name of the course dialect: use one naming in all six files (or choose one with --dialect)")
     );
 }
 
@@ -321,7 +330,7 @@ fn dialect_forces_a_naming_and_says_whose_a_name_is() {
     let d = dir.display();
     assert_eq!(
         refused_with(&dir, &["--dialect", "course-2018"]),
-        format!("artrender: {d}/phong.vert:9:14: uniform `model_view_matrix` is not one the course app sets (it sets modelViewMatrix, normalMatrix, projectionMatrix, thickness, lightPosition, Ia, Id, Is, ka, kd, ks, s, diffuseRamp, specularRamp); `model_view_matrix` is a name of the course dialect, and these files are read in the course-2018 dialect (--dialect chooses)\n")
+        format!("artrender: {d}/phong.vert:9:14: uniform `model_view_matrix` is not one the course app sets (it sets modelViewMatrix, normalMatrix, projectionMatrix, thickness, lightPosition, Ia, Id, Is, ka, kd, ks, s, diffuseRamp, specularRamp); `model_view_matrix` is a name of the course dialect, and these files are read in the course-2018 dialect (--dialect chooses)")
     );
     assert_eq!(
         refused_with(&dir, &["--dialect", "2018"]),
@@ -391,8 +400,11 @@ fn fixture_verdict(name: &str) {
                     };
                     assert_eq!(code, Some(2), "{name} --strict: {stderr}");
                     assert_eq!(
-                        stderr,
-                        format!("artrender: {first} (an error under --strict{more})\n")
+                        ours(&stderr),
+                        [format!(
+                            "artrender: {first} (an error under --strict{more})"
+                        )],
+                        "{name} --strict"
                     );
                     continue;
                 }
@@ -416,7 +428,7 @@ fn fixture_verdict(name: &str) {
             }
             Verdict::Refused(error) => {
                 assert_eq!(code, Some(2), "{name}: {stderr}");
-                assert_eq!(stderr, format!("artrender: {d}/{error}\n"), "{name}");
+                assert_eq!(ours(&stderr), [format!("artrender: {d}/{error}")], "{name}");
             }
         }
     }

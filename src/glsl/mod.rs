@@ -345,6 +345,7 @@ impl GlslSources {
             kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
             warnings: self.warnings().iter().map(ToString::to_string).collect(),
             stopped: Vec::new(),
+            dialect: self.dialect.name,
         })
     }
 

@@ -45,6 +45,9 @@ pub struct Precompiled {
     /// Files that did not compile, each replaced by a stand-in so the pipelines build, and the
     /// checks that need them (which must not run: they would see the stand-in).
     pub stopped: Vec<Stopped>,
+    /// The name of the naming the files were read in (`course`, `course-2018`), so that what
+    /// people read about them uses their names.
+    pub dialect: &'static str,
 }
 
 /// A file that did not compile and the checks it stops.
