@@ -334,7 +334,7 @@ fn dialect_forces_a_naming_and_says_whose_a_name_is() {
     );
     assert_eq!(
         refused_with(&dir, &["--dialect", "2018"]),
-        "artrender: unknown GLSL dialect '2018' (the dialects are course, course-2018)\n"
+        "artrender: unknown GLSL dialect '2018' (the dialects are course, course-2018)"
     );
     let out = artrender(&[
         "shaders",
