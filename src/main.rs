@@ -160,8 +160,13 @@ impl ShaderArgs {
                         .iter()
                         .any(|s| s.checks.iter().any(|c| c == check))
                 });
-                if let (true, Some(first)) = (all, set.stopped.first()) {
-                    return Err(Error::Usage(first.error.clone()));
+                if let (true, Some((last, rest))) = (all, set.stopped.split_last()) {
+                    // Every file that does not compile, one line each, so that one run says
+                    // all there is to mend.
+                    for s in rest {
+                        eprintln!("artrender: {}", s.error);
+                    }
+                    return Err(Error::Usage(last.error.clone()));
                 }
                 (set, warnings)
             } else {

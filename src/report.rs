@@ -243,7 +243,7 @@ pre {{ background: #f4f4f4; padding: .6em; overflow-x: auto; }}
 .file {{ border: 1px solid #999; padding: .4em 1em; margin: .6em 0; }}
 .file.fail, .file.does-not-compile {{ border-left: .5em solid #c33; }} .file.starter {{ border-left: .5em solid #c90; }} .file.pass {{ border-left: .5em solid #3a3; }}
 .verdict {{ text-transform: uppercase; font-size: 80%; }}
-.course {{ display: flex; gap: 1em; flex-wrap: wrap; }} .course img {{ width: 512px; border: 1px solid #666; }}
+.course {{ display: flex; gap: 1em; flex-wrap: wrap; }} .course figure {{ margin: 0; }} .course img {{ width: 400px; border: 1px solid #666; }}
 </style>
 <script>
 // Counted on load, so a browser test can tell the embedded images decode.

@@ -22,6 +22,9 @@ const GLSL_VARIANTS: &[(&str, &str, &str, &str)] = &[
     ("reflection-instead-of-half-vector", "phong.frag", "float x = max(dot(h, n), 0.0);", "float x = max(dot(reflect(-l, n), v), 0.0);"),
     ("specular-base-unclamped", "phong.frag", "float x = max(dot(h, n), 0.0);", "float x = dot(h, n);"),
     ("exponent-missing", "phong.frag", "pow(x, s)", "x"),
+    ("specular-base-rescaled", "phong.frag", "float x = max(dot(h, n), 0.0);", "float x = max(0.5 * dot(h, n) + 0.5, 0.0);"),
+    ("diffuse-with-ka", "phong.frag", "kd.rgb * Id.rgb * diffuse", "ka.rgb * Id.rgb * diffuse"),
+    ("displaced-in-eye-space-by-eye-normal", "outline.vert", "gl_Position = proj_matrix * (model_view_matrix * vec4(displaced, 1.0));", "vec4 p = model_view_matrix * vec4(vertex, 1.0);\n    if (silhouette) p.xyz += thickness * (normal_matrix * vec4(normal, 0.0)).xyz;\n    gl_Position = proj_matrix * p;"),
     ("diffuse-unclamped", "phong.frag", "float diffuse = max(dot(n, l), 0.0);", "float diffuse = dot(n, l);"),
     ("specular-without-ks-is", "phong.frag", "ks.rgb * Is.rgb * specular", "vec3(specular)"),
     ("diffuse-without-kd-id", "phong.frag", "kd.rgb * Id.rgb * diffuse", "vec3(diffuse)"),
@@ -301,4 +304,28 @@ fn a_camel_case_student_reads_their_own_names() {
             .ends_with("(course-2018 naming)"),
         "{s}"
     );
+}
+
+#[test]
+fn the_term_lines_blame_only_the_term_that_is_wrong() {
+    // A specular term without ks·Is shows even where ks = 0: the ambient and diffuse terms are
+    // still right, and the term lines must say so.
+    let d = diagnose_edited("terms", "artsy.frag", &[("ks.rgb * Is.rgb * sp", "sp")]);
+    assert_eq!(
+        d["slips"],
+        serde_json::json!(["specular-without-ks-is"]),
+        "{d}"
+    );
+    let terms: Vec<&str> = d["terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        terms[..2],
+        ["the ambient term is right", "the diffuse term is right"],
+        "{d}"
+    );
+    assert!(terms[2].starts_with("the specular term is wrong"), "{d}");
 }

@@ -175,8 +175,10 @@ fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
     let out = artrender(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
+    // One line for each file that does not compile (where every check is stopped, each of
+    // them is named at once); the first is the test's.
     let ours = ours(&stderr);
-    assert_eq!(ours.len(), 1, "{stderr}");
+    assert!(!ours.is_empty(), "{stderr}");
     ours[0].to_string()
 }
 
@@ -428,7 +430,15 @@ fn fixture_verdict(name: &str) {
             }
             Verdict::Refused(error) => {
                 assert_eq!(code, Some(2), "{name}: {stderr}");
-                assert_eq!(ours(&stderr), [format!("artrender: {d}/{error}")], "{name}");
+                // The fixture's file first; where it is in every file, each file gets its line.
+                let lines = ours(&stderr);
+                assert_eq!(lines[0], format!("artrender: {d}/{error}"), "{name}");
+                assert!(
+                    lines
+                        .iter()
+                        .all(|l| l.starts_with(&format!("artrender: {d}/"))),
+                    "{name}: {stderr}"
+                );
             }
         }
     }

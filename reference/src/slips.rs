@@ -38,6 +38,8 @@ pub enum Slip {
     SpecularBaseUnclamped,
     /// The specular intensity max(h·n, 0), without the exponent s.
     ExponentMissing,
+    /// h·n rescaled to 0.5·(h·n) + 0.5 before the exponent.
+    SpecularBaseRescaled,
     /// kd·Id·(n·l) without max(·, 0).
     DiffuseUnclamped,
     /// The diffuse ramp read at n·l, not 0.5·(n·l) + 0.5.
@@ -52,6 +54,8 @@ pub enum Slip {
     SpecularWithoutKsIs,
     /// The diffuse term without kd·Id.
     DiffuseWithoutKdId,
+    /// ka where kd belongs in the diffuse term (the ambient term unchanged).
+    DiffuseWithKa,
     /// No ambient term.
     AmbientMissing,
     /// ka where kd belongs and kd where ka belongs.
@@ -68,6 +72,8 @@ pub enum Slip {
     SilhouetteTestInverted,
     /// thickness·normal added after the model-view matrix (in eye space).
     DisplacedInEyeSpace,
+    /// thickness·(normal matrix · normal) added in eye space.
+    DisplacedInEyeSpaceByEyeNormal,
     /// thickness·normal added after the projection (in clip space).
     DisplacedInClipSpace,
     /// The eye-space normal (normal matrix · normal) added to the object-space vertex.
@@ -133,6 +139,8 @@ pub const CATALOGUE: &[SlipInfo] = &[
         "h·n is not clamped to 0 before the exponent: pow of a negative number is undefined, so the specular term is wrong wherever h·n < 0"),
     row!(ExponentMissing, "exponent-missing", FRAGMENT, "specular_intensity",
         "the specular intensity is not raised to the power s: it should be max(h·n, 0)^s"),
+    row!(SpecularBaseRescaled, "specular-base-rescaled", FRAGMENT, "specular_intensity",
+        "h·n is rescaled to 0.5·(h·n) + 0.5 before the exponent: the specular intensity is max(h·n, 0)^s, with h·n as it is"),
     row!(DiffuseUnclamped, "diffuse-unclamped", PHONG, "blinn_phong",
         "the diffuse term is not clamped: kd·Id·max(n·l, 0), or the light behind the surface darkens it below the ambient term"),
     row!(DiffuseCoordNotRescaled, "diffuse-coord-not-rescaled", ARTSY, "diffuse_ramp_coord",
@@ -147,6 +155,8 @@ pub const CATALOGUE: &[SlipInfo] = &[
         "the specular term lacks ks·Is: it should be ks·Is times the specular intensity (or the specular ramp's colour)"),
     row!(DiffuseWithoutKdId, "diffuse-without-kd-id", FRAGMENT, "blinn_phong",
         "the diffuse term lacks kd·Id: it should be kd·Id times the diffuse intensity (or the diffuse ramp's colour)"),
+    row!(DiffuseWithKa, "diffuse-with-ka", FRAGMENT, "blinn_phong",
+        "the diffuse term uses ka where it needs kd: the diffuse term is kd·Id·... (ka belongs to the ambient term only)"),
     row!(AmbientMissing, "ambient-missing", FRAGMENT, "blinn_phong",
         "the ambient term ka·Ia is missing"),
     row!(KaKdExchanged, "ka-kd-exchanged", FRAGMENT, "blinn_phong",
@@ -163,6 +173,8 @@ pub const CATALOGUE: &[SlipInfo] = &[
         "the silhouette test is inverted: an edge is on the silhouette when its two faces point to different sides of the eye (the signs of left_normal·e and right_normal·e differ)"),
     row!(DisplacedInEyeSpace, "displaced-in-eye-space", OUTLINE, "outline_displace",
         "the displacement is added in eye space; add thickness·normal to the vertex in object space, before the model-view matrix"),
+    row!(DisplacedInEyeSpaceByEyeNormal, "displaced-in-eye-space-by-eye-normal", OUTLINE, "outline_displace",
+        "the displacement is added in eye space along the eye-space normal; add thickness·normal to the vertex in object space, before the model-view matrix"),
     row!(DisplacedInClipSpace, "displaced-in-clip-space", OUTLINE, "outline_displace",
         "the displacement is added in clip space, after the projection; add thickness·normal to the vertex in object space"),
     row!(EyeNormalOnObjectVertex, "eye-normal-on-object-vertex", OUTLINE, "outline_displace",
@@ -235,21 +247,30 @@ pub fn holds(i: Interval, x: f32) -> bool {
     (i.lo == f64::NEG_INFINITY && i.hi == f64::INFINITY) || i.contains(x)
 }
 
-/// The bounds of both colours of one shading sample.
+/// The bounds of both colours of one shading sample, and of each colour's three terms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Colours {
     /// `blinn_phong`, per channel.
     pub phong: [Interval; 3],
     /// `artsy`, per channel.
     pub artsy: [Interval; 3],
+    /// The Phong colour's ambient, diffuse and specular terms, per channel.
+    pub phong_terms: [[Interval; 3]; 3],
+    /// The artsy colour's ambient, diffuse and specular terms, per channel.
+    pub artsy_terms: [[Interval; 3]; 3],
 }
 
 impl Colours {
     const UNDEFINED: Colours = Colours {
         phong: [ANY; 3],
         artsy: [ANY; 3],
+        phong_terms: [[ANY; 3]; 3],
+        artsy_terms: [[ANY; 3]; 3],
     };
 }
+
+/// The names of a colour's terms, in the order of [`Colours::phong_terms`].
+pub const TERMS: [&str; 3] = ["ambient", "diffuse", "specular"];
 
 /// `normalize(v)`, or `None` where v may be zero (undefined).
 fn normalized(v: [Interval; 3]) -> Option<[Interval; 3]> {
@@ -331,6 +352,11 @@ fn shade_with(
         iv::dot(h, n)
     };
     // specular_intensity
+    let base = if has(SpecularBaseRescaled) {
+        rescale(base)
+    } else {
+        base
+    };
     let specular = if has(ExponentMissing) {
         base.max(Interval::point(0.0))
     } else if has(SpecularBaseUnclamped) && base.lo < 0.0 {
@@ -380,10 +406,9 @@ fn shade_with(
     let s = lookup(sr, specular_coord);
     // The colour sums.
     let factor = |v: [f32; 4], c: usize| Interval::point(v[c]);
-    let colour = |c: usize, diffuse: Interval, specular: Interval| {
-        if is_any(diffuse) || is_any(specular) {
-            return ANY;
-        }
+    // The three products of one channel: (ambient, diffuse, specular), each a list of
+    // factors, or none where the term is missing.
+    let factors = |c: usize, diffuse: Interval, specular: Interval| -> [Vec<Interval>; 3] {
         let (ka, kd) = if has(KaKdExchanged) {
             (factor(m.kd, c), factor(m.ka, c))
         } else {
@@ -395,28 +420,58 @@ fn shade_with(
             (factor(m.ia, c), factor(m.id, c))
         };
         let (ks, is) = (factor(m.ks, c), factor(m.is, c));
-        let ambient = [ka, ia];
-        let diffuse_full = [kd, id, diffuse];
-        let specular_full = [ks, is, specular];
-        let mut terms: Vec<&[Interval]> = Vec::with_capacity(3);
-        if !has(AmbientMissing) {
-            terms.push(&ambient);
+        let kd = if has(DiffuseWithKa) { ka } else { kd };
+        [
+            if has(AmbientMissing) {
+                Vec::new()
+            } else {
+                vec![ka, ia]
+            },
+            if has(DiffuseWithoutKdId) {
+                vec![diffuse]
+            } else {
+                vec![kd, id, diffuse]
+            },
+            if has(SpecularWithoutKsIs) {
+                vec![specular]
+            } else {
+                vec![ks, is, specular]
+            },
+        ]
+    };
+    let undefined = |f: &[Vec<Interval>; 3]| f.iter().flatten().any(|i| is_any(*i));
+    let colour = |c: usize, diffuse: Interval, specular: Interval| {
+        let f = factors(c, diffuse, specular);
+        if undefined(&f) {
+            return ANY;
         }
-        terms.push(if has(DiffuseWithoutKdId) {
-            &diffuse_full[2..]
-        } else {
-            &diffuse_full
-        });
-        terms.push(if has(SpecularWithoutKsIs) {
-            &specular_full[2..]
-        } else {
-            &specular_full
-        });
+        let terms: Vec<&[Interval]> = f
+            .iter()
+            .filter(|t| !t.is_empty())
+            .map(Vec::as_slice)
+            .collect();
         sum_of_products(&terms)
+    };
+    let terms = |c: usize, diffuse: Interval, specular: Interval| -> [Interval; 3] {
+        let f = factors(c, diffuse, specular);
+        std::array::from_fn(|k| {
+            if f[k].is_empty() {
+                Interval::point(0.0)
+            } else if f[k].iter().any(|i| is_any(*i)) {
+                ANY
+            } else {
+                sum_of_products(&[&f[k]])
+            }
+        })
+    };
+    let by_term = |per_channel: [[Interval; 3]; 3]| -> [[Interval; 3]; 3] {
+        std::array::from_fn(|k| std::array::from_fn(|c| per_channel[c][k]))
     };
     Some(Colours {
         phong: std::array::from_fn(|c| colour(c, diffuse_term, specular)),
         artsy: std::array::from_fn(|c| colour(c, d[c], s[c])),
+        phong_terms: by_term(std::array::from_fn(|c| terms(c, diffuse_term, specular))),
+        artsy_terms: by_term(std::array::from_fn(|c| terms(c, d[c], s[c]))),
     })
 }
 
@@ -491,33 +546,43 @@ pub fn outline_clip(frame: &Frame, v: &EdgeVertex, slips: &[Slip]) -> Option<[In
     };
     let offset = |n: [Interval; 3]| -> [Interval; 3] { std::array::from_fn(|c| t.mul(n[c])) };
     let normal = iv::vec(v.normal);
-    Some(if has(DisplacedInEyeSpace) {
-        let d = offset(normal);
-        let eye = std::array::from_fn(|c| {
-            if c < 3 {
-                eye_position[c].add(d[c])
+    Some(
+        if has(DisplacedInEyeSpace) || has(DisplacedInEyeSpaceByEyeNormal) {
+            let d = if has(DisplacedInEyeSpaceByEyeNormal) {
+                let r = iv::mat4_mul_vec4(
+                    &frame.normal_matrix,
+                    [normal[0], normal[1], normal[2], zero],
+                );
+                offset([r[0], r[1], r[2]])
             } else {
-                eye_position[c]
-            }
-        });
-        iv::mat4_mul_vec4(&frame.proj, eye)
-    } else if has(DisplacedInClipSpace) {
-        let d = offset(normal);
-        let clip = clip_either_order(frame, position);
-        std::array::from_fn(|c| if c < 3 { clip[c].add(d[c]) } else { clip[c] })
-    } else {
-        let n = if has(EyeNormalOnObjectVertex) {
-            let r = iv::mat4_mul_vec4(
-                &frame.normal_matrix,
-                [normal[0], normal[1], normal[2], zero],
-            );
-            [r[0], r[1], r[2]]
+                offset(normal)
+            };
+            let eye = std::array::from_fn(|c| {
+                if c < 3 {
+                    eye_position[c].add(d[c])
+                } else {
+                    eye_position[c]
+                }
+            });
+            iv::mat4_mul_vec4(&frame.proj, eye)
+        } else if has(DisplacedInClipSpace) {
+            let d = offset(normal);
+            let clip = clip_either_order(frame, position);
+            std::array::from_fn(|c| if c < 3 { clip[c].add(d[c]) } else { clip[c] })
         } else {
-            normal
-        };
-        let d = offset(n);
-        clip_either_order(frame, [px.add(d[0]), py.add(d[1]), pz.add(d[2]), one])
-    })
+            let n = if has(EyeNormalOnObjectVertex) {
+                let r = iv::mat4_mul_vec4(
+                    &frame.normal_matrix,
+                    [normal[0], normal[1], normal[2], zero],
+                );
+                [r[0], r[1], r[2]]
+            } else {
+                normal
+            };
+            let d = offset(n);
+            clip_either_order(frame, [px.add(d[0]), py.add(d[1]), pz.add(d[2]), one])
+        },
+    )
 }
 
 #[cfg(test)]

@@ -244,8 +244,76 @@ fn conclude(file: &str, sets: &[Vec<Slip>]) -> (Vec<&'static str>, Vec<Vec<&'sta
     }
 }
 
-/// Says, for each group of isolating cases, whether the output was right there.
-fn term_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
+/// Whether two bounds are apart: no value lies in both (a bound that admits every value is
+/// apart from a finite one).
+fn apart(a: Interval, b: Interval) -> bool {
+    let any = |i: Interval| !(i.lo.is_finite() && i.hi.is_finite());
+    any(a) != any(b) || a.hi < b.lo || b.hi < a.lo
+}
+
+/// What each term does where `slips` explain the file: a term is wrong where the slips' bounds
+/// of that term alone lie apart from the correct reference's (each term bounded on its own, so
+/// a mistake in one term is never blamed on another), and where that is: the sign of n·l for
+/// the diffuse term, of h·n for the specular one.
+fn slip_term_lines(
+    cases: &[(Group, ShadingCase)],
+    correct: &Bounded,
+    slipped: &Bounded,
+    output: Output,
+) -> Vec<String> {
+    let terms = |c: &Colours| match output {
+        Output::Phong => c.phong_terms,
+        Output::Artsy => c.artsy_terms,
+    };
+    slips::TERMS
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let (mut above, mut below) = (false, false);
+            for (((_, case), right), wrong) in
+                cases.iter().zip(&correct.colours).zip(&slipped.colours)
+            {
+                let (r, w) = (terms(right)[k], terms(wrong)[k]);
+                if (0..3).any(|ch| apart(r[ch], w[ch])) {
+                    let t = lighting(case);
+                    let sign = if k == 2 { t.h_dot_n } else { t.n_dot_l };
+                    if sign > 0.0 {
+                        above = true;
+                    } else {
+                        below = true;
+                    }
+                }
+            }
+            let (var, op) = if k == 2 {
+                ("h·n", ["> 0", "< 0"])
+            } else {
+                ("n·l", ["> 0", "< 0"])
+            };
+            match (above, below, k) {
+                (false, false, _) => format!("the {name} term is right"),
+                (_, _, 0) | (true, true, _) => format!("the {name} term is wrong"),
+                (true, false, _) => format!("the {name} term is wrong wherever {var} {}", op[0]),
+                (false, true, _) => format!("the {name} term is wrong wherever {var} {}", op[1]),
+            }
+        })
+        .collect()
+}
+
+/// The reference's lighting terms of a case.
+fn lighting(c: &ShadingCase) -> bp::LightingTerms {
+    let v = |a: [f32; 4]| Vec3::new(a[0], a[1], a[2]);
+    bp::lighting_terms(
+        v(c.position_eye),
+        v(c.normal_eye),
+        v(c.shading.light_in_eye_space),
+    )
+}
+
+/// Where the output was right and wrong, group by group of the isolating cases: what the
+/// shader did with only one term lit, and at the places where mistakes show. Said of the
+/// conditions, not of the terms, since without a slip that explains the file a wrong term can
+/// show where another is lit (a specular term without ks·Is shows with ks = 0).
+fn group_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
     let failed = |g: Group| {
         let mut n = 0;
         let mut bad = 0;
@@ -257,41 +325,18 @@ fn term_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
         }
         (bad, n)
     };
-    let verdict = |name: &str, parts: &[(Group, &str)]| {
-        let wrong: Vec<&str> = parts
-            .iter()
-            .filter(|(g, _)| failed(*g).0 > 0)
-            .map(|(_, where_)| *where_)
-            .collect();
-        if wrong.is_empty() {
-            format!("the {name} term is right")
-        } else if wrong.len() == parts.len() {
-            format!("the {name} term is wrong everywhere")
-        } else {
-            format!(
-                "the {name} term is wrong wherever {}",
-                wrong.join(" and wherever ")
-            )
-        }
-    };
-    let mut lines = vec![
-        verdict("ambient", &[(Group::AmbientOnly, "there is ambient light")]),
-        verdict(
-            "diffuse",
-            &[
-                (Group::DiffuseInFront, "n·l > 0"),
-                (Group::DiffuseBehind, "n·l < 0"),
-            ],
+    [
+        (Group::AmbientOnly, "with only ambient light (kd = ks = 0)"),
+        (
+            Group::DiffuseInFront,
+            "with only diffuse light, the light in front (n·l > 0)",
         ),
-        verdict(
-            "specular",
-            &[
-                (Group::SpecularAbove, "h·n > 0"),
-                (Group::SpecularBelow, "h·n < 0"),
-            ],
+        (
+            Group::DiffuseBehind,
+            "with only diffuse light, the light behind (n·l < 0)",
         ),
-    ];
-    for (g, what) in [
+        (Group::SpecularAbove, "with only specular light, h·n > 0"),
+        (Group::SpecularBelow, "with only specular light, h·n < 0"),
         (
             Group::Grazing,
             "where the light grazes the surface (n·l near 0)",
@@ -301,15 +346,23 @@ fn term_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
             "at the centre of the highlight (h·n near 1)",
         ),
         (Group::CourseScene, "with the course's material and light"),
-    ] {
-        let (bad, n) = failed(g);
-        lines.push(if bad == 0 {
+    ]
+    .iter()
+    .map(|(g, what)| {
+        let (bad, n) = failed(*g);
+        if bad == 0 {
             format!("right {what} ({n} cases)")
         } else {
             format!("wrong {what} ({bad} of {n} cases)")
-        });
-    }
-    lines
+        }
+    })
+    .collect()
+}
+
+/// The places where mistakes show, group by group: where the light grazes, at the highlight's
+/// centre, and with the course's own material.
+fn place_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
+    group_lines(cases, ok).split_off(5)
 }
 
 /// Diagnoses the fragment shaders `shader` runs (a student's phong.frag and artsy.frag, or
@@ -379,6 +432,15 @@ pub fn diagnose_shading(
         let sets = explaining(&candidates, |set| {
             consistent(&bounded(&cases, &d, &s, bits, set), &gpu, output)
         });
+        let terms = match sets.first() {
+            Some(set) => {
+                let slipped = bounded(&cases, &d, &s, bits, set);
+                let mut lines = slip_term_lines(&cases, &correct, &slipped, output);
+                lines.extend(place_lines(&cases, &ok));
+                lines
+            }
+            None => group_lines(&cases, &ok),
+        };
         let (slips, alternatives, sentence) = conclude(file, &sets);
         out.push(FileDiagnosis {
             file: file.to_string(),
@@ -386,7 +448,7 @@ pub fn diagnose_shading(
             slips,
             alternatives,
             sentence,
-            terms: term_lines(&cases, &ok),
+            terms,
             pictures: None,
         });
     }
