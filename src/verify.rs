@@ -412,32 +412,17 @@ fn course_pictures(
     opts: &VerifyOptions,
     stage: &crate::stages::Stage,
 ) -> Result<String> {
-    use crate::assets::ramps::{resolve_ramp, RampRole};
-    use crate::harness::frames::{check_frame, FrameSpec};
+    use crate::harness::frames::check_stage_frame;
     use crate::reference::edge_mesh::EdgeMesh;
     use crate::reference::scene::Scene;
     let mesh = crate::assets::models::builtin("sphere").expect("the built-in sphere");
     let edges = EdgeMesh::build(&mesh);
     let model = renderer.upload_model_with_edges(&mesh, &edges);
-    let (d, s) = (
-        resolve_ramp(RampRole::Diffuse, stage.diffuse)?,
-        resolve_ramp(RampRole::Specular, stage.specular)?,
-    );
-    let ramps = renderer.upload_ramps(&d, &s);
-    let scene = Scene::course_default();
     let (width, height) = COURSE_PICTURE_SIZE;
-    let spec = FrameSpec {
-        mesh: &mesh,
-        edges: &edges,
-        scene: &scene,
-        style: stage.style,
-        outline: stage.outline,
-        diffuse: &d,
-        specular: &s,
-        width,
-        height,
-    };
-    let (image, check) = check_frame(renderer, &model, &ramps, &spec)?;
+    let scene = Scene::course_default();
+    let (image, check) = check_stage_frame(
+        renderer, &model, &mesh, &edges, &scene, stage, width, height,
+    )?;
     let stem = format!("course-{}", stage.file.trim_end_matches(".png"));
     failures::write_images_in(
         &opts.report.join("failures"),
@@ -462,8 +447,7 @@ fn whole_frames(
     use proptest::strategy::{Strategy, ValueTree};
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-    use crate::assets::ramps::{resolve_ramp, RampRole};
-    use crate::harness::frames::{check_frame, FrameSpec};
+    use crate::harness::frames::check_stage_frame;
     use crate::harness::properties::views;
     use crate::stages::STAGES;
 
@@ -502,25 +486,10 @@ fn whole_frames(
             }
             let scene = view.scene();
             for stage in &STAGES {
-                let ramp = |role, name| resolve_ramp(role, name).map_err(|e| fail(e.to_string()));
-                let (d, s) = (
-                    ramp(RampRole::Diffuse, stage.diffuse)?,
-                    ramp(RampRole::Specular, stage.specular)?,
-                );
-                let ramps = renderer.upload_ramps(&d, &s);
-                let spec = FrameSpec {
-                    mesh,
-                    edges,
-                    scene: &scene,
-                    style: stage.style,
-                    outline: stage.outline,
-                    diffuse: &d,
-                    specular: &s,
-                    width,
-                    height,
-                };
-                let (image, check) = check_frame(renderer, gpu_model, &ramps, &spec)
-                    .map_err(|e| fail(e.to_string()))?;
+                let (image, check) = check_stage_frame(
+                    renderer, gpu_model, mesh, edges, &scene, stage, width, height,
+                )
+                .map_err(|e| fail(e.to_string()))?;
                 let too_ambiguous = check.ambiguous_share() > MAX_AMBIGUOUS_FRAME_SHARE;
                 if !check.passed() || too_ambiguous {
                     let context = json!({ "model": opts.frame_models[m].0, "view": view.to_json(), "view_index": k, "stage": stage.file });

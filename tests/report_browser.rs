@@ -46,40 +46,48 @@ fn attr(dom: &str, name: &str) -> usize {
     dom[at..].split('"').next().unwrap().parse().unwrap()
 }
 
-#[test]
-fn the_first_screen_names_each_file_and_shows_the_course_scene() {
+/// Exports the shaders (`flag`: `--shader` for the WGSL interface, `--glsl` for the course's
+/// files), replaces `from` by `to` in `file` as a student would, runs `verify` on them (which
+/// must fail) and returns the DOM of its report in Chromium.
+fn wrong_report(name: &str, flag: &str, file: &str, from: &str, to: &str) -> String {
     let bin = env!("CARGO_BIN_EXE_artrender");
-    let work = temp_dir("files");
-    let shaders = work.join("glsl");
-    assert!(Command::new(bin)
-        .args(["shaders", "export", "--glsl", shaders.to_str().unwrap()])
-        .status()
-        .unwrap()
-        .success());
-    let file = shaders.join("phong.frag");
-    let src = std::fs::read_to_string(&file).unwrap();
-    std::fs::write(
-        &file,
-        src.replace("vec3 h = normalize(l + v);", "vec3 h = normalize(1 + v);"),
-    )
-    .unwrap();
+    let work = temp_dir(name);
+    let shaders = work.join("shaders");
+    let mut export = vec!["shaders", "export", shaders.to_str().unwrap()];
+    if flag == "--glsl" {
+        export.push("--glsl");
+    }
+    assert!(Command::new(bin).args(&export).status().unwrap().success());
+    let path = shaders.join(file);
+    let src = std::fs::read_to_string(&path).unwrap();
+    assert!(src.contains(from), "{file} lacks {from:?}");
+    std::fs::write(&path, src.replace(from, to)).unwrap();
     let report = work.join("report");
     let out = Command::new(bin)
-        .args([
-            "verify",
-            "--cases",
-            "10",
-            "--seed",
-            "5",
-            "--glsl",
-            shaders.to_str().unwrap(),
-            "--report",
-            report.to_str().unwrap(),
-        ])
+        .args(["verify", "--cases", "10", "--seed", "5", flag])
+        .arg(&shaders)
+        .arg("--report")
+        .arg(&report)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let dom = dom_of(&report.join("index.html"), &work.join("profile"));
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dom_of(&report.join("index.html"), &work.join("profile"))
+}
+
+#[test]
+fn the_first_screen_names_each_file_and_shows_the_course_scene() {
+    let dom = wrong_report(
+        "files",
+        "--glsl",
+        "phong.frag",
+        "vec3 h = normalize(l + v);",
+        "vec3 h = normalize(1 + v);",
+    );
     let files = &dom[dom
         .find("<section id=\"files\">")
         .expect("the files section")..];
@@ -111,45 +119,13 @@ fn the_first_screen_names_each_file_and_shows_the_course_scene() {
 
 #[test]
 fn report_of_a_wrong_shader_lists_the_failure_and_its_images_load() {
-    let bin = env!("CARGO_BIN_EXE_artrender");
-    let work = temp_dir("report");
-    let shaders = work.join("shaders");
-    assert!(Command::new(bin)
-        .args(["shaders", "export", shaders.to_str().unwrap()])
-        .status()
-        .unwrap()
-        .success());
-    let file = shaders.join("blinn_phong.wgsl");
-    let src = std::fs::read_to_string(&file).unwrap();
-    assert!(src.contains("let n = normalize(normal_eye);"));
-    std::fs::write(
-        &file,
-        src.replace("let n = normalize(normal_eye);", "let n = normal_eye;"),
-    )
-    .unwrap();
-    let report = work.join("report");
-    let out = Command::new(bin)
-        .args([
-            "verify",
-            "--cases",
-            "10",
-            "--seed",
-            "5",
-            "--shader",
-            shaders.to_str().unwrap(),
-            "--report",
-            report.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let dom = wrong_report(
+        "report",
+        "--shader",
+        "blinn_phong.wgsl",
+        "let n = normalize(normal_eye);",
+        "let n = normal_eye;",
     );
-
-    let dom = dom_of(&report.join("index.html"), &work.join("profile"));
     assert!(dom.contains("FAILED: at least one check failed"), "{dom}");
     assert!(
         dom.contains("<section class=\"failure\" id=\"fragments\">"),

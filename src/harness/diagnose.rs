@@ -309,61 +309,57 @@ fn lighting(c: &ShadingCase) -> bp::LightingTerms {
     )
 }
 
-/// Where the output was right and wrong, group by group of the isolating cases: what the
-/// shader did with only one term lit, and at the places where mistakes show. Said of the
-/// conditions, not of the terms, since without a slip that explains the file a wrong term can
-/// show where another is lit (a specular term without ks·Is shows with ks = 0).
-fn group_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
-    let failed = |g: Group| {
-        let mut n = 0;
-        let mut bad = 0;
-        for ((group, _), good) in cases.iter().zip(ok) {
-            if *group == g {
-                n += 1;
-                bad += usize::from(!good);
+/// The isolating groups and the condition each stands for, in the order the lines are said.
+const CONDITIONS: [(Group, &str); 8] = [
+    (Group::AmbientOnly, "with only ambient light (kd = ks = 0)"),
+    (
+        Group::DiffuseInFront,
+        "with only diffuse light, the light in front (n·l > 0)",
+    ),
+    (
+        Group::DiffuseBehind,
+        "with only diffuse light, the light behind (n·l < 0)",
+    ),
+    (Group::SpecularAbove, "with only specular light, h·n > 0"),
+    (Group::SpecularBelow, "with only specular light, h·n < 0"),
+    (
+        Group::Grazing,
+        "where the light grazes the surface (n·l near 0)",
+    ),
+    (
+        Group::Highlight,
+        "at the centre of the highlight (h·n near 1)",
+    ),
+    (Group::CourseScene, "with the course's material and light"),
+];
+
+/// Where the output was right and wrong in each of `groups`: said of the conditions, not of the
+/// terms, since without a slip that explains the file a wrong term can show where another is
+/// lit (a specular term without ks·Is shows with ks = 0).
+fn group_lines(cases: &[(Group, ShadingCase)], ok: &[bool], groups: &[Group]) -> Vec<String> {
+    CONDITIONS
+        .iter()
+        .filter(|(g, _)| groups.contains(g))
+        .map(|(g, what)| {
+            let (mut n, mut bad) = (0, 0);
+            for ((group, _), good) in cases.iter().zip(ok) {
+                if group == g {
+                    n += 1;
+                    bad += usize::from(!good);
+                }
             }
-        }
-        (bad, n)
-    };
-    [
-        (Group::AmbientOnly, "with only ambient light (kd = ks = 0)"),
-        (
-            Group::DiffuseInFront,
-            "with only diffuse light, the light in front (n·l > 0)",
-        ),
-        (
-            Group::DiffuseBehind,
-            "with only diffuse light, the light behind (n·l < 0)",
-        ),
-        (Group::SpecularAbove, "with only specular light, h·n > 0"),
-        (Group::SpecularBelow, "with only specular light, h·n < 0"),
-        (
-            Group::Grazing,
-            "where the light grazes the surface (n·l near 0)",
-        ),
-        (
-            Group::Highlight,
-            "at the centre of the highlight (h·n near 1)",
-        ),
-        (Group::CourseScene, "with the course's material and light"),
-    ]
-    .iter()
-    .map(|(g, what)| {
-        let (bad, n) = failed(*g);
-        if bad == 0 {
-            format!("right {what} ({n} cases)")
-        } else {
-            format!("wrong {what} ({bad} of {n} cases)")
-        }
-    })
-    .collect()
+            if bad == 0 {
+                format!("right {what} ({n} cases)")
+            } else {
+                format!("wrong {what} ({bad} of {n} cases)")
+            }
+        })
+        .collect()
 }
 
-/// The places where mistakes show, group by group: where the light grazes, at the highlight's
-/// centre, and with the course's own material.
-fn place_lines(cases: &[(Group, ShadingCase)], ok: &[bool]) -> Vec<String> {
-    group_lines(cases, ok).split_off(5)
-}
+/// The places where mistakes show: where the light grazes, at the highlight's centre, and with
+/// the course's own material.
+const PLACES: [Group; 3] = [Group::Grazing, Group::Highlight, Group::CourseScene];
 
 /// Diagnoses the fragment shaders `shader` runs (a student's phong.frag and artsy.frag, or
 /// artrender's WGSL functions): one [`FileDiagnosis`] per colour. `files` names the files of the
@@ -436,10 +432,10 @@ pub fn diagnose_shading(
             Some(set) => {
                 let slipped = bounded(&cases, &d, &s, bits, set);
                 let mut lines = slip_term_lines(&cases, &correct, &slipped, output);
-                lines.extend(place_lines(&cases, &ok));
+                lines.extend(group_lines(&cases, &ok, &PLACES));
                 lines
             }
-            None => group_lines(&cases, &ok),
+            None => group_lines(&cases, &ok, &CONDITIONS.map(|(g, _)| g)),
         };
         let (slips, alternatives, sentence) = conclude(file, &sets);
         out.push(FileDiagnosis {

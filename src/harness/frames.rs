@@ -314,6 +314,37 @@ pub fn check_frame(
     Ok((gpu, check))
 }
 
+/// Renders one of the handout's stages of `mesh` (its ramps, shading and outline) at `scene`
+/// and checks the frame: [`check_frame`] for a [`crate::stages::Stage`].
+#[allow(clippy::too_many_arguments)]
+pub fn check_stage_frame(
+    renderer: &Renderer,
+    model: &GpuModel,
+    mesh: &Mesh,
+    edges: &EdgeMesh,
+    scene: &Scene,
+    stage: &crate::stages::Stage,
+    width: u32,
+    height: u32,
+) -> Result<(RgbaImage, FrameCheck)> {
+    use crate::assets::ramps::{resolve_ramp, RampRole};
+    let d = resolve_ramp(RampRole::Diffuse, stage.diffuse)?;
+    let s = resolve_ramp(RampRole::Specular, stage.specular)?;
+    let ramps = renderer.upload_ramps(&d, &s);
+    let spec = FrameSpec {
+        mesh,
+        edges,
+        scene,
+        style: stage.style,
+        outline: stage.outline,
+        diffuse: &d,
+        specular: &s,
+        width,
+        height,
+    };
+    check_frame(renderer, model, &ramps, &spec)
+}
+
 /// The bytes an 8-bit unorm target may hold for any colour in `i`, clamped to [0, 1] first.
 ///
 /// Vulkan converts a float f to b bits as "one of the two unsigned integers closest to
