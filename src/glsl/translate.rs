@@ -182,6 +182,27 @@ const TYPES: [&str; 16] = [
     "mat3", "mat4", "bvec2", "bvec3", "bvec4",
 ];
 
+/// The error for an assignment to `d` outside its declaration (`skip`), where there is one:
+/// "`name` is WHAT (GL refuses this too)" at the assignment.
+fn refuse_assignment(
+    code: &str,
+    d: &Decl,
+    skip: (usize, usize),
+    what: &str,
+) -> Result<(), TranslateError> {
+    match assigned_at(code, &d.name, skip) {
+        None => Ok(()),
+        Some(at) => {
+            let (line, column) = lex::position(code, at);
+            Err(TranslateError {
+                line,
+                column,
+                message: format!("`{}` is {what} (GL refuses this too)", d.name),
+            })
+        }
+    }
+}
+
 /// Where the code outside `skip` assigns to `name` (`name = `, `name.x = `, `name += `,
 /// `name++`, `++name`), unless it declares a variable of that name of its own (a local that
 /// hides it): the byte offset of the name.
@@ -449,17 +470,12 @@ pub fn translate(
             "uniform" => {
                 let mut parts = Vec::new();
                 for d in &decls {
-                    if let Some(at) = assigned_at(&blanked, &d.name, (st.start, st.end)) {
-                        let (line, column) = lex::position(&blanked, at);
-                        return Err(TranslateError {
-                            line,
-                            column,
-                            message: format!(
-                                "`{}` is a uniform, which a shader cannot assign to: the course app sets it (GL refuses this too)",
-                                d.name
-                            ),
-                        });
-                    }
+                    refuse_assignment(
+                        &blanked,
+                        d,
+                        (st.start, st.end),
+                        "a uniform, which a shader cannot assign to: the course app sets it",
+                    )?;
                     if uniforms.iter().any(|u| u.decl.name == d.name) {
                         return Err(d.error(format!("uniform `{}` is declared twice", d.name)));
                     }
@@ -542,17 +558,12 @@ pub fn translate(
                     for d in &decls {
                         let meaning = dialect.slot(&d.name).map(|s| s.meaning);
                         let used = used(d);
-                        if let Some(at) = assigned_at(&blanked, &d.name, (st.start, st.end)) {
-                            let (line, column) = lex::position(&blanked, at);
-                            return Err(TranslateError {
-                                line,
-                                column,
-                                message: format!(
-                                    "`{}` is an input, which a shader cannot assign to: copy it into a local variable (GL refuses this too)",
-                                    d.name
-                                ),
-                            });
-                        }
+                        refuse_assignment(
+                            &blanked,
+                            d,
+                            (st.start, st.end),
+                            "an input, which a shader cannot assign to: copy it into a local variable",
+                        )?;
                         let written = link.varyings.iter().find(|(n, _)| *n == d.name);
                         inputs.push(Input {
                             decl: d,
