@@ -41,6 +41,14 @@ struct ShadingResult {
     artsy: vec4f,
 }
 
+// A batch of cases the GPU makes itself (counter.wgsl): cases first .. first + count of the
+// stream key.
+struct CounterBatch {
+    key: vec2u,
+    first: u32,
+    count: u32,
+}
+
 // What the outline vertex stage decided for one edge-quad vertex.
 struct OutlineResult {
     clip: vec4f,

@@ -1,5 +1,5 @@
 //! The records the test kernels read and write. Keep in sync with `shaders/common.wgsl`
-//! (`ShadingCase`, `ShadingResult`, `OutlineResult`); a layout test checks both sides.
+//! (`ShadingCase`, `ShadingResult`, `CounterBatch`, `OutlineResult`); a layout test checks both sides.
 
 use crate::scene::Shading;
 
@@ -37,6 +37,19 @@ pub struct ShadingResult {
     pub artsy: [f32; 4],
 }
 
+/// A batch of cases the GPU makes itself (`crate::counter`): cases `first .. first + count`
+/// of the stream `key`. 16 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct CounterBatch {
+    /// The stream's key ([`crate::counter::key_of`]).
+    pub key: [u32; 2],
+    /// The first case's index.
+    pub first: u32,
+    /// How many cases.
+    pub count: u32,
+}
+
 /// What the outline vertex stage decided for one edge-quad vertex. 32 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -66,6 +79,8 @@ mod tests {
         assert_eq!(offset_of!(ShadingResult, phong), 32);
         assert_eq!(offset_of!(ShadingResult, artsy), 48);
         assert_eq!(size_of::<OutlineResult>(), 32);
+        assert_eq!(size_of::<CounterBatch>(), 16);
+        assert_eq!(offset_of!(CounterBatch, first), 8);
         assert_eq!(offset_of!(OutlineResult, displaced), 16);
         assert_eq!(offset_of!(OutlineResult, silhouette), 28);
     }

@@ -10,6 +10,7 @@
 //! | [`silhouette`] | `shaders/silhouette.wgsl` | Card & Mitchell silhouette test and displacement |
 //! | [`camera`] | (uniforms) | look-at, perspective, normal matrix, orbit |
 //! | [`mesh`], [`edge_mesh`] | (vertex buffers) | triangle meshes and their edge quads |
+//! | [`counter`] | `shaders/counter.wgsl` | shading cases made from a key and an index |
 //!
 //! The crate has no GPU dependency: it is the side of the comparison that is trusted.
 
@@ -19,6 +20,7 @@ pub mod blinn_phong;
 pub mod bounds;
 pub mod camera;
 pub mod cases;
+pub mod counter;
 pub mod edge_mesh;
 pub mod interval;
 pub mod mesh;

@@ -36,13 +36,15 @@ pub enum ShaderFile {
     Capture,
     /// Test entry point `vs_outline_capture`.
     OutlineCapture,
-    /// Test kernels `k_shading`, `k_outline`.
+    /// Shading cases made on the GPU from a key and an index (`shading_case_at`).
+    Counter,
+    /// Test kernels `k_shading`, `k_shading_counter`, `k_counter_cases`, `k_outline`.
     Kernels,
 }
 
 impl ShaderFile {
     /// Every file, in concatenation order.
-    pub const ALL: [ShaderFile; 12] = [
+    pub const ALL: [ShaderFile; 13] = [
         ShaderFile::Common,
         ShaderFile::BlinnPhong,
         ShaderFile::Ramp,
@@ -54,6 +56,7 @@ impl ShaderFile {
         ShaderFile::Outline,
         ShaderFile::Capture,
         ShaderFile::OutlineCapture,
+        ShaderFile::Counter,
         ShaderFile::Kernels,
     ];
 
@@ -71,6 +74,7 @@ impl ShaderFile {
             ShaderFile::Outline => "outline.wgsl",
             ShaderFile::Capture => "capture.wgsl",
             ShaderFile::OutlineCapture => "outline_capture.wgsl",
+            ShaderFile::Counter => "counter.wgsl",
             ShaderFile::Kernels => "kernels.wgsl",
         }
     }
@@ -89,6 +93,7 @@ impl ShaderFile {
             ShaderFile::Outline => include_str!("../../shaders/outline.wgsl"),
             ShaderFile::Capture => include_str!("../../shaders/capture.wgsl"),
             ShaderFile::OutlineCapture => include_str!("../../shaders/outline_capture.wgsl"),
+            ShaderFile::Counter => include_str!("../../shaders/counter.wgsl"),
             ShaderFile::Kernels => include_str!("../../shaders/kernels.wgsl"),
         }
     }
@@ -135,7 +140,7 @@ impl Module {
             Module::Outline => &[Common, Silhouette, Outline],
             Module::Capture => &[Common, BlinnPhong, Ramp, Surface, Phong, Artsy, Capture],
             Module::OutlineCapture => &[Common, Silhouette, Outline, OutlineCapture],
-            Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Kernels],
+            Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
         }
     }
 }
@@ -150,7 +155,12 @@ impl Module {
             Module::Outline => &["vs_outline", "fs_outline"],
             Module::Capture => &["vs_surface", "fs_phong_capture", "fs_artsy_capture"],
             Module::OutlineCapture => &["vs_outline_capture", "fs_outline"],
-            Module::Kernels => &["k_shading", "k_outline"],
+            Module::Kernels => &[
+                "k_shading",
+                "k_shading_counter",
+                "k_counter_cases",
+                "k_outline",
+            ],
         }
     }
 }

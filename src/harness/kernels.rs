@@ -10,7 +10,10 @@ use crate::gpu::readback::{map_write, read_buffer_prefix};
 use crate::gpu::render::{compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture};
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
-use crate::reference::cases::{OutlineResult, ShadingCase, ShadingResult, SENTINEL_WORD};
+use crate::reference::cases::{
+    CounterBatch, OutlineResult, ShadingCase, ShadingResult, SENTINEL_WORD,
+};
+use crate::reference::counter::Key;
 use crate::reference::edge_mesh::EdgeVertex;
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::Frame;
@@ -23,8 +26,16 @@ const WORKGROUP: u32 = 64;
 pub struct Kernels {
     gpu: Gpu,
     shading: wgpu::ComputePipeline,
+    /// `k_shading_counter`: cases made on the GPU.
+    shading_counter: wgpu::ComputePipeline,
+    /// `k_counter_cases`: those cases written out.
+    counter_cases: wgpu::ComputePipeline,
     outline: wgpu::ComputePipeline,
     shading_layout: wgpu::BindGroupLayout,
+    /// Bindings 5 (the batch) and 2 (results) of `k_shading_counter`.
+    counter_layout: wgpu::BindGroupLayout,
+    /// Bindings 5 (the batch) and 6 (cases) of `k_counter_cases`.
+    cases_layout: wgpu::BindGroupLayout,
     outline_layout: wgpu::BindGroupLayout,
     ramp_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
@@ -141,6 +152,18 @@ impl Kernels {
             label: Some("k_outline"),
             entries: &[uniform, storage(3, true), storage(4, false)],
         });
+        let batch = wgpu::BindGroupLayoutEntry {
+            binding: 5,
+            ..uniform
+        };
+        let counter_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("k_shading_counter"),
+            entries: &[batch, storage(2, false)],
+        });
+        let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("k_counter_cases"),
+            entries: &[batch, storage(6, false)],
+        });
         let ramp_layout = ramp_layout(device);
         let pipeline = |entry: &str, groups: &[Option<&wgpu::BindGroupLayout>]| {
             let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -159,6 +182,11 @@ impl Kernels {
         };
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let shading = pipeline("k_shading", &[Some(&shading_layout), Some(&ramp_layout)]);
+        let shading_counter = pipeline(
+            "k_shading_counter",
+            &[Some(&counter_layout), Some(&ramp_layout)],
+        );
+        let counter_cases = pipeline("k_counter_cases", &[Some(&cases_layout)]);
         let outline = pipeline("k_outline", &[Some(&outline_layout)]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(crate::Error::Shader {
@@ -169,8 +197,12 @@ impl Kernels {
         Ok(Kernels {
             gpu: gpu.clone(),
             shading,
+            shading_counter,
+            counter_cases,
             outline,
             shading_layout,
+            counter_layout,
+            cases_layout,
             outline_layout,
             ramp_layout,
             sampler: ramp_sampler(device),
@@ -208,6 +240,69 @@ impl Kernels {
                 Some(&ramps),
             )?;
             out.extend_from_slice(bytemuck::cast_slice(&bytes));
+        }
+        Ok(out)
+    }
+
+    /// The cases `first .. first + count` of the stream `key` as the GPU makes them
+    /// (`k_counter_cases`), to compare with [`crate::reference::counter::shading_case_at`].
+    pub fn run_counter_cases(
+        &self,
+        key: Key,
+        first: u32,
+        count: usize,
+    ) -> Result<Vec<ShadingCase>> {
+        let batch = max_batch(&self.gpu, size_of::<ShadingCase>()).max(1);
+        let mut out = Vec::with_capacity(count);
+        for at in (0..count).step_by(batch) {
+            let n = batch.min(count - at);
+            let bytes = self.dispatch_counter(
+                &self.counter_cases,
+                &self.cases_layout,
+                CounterBatch {
+                    key,
+                    first: first.wrapping_add(at as u32),
+                    count: n as u32,
+                },
+                6,
+                size_of::<ShadingCase>(),
+                None,
+            )?;
+            out.extend_from_slice(&bytemuck::pod_collect_to_vec::<u8, ShadingCase>(&bytes));
+        }
+        Ok(out)
+    }
+
+    /// Runs `k_shading_counter` on the cases `first .. first + count` of the stream `key`,
+    /// which the GPU makes itself.
+    pub fn run_shading_counter(
+        &self,
+        key: Key,
+        first: u32,
+        count: usize,
+        diffuse: &Ramp,
+        specular: &Ramp,
+    ) -> Result<Vec<ShadingResult>> {
+        let d = ramp_texture(&self.gpu, diffuse);
+        let s = ramp_texture(&self.gpu, specular);
+        let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
+        let batch = max_batch(&self.gpu, size_of::<ShadingResult>()).max(1);
+        let mut out = Vec::with_capacity(count);
+        for at in (0..count).step_by(batch) {
+            let n = batch.min(count - at);
+            let bytes = self.dispatch_counter(
+                &self.shading_counter,
+                &self.counter_layout,
+                CounterBatch {
+                    key,
+                    first: first.wrapping_add(at as u32),
+                    count: n as u32,
+                },
+                2,
+                size_of::<ShadingResult>(),
+                Some(&ramps),
+            )?;
+            out.extend_from_slice(&bytemuck::pod_collect_to_vec::<u8, ShadingResult>(&bytes));
         }
         Ok(out)
     }
@@ -318,6 +413,70 @@ impl Kernels {
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&staging, 0, input, 0, in_size);
         // Every result starts as the sentinel, so one the kernel never writes cannot pass.
+        encoder.copy_buffer_to_buffer(&sentinel, 0, &output, 0, size);
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            if let Some(g) = group1 {
+                pass.set_bind_group(1, g, &[]);
+            }
+            pass.dispatch_workgroups(x.max(1), y, 1);
+        }
+        encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
+        self.gpu.queue.submit([encoder.finish()]);
+        read_buffer_prefix(&self.gpu, &readback, size)
+    }
+
+    /// One run of a counter kernel on `batch.count` cases: the batch in a uniform at binding
+    /// 5, the sentinel-filled output of `record`-byte records at `output_binding`, read back.
+    fn dispatch_counter(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        layout: &wgpu::BindGroupLayout,
+        batch: CounterBatch,
+        output_binding: u32,
+        record: usize,
+        group1: Option<&wgpu::BindGroup>,
+    ) -> Result<Vec<u8>> {
+        self.gpu.check_alive()?;
+        let device = &self.gpu.device;
+        let count = batch.count as usize;
+        let size = (count * record) as u64;
+        let output = self.pooled(
+            "counter results",
+            size,
+            wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
+        );
+        let readback = self.pooled(
+            "counter readback",
+            size,
+            wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        );
+        let sentinel = self.sentinel(size)?;
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("counter batch"),
+            contents: bytemuck::bytes_of(&batch),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: output_binding,
+                    resource: sized(&output, size),
+                },
+            ],
+        });
+        let (x, y) = workgroups(device, count);
+        let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&sentinel, 0, &output, 0, size);
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
