@@ -2,8 +2,9 @@
 //! dispatch, read back, reference bounds, compare) and edge-quad vertices classified and
 //! verified per second on `blob`.
 //!
-//! `cargo run --release --example bench_harness [-- [gl] [phases] [streamed] [edges] [rounds N]]`:
-//! `gl` for llvmpipe-GL instead of Vulkan; naming parts runs only those (default all three);
+//! `cargo run --release --example bench_harness [-- [gl] [phases] [streamed] [counter] [edges] [rounds N]]`:
+//! `gl` for llvmpipe-GL instead of Vulkan; naming parts runs only those (default all four;
+//! `counter` streams cases the GPU makes itself);
 //! `rounds N` streamed rounds (default 3). The streamed rounds also print the process's core
 //! time per sample (all threads, the driver's included), which drifts less than the wall time
 //! when the machine is shared.
@@ -20,6 +21,7 @@ use artrender::harness::shading::{
     check_batch, fill_random_cases, random_cases, Observed, ShadingJudge,
 };
 use artrender::harness::sub_texel_bits;
+use artrender::reference::counter::{key_of, shading_case_at};
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::scene::Scene;
 
@@ -38,7 +40,7 @@ fn main() {
     const N: usize = 1 << 20;
     let args: Vec<String> = std::env::args().collect();
     let only = |part: &str| {
-        let parts = ["phases", "streamed", "edges"];
+        let parts = ["phases", "streamed", "counter", "edges"];
         let named: Vec<&String> = args
             .iter()
             .filter(|a| parts.contains(&a.as_str()))
@@ -105,6 +107,59 @@ fn main() {
         rates.sort_by(f64::total_cmp);
         println!(
             "shading, streamed: median {:.2} M/s of {} rounds (range {:.2} to {:.2})",
+            rates[rates.len() / 2],
+            rates.len(),
+            rates[0],
+            rates[rates.len() - 1]
+        );
+    }
+    let mut rates = Vec::new();
+    for round in (0..rounds).filter(|_| only("counter")) {
+        // The cases made where they are used: the GPU makes each from the key and its index,
+        // the judge makes it again on the CPU; only results travel.
+        let (t0, c0) = (Instant::now(), core_seconds());
+        let judge = ShadingJudge::new(&d, &s, bits);
+        let failure = kernels
+            .stream_counter(key_of(round, 0), N, &d, &s, |first, cases, results| {
+                judge
+                    .first_failure(cases, results)
+                    .map(|(i, m)| (first + i, m))
+            })
+            .expect("dispatch");
+        let total = t0.elapsed().as_secs_f64();
+        assert!(failure.is_none(), "{failure:?}");
+        let core = match (c0, core_seconds()) {
+            (Some(a), Some(b)) => {
+                format!(", core time {:.0} ns a sample", (b - a) * 1e9 / N as f64)
+            }
+            _ => String::new(),
+        };
+        rates.push(N as f64 / total / 1e6);
+        println!(
+            "shading, counter cases: {N} samples in {total:.3} s = {:.2} M/s{core}",
+            N as f64 / total / 1e6
+        );
+    }
+    if only("counter") {
+        // What making the cases costs on one core: the counter generator and the SplitMix one.
+        let mut out = vec![bytemuck::Zeroable::zeroed(); N];
+        let t0 = Instant::now();
+        for (i, c) in out.iter_mut().enumerate() {
+            *c = shading_case_at(key_of(0, 0), i as u32);
+        }
+        let t1 = Instant::now();
+        fill_random_cases(0, 0, &mut out);
+        let t2 = Instant::now();
+        println!(
+            "making a case on one core: counter {:.0} ns, SplitMix and make_case {:.0} ns",
+            (t1 - t0).as_secs_f64() * 1e9 / N as f64,
+            (t2 - t1).as_secs_f64() * 1e9 / N as f64
+        );
+    }
+    if rates.len() > 1 {
+        rates.sort_by(f64::total_cmp);
+        println!(
+            "shading, counter cases: median {:.2} M/s of {} rounds (range {:.2} to {:.2})",
             rates[rates.len() / 2],
             rates.len(),
             rates[0],

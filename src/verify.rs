@@ -54,11 +54,19 @@ pub struct VerifyOptions {
 /// How `--cases N` scales each check: (check, proptest cases per N, batch size).
 /// `frames` draws N / 10 (at least 1) random views per model, each rendered at every stage.
 pub const CASE_SCALES: [(&str, u32, usize); 4] = [
-    ("shading-kernel", 1, 20_000),
+    ("shading-kernel", 1, SHADING_BATCH),
     ("fragments", 1, 0),
     ("edges", 10, 0),
     ("frames", 1, 0),
 ];
+
+/// Samples a batch of the shading check holds on artrender's kernel, which makes its cases
+/// itself (100 batches, 10 million samples, at the default scale).
+pub const SHADING_BATCH: usize = 100_000;
+
+/// The largest batch of the shading check on a student's fragment shaders, which take
+/// uploaded cases from proptest (batches of half of it to all of it).
+pub const GLSL_SHADING_BATCH: usize = 20_000;
 
 /// The largest share of a frame's pixels that may be ambiguous (within the sub-pixel precision
 /// of an edge, or where depths or silhouette decisions could go either way).
@@ -235,8 +243,12 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
             continue;
         }
         let cases = per * opts.cases;
+        let batch = match (&opts.shaders, *name) {
+            (ShaderSet::Glsl(_), "shading-kernel") => GLSL_SHADING_BATCH,
+            _ => *batch,
+        };
         let mut cfg =
-            PropertyConfig::new(format!("{name}-{}", slug(&gpu.info)), cases, *batch, None);
+            PropertyConfig::new(format!("{name}-{}", slug(&gpu.info)), cases, batch, None);
         cfg.seed = Some(opts.seed.wrapping_add(index as u64));
         cfg.failures = opts.report.join("failures");
         let steps = if *name == "frames" {

@@ -16,6 +16,7 @@ pub mod frames;
 pub mod kernels;
 pub mod properties;
 pub mod shading;
+pub mod streamed;
 
 /// The sampler's sub-texel precision assumed for an adapter, in bits.
 ///

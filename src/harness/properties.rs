@@ -22,7 +22,7 @@ use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
     case_json, check_batch, check_observed, describe_case, make_case, number, quantity,
-    random_ramp, reference_result, vector, wgsl_function, Observed, ShadingJudge, ShadingMismatch,
+    random_ramp, reference_result, vector, wgsl_function, Observed, ShadingMismatch,
     UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
@@ -75,7 +75,7 @@ impl PropertyConfig {
         }
     }
 
-    fn tick(&self, done: u32) {
+    pub(crate) fn tick(&self, done: u32) {
         if let Some(p) = &self.progress {
             p(done);
         }
@@ -134,7 +134,7 @@ fn runner(cfg: &PropertyConfig) -> TestRunner {
 
 /// The ramp pairs a shading batch may use: the built-in toon and standard pairs, a colour ramp,
 /// and random ramps (so any coordinate mistake changes the colour looked up).
-fn ramp_pair(choice: u8, seed: u64) -> (Ramp, Ramp) {
+pub(crate) fn ramp_pair(choice: u8, seed: u64) -> (Ramp, Ramp) {
     let b = |role, name| builtin_ramp(role, name).expect("built-in ramp");
     match choice % 4 {
         0 => (b(RampRole::Diffuse, "toon"), b(RampRole::Specular, "toon")),
@@ -206,8 +206,7 @@ impl ShadingRunner<'_> {
         }
     }
 
-    /// Shades `cases` and returns the first failing one (index, mismatch): artrender's kernel
-    /// streamed in overlapping chunks, a student's fragment shaders in one batch.
+    /// Shades `cases` in one batch and returns the first failing one (index, mismatch).
     fn first_failure(
         &self,
         cases: &[ShadingCase],
@@ -215,33 +214,26 @@ impl ShadingRunner<'_> {
         s: &Ramp,
         bits: u32,
     ) -> crate::error::Result<Option<(usize, ShadingMismatch)>> {
-        let observed = self.observed();
-        match self {
-            ShadingRunner::Kernel(k) => {
-                let judge = ShadingJudge::new(d, s, bits).observing(observed);
-                k.stream_shading(
-                    cases.len(),
-                    d,
-                    s,
-                    |first, out| out.copy_from_slice(&cases[first..first + out.len()]),
-                    |first, c, r| judge.first_failure(c, r).map(|(i, m)| (first + i, m)),
-                )
-            }
-            ShadingRunner::Glsl(k) => {
-                let results = k.run_shading(cases, d, s)?;
-                Ok(check_batch(cases, &results, d, s, bits, observed))
-            }
-        }
+        let results = self.run_shading(cases, d, s)?;
+        Ok(check_batch(cases, &results, d, s, bits, self.observed()))
     }
 }
 
 /// Kernel property: every shading sample's every observed output lies in its interval.
 /// Returns the number of samples verified.
+///
+/// artrender's kernel runs on the fast path ([`super::streamed`]): `cfg.cases` batches of
+/// `cfg.batch` cases the GPU makes itself, a failure shrunk afterwards. A student's fragment
+/// shaders take uploaded cases from proptest strategies, batches of half `cfg.batch` to all of
+/// it, shrunk by proptest.
 pub fn shading_property<'a>(
     shader: impl Into<ShadingRunner<'a>>,
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
     let kernels = shader.into();
+    if let ShadingRunner::Kernel(k) = kernels {
+        return super::streamed::streamed_shading_property(k, cfg);
+    }
     let observed = kernels.observed();
     let gpu = kernels.gpu();
     let bits = sub_texel_bits(&gpu.info);
@@ -335,7 +327,7 @@ fn glsl_file(field: &str) -> &'static str {
 }
 
 /// A shading result as JSON with named fields.
-fn result_json(r: &ShadingResult) -> serde_json::Value {
+pub(crate) fn result_json(r: &ShadingResult) -> serde_json::Value {
     json!({
         "n_dot_l": r.n_dot_l,
         "h_dot_n": r.h_dot_n,

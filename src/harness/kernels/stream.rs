@@ -8,7 +8,8 @@ use std::sync::Mutex;
 use super::{map_after, max_batch, sized, workgroups, Kernels};
 use crate::error::{Error, Result};
 use crate::gpu::render::{ramp_bind_group, ramp_texture};
-use crate::reference::cases::{ShadingCase, ShadingResult};
+use crate::reference::cases::{CounterBatch, ShadingCase, ShadingResult};
+use crate::reference::counter::{shading_case_at, Key};
 use crate::reference::ramp::Ramp;
 
 /// Cases per chunk: 5 MiB of cases, small enough that the chunks in flight stay within the
@@ -26,12 +27,24 @@ const FILL_BLOCK: usize = 256;
 /// judges the other.
 const SLOTS_PER_WORKER: usize = 2;
 
+/// Where a stream's cases come from.
+#[derive(Clone, Copy)]
+enum Source<'a> {
+    /// Made on the CPU by `fill(first, cases)` and uploaded (`k_shading`).
+    Upload(&'a (dyn Fn(usize, &mut [ShadingCase]) + Sync)),
+    /// Made by the GPU itself from the key and each case's index (`k_shading_counter`), and
+    /// by the CPU again, a block at a time, to judge them: only the results travel.
+    Counter(Key),
+}
+
 /// One in-flight chunk's buffers: the cases are made in `host`; with mappable storage they are
 /// copied into the cases buffer and the results read from the results buffer, otherwise they
 /// go up through `staging` and the results come back through `readback`. (wgpu maps memory
-/// for writing write-only, so the cases cannot be made in place.)
+/// for writing write-only, so the cases cannot be made in place.) A counter stream writes only
+/// `batch`, and makes its cases again on the stack, a block at a time, to judge them.
 #[derive(Debug)]
 pub(super) struct StreamSlot {
+    batch: wgpu::Buffer,
     cases: wgpu::Buffer,
     results: wgpu::Buffer,
     staging: Option<wgpu::Buffer>,
@@ -40,6 +53,8 @@ pub(super) struct StreamSlot {
     last: Option<wgpu::SubmissionIndex>,
     /// Cases the buffers hold.
     capacity: usize,
+    /// Cases of the chunk in flight.
+    len: usize,
 }
 
 /// What the workers share: the next chunk to take, and where to stop.
@@ -105,6 +120,34 @@ impl Kernels {
         fill: impl Fn(usize, &mut [ShadingCase]) + Sync,
         judge: impl Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T> + Sync,
     ) -> Result<Option<T>> {
+        self.stream(count, diffuse, specular, Source::Upload(&fill), judge)
+    }
+
+    /// [`Kernels::stream_shading`] of the cases `0 .. count` of the stream `key`, which the
+    /// GPU makes itself (`k_shading_counter`): nothing is uploaded but each chunk's first
+    /// index. `judge(first, cases, results)` sees the same cases, made on the CPU by
+    /// [`shading_case_at`], a block of a few hundred at a time while they are in the cache;
+    /// its verdict for the lowest block it gives one for is returned.
+    pub fn stream_counter<T: Send>(
+        &self,
+        key: Key,
+        count: usize,
+        diffuse: &Ramp,
+        specular: &Ramp,
+        judge: impl Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T> + Sync,
+    ) -> Result<Option<T>> {
+        assert!(count <= 1 << 32, "a stream has 2^32 cases");
+        self.stream(count, diffuse, specular, Source::Counter(key), judge)
+    }
+
+    fn stream<T: Send>(
+        &self,
+        count: usize,
+        diffuse: &Ramp,
+        specular: &Ramp,
+        source: Source<'_>,
+        judge: impl Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T> + Sync,
+    ) -> Result<Option<T>> {
         self.gpu.check_alive()?;
         if count == 0 {
             return Ok(None);
@@ -139,7 +182,7 @@ impl Kernels {
             chunk,
             count,
             chunks,
-            fill: &fill,
+            source,
             judge: &judge,
             progress: &progress,
         };
@@ -209,6 +252,12 @@ impl Kernels {
             )
         };
         StreamSlot {
+            batch: self.gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("stream batch"),
+                size: size_of::<CounterBatch>() as u64,
+                usage: U::UNIFORM | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
             cases,
             results,
             staging,
@@ -216,12 +265,13 @@ impl Kernels {
             host: Vec::with_capacity(capacity),
             last: None,
             capacity,
+            len: 0,
         }
     }
 }
 
 /// One worker thread's share of [`Kernels::stream_shading`].
-struct Worker<'a, F, J, T> {
+struct Worker<'a, J, T> {
     kernels: &'a Kernels,
     ramps: &'a wgpu::BindGroup,
     sentinel: &'a wgpu::Buffer,
@@ -231,14 +281,13 @@ struct Worker<'a, F, J, T> {
     chunk: usize,
     count: usize,
     chunks: usize,
-    fill: &'a F,
+    source: Source<'a>,
     judge: &'a J,
     progress: &'a Progress<T>,
 }
 
-impl<F, J, T> Worker<'_, F, J, T>
+impl<J, T> Worker<'_, J, T>
 where
-    F: Fn(usize, &mut [ShadingCase]) + Sync,
     J: Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T> + Sync,
 {
     /// Takes chunks until none is left, keeping [`SLOTS_PER_WORKER`] in flight. The slots go
@@ -283,54 +332,86 @@ where
         }
     }
 
-    /// Fills chunk `k` into `slot` and submits its kernel run.
+    /// Fills chunk `k` into `slot` (or, for a counter stream, writes its first index) and
+    /// submits its kernel run.
     fn submit(&self, k: usize, slot: &mut StreamSlot) -> Result<()> {
         let gpu = &self.kernels.gpu;
         let first = k * self.chunk;
         let len = self.chunk.min(self.count - first);
         let case_bytes = (len * size_of::<ShadingCase>()) as u64;
         let result_bytes = (len * size_of::<ShadingResult>()) as u64;
-        slot.host.resize(len, bytemuck::Zeroable::zeroed());
-        // With mappable storage the kernel's input itself is written, else a staging buffer
-        // that is copied into it; a block at a time, each copied while it is in the cache.
-        let upload = slot.staging.as_ref().unwrap_or(&slot.cases);
-        map_after(gpu, upload, wgpu::MapMode::Write, case_bytes, &slot.last)?;
-        let mut mapped = upload.get_mapped_range_mut(..case_bytes).map_err(mapping)?;
-        for (b, block) in slot.host.chunks_mut(FILL_BLOCK).enumerate() {
-            let at = b * FILL_BLOCK;
-            (self.fill)(first + at, block);
-            let bytes =
-                at * size_of::<ShadingCase>()..(at + block.len()) * size_of::<ShadingCase>();
-            mapped
-                .slice(bytes)
-                .copy_from_slice(bytemuck::cast_slice(block));
-        }
-        drop(mapped);
-        upload.unmap();
+        slot.len = len;
         let device = &gpu.device;
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &self.kernels.shading_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: sized(&slot.cases, case_bytes),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: sized(&slot.results, result_bytes),
-                },
-            ],
-        });
+        let (pipeline, group) = match self.source {
+            Source::Upload(fill) => {
+                slot.host.resize(len, bytemuck::Zeroable::zeroed());
+                // With mappable storage the kernel's input itself is written, else a staging
+                // buffer that is copied into it; a block at a time, each copied while it is in
+                // the cache.
+                let upload = slot.staging.as_ref().unwrap_or(&slot.cases);
+                map_after(gpu, upload, wgpu::MapMode::Write, case_bytes, &slot.last)?;
+                let mut mapped = upload.get_mapped_range_mut(..case_bytes).map_err(mapping)?;
+                for (b, block) in slot.host.chunks_mut(FILL_BLOCK).enumerate() {
+                    let at = b * FILL_BLOCK;
+                    fill(first + at, block);
+                    let bytes = at * size_of::<ShadingCase>()
+                        ..(at + block.len()) * size_of::<ShadingCase>();
+                    mapped
+                        .slice(bytes)
+                        .copy_from_slice(bytemuck::cast_slice(block));
+                }
+                drop(mapped);
+                upload.unmap();
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: None,
+                    layout: &self.kernels.shading_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: sized(&slot.cases, case_bytes),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: sized(&slot.results, result_bytes),
+                        },
+                    ],
+                });
+                (&self.kernels.shading, group)
+            }
+            Source::Counter(key) => {
+                let batch = CounterBatch {
+                    key,
+                    first: first as u32,
+                    count: len as u32,
+                };
+                gpu.queue
+                    .write_buffer(&slot.batch, 0, bytemuck::bytes_of(&batch));
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: None,
+                    layout: &self.kernels.counter_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 5,
+                            resource: slot.batch.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: sized(&slot.results, result_bytes),
+                        },
+                    ],
+                });
+                (&self.kernels.shading_counter, group)
+            }
+        };
         let mut encoder = device.create_command_encoder(&Default::default());
-        if let Some(staging) = &slot.staging {
+        if let (Some(staging), Source::Upload(_)) = (&slot.staging, self.source) {
             encoder.copy_buffer_to_buffer(staging, 0, &slot.cases, 0, case_bytes);
         }
         // Every result starts as the sentinel, so one the kernel never writes cannot pass.
         encoder.copy_buffer_to_buffer(self.sentinel, 0, &slot.results, 0, result_bytes);
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&self.kernels.shading);
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &group, &[]);
             pass.set_bind_group(1, self.ramps, &[]);
             let (x, y) = workgroups(device, len);
@@ -346,15 +427,34 @@ where
     /// Waits for chunk `k`'s run and judges its results where they lie.
     fn judge(&self, k: usize, slot: &StreamSlot) -> Result<Option<T>> {
         let gpu = &self.kernels.gpu;
-        let result_bytes = (slot.host.len() * size_of::<ShadingResult>()) as u64;
+        let result_bytes = (slot.len * size_of::<ShadingResult>()) as u64;
         let results = slot.readback.as_ref().unwrap_or(&slot.results);
         map_after(gpu, results, wgpu::MapMode::Read, result_bytes, &slot.last)?;
         let verdict = {
             let r = results.get_mapped_range(..result_bytes).map_err(mapping)?;
             let first = k * self.chunk;
-            match bytemuck::try_cast_slice(&r) {
-                Ok(r) => (self.judge)(first, &slot.host, r),
-                Err(_) => (self.judge)(first, &slot.host, &bytemuck::pod_collect_to_vec(&r)),
+            let aligned;
+            let r: &[ShadingResult] = match bytemuck::try_cast_slice(&r) {
+                Ok(r) => r,
+                Err(_) => {
+                    aligned = bytemuck::pod_collect_to_vec(&r);
+                    &aligned
+                }
+            };
+            match self.source {
+                Source::Upload(_) => (self.judge)(first, &slot.host, r),
+                Source::Counter(key) => {
+                    // Made again here, a block at a time while it is in the cache.
+                    let mut block = [bytemuck::Zeroable::zeroed(); FILL_BLOCK];
+                    r.chunks(FILL_BLOCK).enumerate().find_map(|(b, results)| {
+                        let at = first + b * FILL_BLOCK;
+                        let cases = &mut block[..results.len()];
+                        for (i, c) in cases.iter_mut().enumerate() {
+                            *c = shading_case_at(key, (at + i) as u32);
+                        }
+                        (self.judge)(at, cases, results)
+                    })
+                }
             }
         };
         results.unmap();
