@@ -4,7 +4,7 @@
 use crate::gpu::render::Style;
 use crate::harness::capture::CapturedFrame;
 use crate::harness::failures::{to_rgba8, PixelVerdict};
-use crate::harness::shading::{check_shading, ShadingMismatch};
+use crate::harness::shading::{Observed, ShadingJudge, ShadingMismatch};
 use crate::reference::cases::{ShadingCase, ShadingResult};
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::Scene;
@@ -29,8 +29,8 @@ pub struct FrameCheck {
     pub mismatches: Vec<PixelMismatch>,
 }
 
-/// Checks every covered pixel of a captured frame. Only the colour is compared: the captured
-/// frame has no intermediates, so every other output is filled with a value that passes.
+/// Checks every covered pixel of a captured frame. Only the colour of `style` is judged:
+/// the captured frame has no intermediates.
 pub fn check_frame(
     frame: &CapturedFrame,
     style: Style,
@@ -40,7 +40,14 @@ pub fn check_frame(
     sub_texel_bits: u32,
 ) -> FrameCheck {
     let shading = scene.shading();
-    let mut out = FrameCheck::default();
+    let observed = match style {
+        Style::Artsy => Observed::Artsy,
+        _ => Observed::Phong,
+    };
+    // The covered pixels as shading samples, the GPU's colour in the style's place.
+    let mut pixels = Vec::new();
+    let mut cases = Vec::new();
+    let mut results = Vec::new();
     for (i, ((c, p), n)) in frame
         .color
         .iter()
@@ -51,48 +58,41 @@ pub fn check_frame(
         if p[3] == 0.0 {
             continue;
         }
-        out.covered += 1;
-        let case = ShadingCase {
+        pixels.push(i as u32);
+        cases.push(ShadingCase {
             position_eye: *p,
             normal_eye: *n,
             shading,
-        };
-        if let Err(mismatch) = check_colour(&case, *c, style, diffuse, specular, sub_texel_bits) {
-            out.mismatches.push(PixelMismatch {
-                x: i as u32 % frame.width,
-                y: i as u32 / frame.width,
-                mismatch,
-            });
-        }
+        });
+        results.push(ShadingResult {
+            phong: *c,
+            artsy: *c,
+            ..bytemuck::Zeroable::zeroed()
+        });
     }
-    out
-}
-
-fn check_colour(
-    case: &ShadingCase,
-    colour: [f32; 4],
-    style: Style,
-    diffuse: &Ramp,
-    specular: &Ramp,
-    bits: u32,
-) -> Result<(), ShadingMismatch> {
-    // Reuse the sample check with the intermediates taken from the reference, so that only
-    // the colour of this style is judged.
-    let reference = crate::harness::shading::reference_result(case, diffuse, specular);
-    let gpu = ShadingResult {
-        phong: if style == Style::Phong {
-            colour
-        } else {
-            reference.phong
-        },
-        artsy: if style == Style::Artsy {
-            colour
-        } else {
-            reference.artsy
-        },
-        ..reference
-    };
-    check_shading(case, &gpu, diffuse, specular, bits)
+    let judge = ShadingJudge::new(diffuse, specular, sub_texel_bits).observing(observed);
+    // Every failure, each found by the batch judge from the one after the last.
+    let failures = super::par_chunks(&cases, 4, 4096, |offset, chunk| {
+        let mut found = Vec::new();
+        let mut at = 0;
+        while let Some((i, m)) = judge.first_failure(&chunk[at..], &results[offset + at..]) {
+            found.push((offset + at + i, m));
+            at += i + 1;
+        }
+        found
+    });
+    FrameCheck {
+        covered: cases.len(),
+        mismatches: failures
+            .into_iter()
+            .flatten()
+            .map(|(k, mismatch)| PixelMismatch {
+                x: pixels[k] % frame.width,
+                y: pixels[k] / frame.width,
+                mismatch,
+            })
+            .collect(),
+    }
 }
 
 /// The pictures of a checked frame: the GPU's colours, the reference's colours recomputed from
@@ -106,6 +106,10 @@ pub fn frame_images(
     sub_texel_bits: u32,
 ) -> (image::RgbaImage, image::RgbaImage, Vec<PixelVerdict>) {
     let shading = scene.shading();
+    let judge = ShadingJudge::new(diffuse, specular, sub_texel_bits).observing(match style {
+        Style::Artsy => Observed::Artsy,
+        _ => Observed::Phong,
+    });
     let (w, h) = (frame.width, frame.height);
     let mut gpu = image::RgbaImage::new(w, h);
     let mut reference = image::RgbaImage::new(w, h);
@@ -128,14 +132,12 @@ pub fn frame_images(
         };
         gpu.put_pixel(x, y, to_rgba8(frame.color[i]));
         reference.put_pixel(x, y, to_rgba8(expected));
-        *verdict = match check_colour(
-            &case,
-            frame.color[i],
-            style,
-            diffuse,
-            specular,
-            sub_texel_bits,
-        ) {
+        let observed = ShadingResult {
+            phong: frame.color[i],
+            artsy: frame.color[i],
+            ..r
+        };
+        *verdict = match judge.check(&case, &observed) {
             Ok(()) => PixelVerdict::Pass,
             Err(_) => PixelVerdict::Fail,
         };

@@ -626,8 +626,10 @@ pub fn fragment_property(
     models: &Models,
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
-    const W: u32 = 48;
-    const H: u32 = 36;
+    // 384 × 288: about 13,000 covered pixels a frame on average (the models cover an eighth
+    // of the frame), so that 100 frames check over a million pixels.
+    const W: u32 = 384;
+    const H: u32 = 288;
     let gpu = &renderer.gpu;
     let bits = sub_texel_bits(&gpu.info);
     let pixels = std::cell::Cell::new(0u64);

@@ -343,6 +343,23 @@ pub enum Observed {
     /// The Phong and artsy colours only (a student's fragment shaders, which return nothing
     /// else; see [`crate::glsl::kernel`]).
     Colours,
+    /// The Phong colour only (a captured Phong fragment stage).
+    Phong,
+    /// The artsy colour only (a captured artsy fragment stage).
+    Artsy,
+}
+
+impl Observed {
+    /// The outputs observed, as a range of the eleven in computation order (n·l, h·n, the
+    /// specular intensity, both ramp coordinates, the Phong colour, the artsy colour).
+    fn outputs(self) -> std::ops::Range<usize> {
+        match self {
+            Observed::All => 0..11,
+            Observed::Colours => 5..11,
+            Observed::Phong => 5..8,
+            Observed::Artsy => 8..11,
+        }
+    }
 }
 
 /// Judges shading samples against one pair of ramps: the ramps prepared for the bounds once,
@@ -400,12 +417,9 @@ impl<'a> ShadingJudge<'a> {
             ("artsy.g", gpu.artsy[1], b.artsy[1]),
             ("artsy.b", gpu.artsy[2], b.artsy[2]),
         ];
-        // The colours are the last six outputs.
-        let first = match self.observed {
-            Observed::All => 0,
-            Observed::Colours => checks.len() - 6,
-        };
-        let Some(k) = checks[first..]
+        let outputs = self.observed.outputs();
+        let first = outputs.start;
+        let Some(k) = checks[outputs]
             .iter()
             .position(|(_, g, i)| !i.contains(*g))
             .map(|k| k + first)
@@ -531,19 +545,21 @@ impl ShadingJudge<'_> {
     #[inline]
     fn passes(&self, gpu: &ShadingResult, b: &bounds::SampleBounds) -> bool {
         // Every comparison made, without branches between them (nearly every sample passes).
-        let intermediates = (self.observed == Observed::Colours)
+        let intermediates = (self.observed != Observed::All)
             | (b.n_dot_l.contains(gpu.n_dot_l)
                 & b.h_dot_n.contains(gpu.h_dot_n)
                 & b.specular.contains(gpu.specular)
                 & b.diffuse_coord.contains(gpu.diffuse_coord)
                 & b.specular.contains(gpu.specular_coord));
-        let colours = b.phong[0].contains(gpu.phong[0])
-            & b.phong[1].contains(gpu.phong[1])
-            & b.phong[2].contains(gpu.phong[2])
-            & b.artsy[0].contains(gpu.artsy[0])
-            & b.artsy[1].contains(gpu.artsy[1])
-            & b.artsy[2].contains(gpu.artsy[2]);
-        intermediates & colours
+        let phong = (self.observed == Observed::Artsy)
+            | (b.phong[0].contains(gpu.phong[0])
+                & b.phong[1].contains(gpu.phong[1])
+                & b.phong[2].contains(gpu.phong[2]));
+        let artsy = (self.observed == Observed::Phong)
+            | (b.artsy[0].contains(gpu.artsy[0])
+                & b.artsy[1].contains(gpu.artsy[1])
+                & b.artsy[2].contains(gpu.artsy[2]));
+        intermediates & phong & artsy
     }
 }
 
