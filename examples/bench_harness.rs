@@ -40,7 +40,7 @@ fn main() {
     const N: usize = 1 << 20;
     let args: Vec<String> = std::env::args().collect();
     let only = |part: &str| {
-        let parts = ["phases", "streamed", "counter", "edges"];
+        let parts = ["phases", "judge", "streamed", "counter", "edges"];
         let named: Vec<&String> = args
             .iter()
             .filter(|a| parts.contains(&a.as_str()))
@@ -70,12 +70,46 @@ fn main() {
             (t3 - t2).as_secs_f64()
         );
     }
+    if only("judge") {
+        // The judge alone on one core: 2^20 samples with the GPU's results, the full analysis
+        // for every sample against the inner test first.
+        let cases = random_cases(9, N);
+        let results = kernels.run_shading(&cases, &d, &s).expect("dispatch");
+        let counter: Vec<_> = (0..N as u32)
+            .map(|i| shading_case_at(key_of(9, 0), i))
+            .collect();
+        let counter_results = kernels.run_shading(&counter, &d, &s).expect("dispatch");
+        for (what, cases, results) in [
+            ("uploaded cases", &cases, &results),
+            ("counter cases", &counter, &counter_results),
+        ] {
+            let filtered = ShadingJudge::new(&d, &s, bits);
+            let full = filtered.clone().unfiltered();
+            let time = |j: &ShadingJudge| {
+                let mut best = f64::INFINITY;
+                for _ in 0..3 {
+                    let t0 = Instant::now();
+                    assert!(j.first_failure(cases, results).is_none());
+                    best = best.min(t0.elapsed().as_secs_f64());
+                }
+                best * 1e9 / N as f64
+            };
+            let (a, b) = (time(&full), time(&filtered));
+            let share = filtered.inner_share(cases, results) as f64 / N as f64;
+            println!(
+                "judge on one core, {what}: full analysis {a:.0} ns a sample, inner test first {b:.0} ns ({:.2} % accepted at once, {:.2} % fall through)",
+                share * 100.0,
+                (1.0 - share) * 100.0
+            );
+        }
+    }
     let mut rates = Vec::new();
     for round in (0..rounds).filter(|_| only("streamed")) {
         // The same cases and checks, streamed: chunks generated, run and checked on every core
         // while the device runs others, in pooled buffers.
         let (t0, c0) = (Instant::now(), core_seconds());
-        let judge = ShadingJudge::new(&d, &s, bits);
+        // The judge before the filter: every sample gets the full analysis.
+        let judge = ShadingJudge::new(&d, &s, bits).unfiltered();
         let failure = kernels
             .stream_shading(
                 N,

@@ -22,6 +22,7 @@ pub mod camera;
 pub mod cases;
 pub mod counter;
 pub mod edge_mesh;
+pub mod filter;
 pub mod interval;
 pub mod mesh;
 pub mod ramp;

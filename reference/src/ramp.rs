@@ -37,6 +37,11 @@ impl Ramp {
         self.texels.len()
     }
 
+    /// The bytes of texel `i` (clamped to the edges).
+    pub fn bytes(&self, i: i64) -> [u8; 4] {
+        self.texels[i.clamp(0, self.texels.len() as i64 - 1) as usize]
+    }
+
     /// Texel `i` clamped to the edge, as unorm RGB.
     pub fn texel(&self, i: i64) -> Vec3 {
         let i = i.clamp(0, self.texels.len() as i64 - 1) as usize;

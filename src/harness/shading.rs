@@ -13,6 +13,7 @@ use glam::Vec3;
 use crate::reference::blinn_phong as bp;
 use crate::reference::bounds;
 use crate::reference::cases::{ShadingCase, ShadingResult};
+use crate::reference::filter;
 use crate::reference::interval::{ulps_outside, Interval};
 use crate::reference::ramp::{self, Ramp};
 use crate::reference::scene::Shading;
@@ -371,6 +372,8 @@ pub struct ShadingJudge<'a> {
     diffuse_bounds: bounds::RampBounds,
     specular_bounds: bounds::RampBounds,
     observed: Observed,
+    /// Whether the cheap inner test ([`crate::reference::filter`]) runs first.
+    filtered: bool,
 }
 
 impl<'a> ShadingJudge<'a> {
@@ -382,7 +385,71 @@ impl<'a> ShadingJudge<'a> {
             diffuse_bounds: bounds::RampBounds::new(diffuse, sub_texel_bits),
             specular_bounds: bounds::RampBounds::new(specular, sub_texel_bits),
             observed: Observed::All,
+            filtered: true,
         }
+    }
+
+    /// This judge without the inner test first: every sample gets the full analysis (to
+    /// measure the filter against, and to test that it changes no verdict).
+    pub fn unfiltered(mut self) -> Self {
+        self.filtered = false;
+        self
+    }
+
+    /// Whether every observed output of the sample lies within its inner radius
+    /// ([`crate::reference::filter`]): then the full analysis accepts it too.
+    #[inline(always)]
+    pub fn inner_accepts(&self, case: &ShadingCase, gpu: &ShadingResult) -> bool {
+        let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+        let inner = filter::shading_inner(
+            xyz(case.position_eye),
+            xyz(case.normal_eye),
+            xyz(case.shading.light_in_eye_space),
+            &case.shading,
+            self.diffuse,
+            self.specular,
+        );
+        let values = [
+            gpu.n_dot_l,
+            gpu.h_dot_n,
+            gpu.specular,
+            gpu.diffuse_coord,
+            gpu.specular_coord,
+            gpu.phong[0],
+            gpu.phong[1],
+            gpu.phong[2],
+            gpu.artsy[0],
+            gpu.artsy[1],
+            gpu.artsy[2],
+        ];
+        let mut all = true;
+        for k in self.observed.outputs() {
+            all &= inner.accepts(k, values[k]);
+        }
+        all
+    }
+
+    /// The judge's verdict on one sample as `first_failure` gives it: the inner test first,
+    /// the full analysis where it does not accept (`None`: passed).
+    pub fn check_filtered(
+        &self,
+        case: &ShadingCase,
+        gpu: &ShadingResult,
+    ) -> Option<ShadingMismatch> {
+        if self.filtered && self.inner_accepts(case, gpu) {
+            return None;
+        }
+        self.check(case, gpu).err()
+    }
+
+    /// How many of these samples the inner test accepts at once (the rest would go to the
+    /// full analysis).
+    pub fn inner_share(&self, cases: &[ShadingCase], results: &[ShadingResult]) -> usize {
+        cases
+            .iter()
+            .zip(results)
+            .filter(|(c, r)| self.inner_accepts(c, r))
+            .count()
     }
 
     /// This judge, checking only the outputs `observed`.
@@ -503,42 +570,70 @@ impl ShadingJudge<'_> {
         cases: &[ShadingCase],
         results: &[ShadingResult],
     ) -> Option<(usize, ShadingMismatch)> {
+        use crate::reference::ball4::LANES;
+        let len = cases.len().min(results.len());
+        // Samples the inner test does not accept, four at a time for the full analysis. They
+        // are taken in order and each group is judged before any later sample, so the first
+        // failure found is the lowest.
+        let mut pending = [0usize; LANES];
+        let mut waiting = 0;
+        for i in 0..len {
+            if self.filtered && self.inner_accepts(&cases[i], &results[i]) {
+                continue;
+            }
+            pending[waiting] = i;
+            waiting += 1;
+            if waiting == LANES {
+                if let Some(f) = self.quad_failure(cases, results, pending) {
+                    return Some(f);
+                }
+                waiting = 0;
+            }
+        }
+        pending[..waiting]
+            .iter()
+            .find_map(|&i| self.check(&cases[i], &results[i]).err().map(|m| (i, m)))
+    }
+
+    /// The full analysis of four samples (indices ascending), sharing the lighting terms'
+    /// arithmetic ([`crate::reference::ball4`]): the lowest failing one with its mismatch.
+    #[inline(always)]
+    fn quad_failure(
+        &self,
+        cases: &[ShadingCase],
+        results: &[ShadingResult],
+        at: [usize; crate::reference::ball4::LANES],
+    ) -> Option<(usize, ShadingMismatch)> {
         use crate::reference::ball4::{self, LANES};
-        let quads = cases.len().min(results.len()) / LANES;
-        for q in 0..quads {
-            let base = q * LANES;
-            let c = &cases[base..base + LANES];
-            let lanes =
-                |v: [[f32; 4]; LANES]| [0, 1, 2].map(|i| [v[0][i], v[1][i], v[2][i], v[3][i]]);
-            let (n_dot_l, h_dot_n, ok) = ball4::lighting_terms(
-                lanes([0, 1, 2, 3].map(|k| c[k].position_eye)),
-                lanes([0, 1, 2, 3].map(|k| c[k].normal_eye)),
-                lanes([0, 1, 2, 3].map(|k| c[k].shading.light_in_eye_space)),
-            );
-            for k in 0..LANES {
-                let (case, gpu) = (&c[k], &results[base + k]);
-                let passed = ok[k]
-                    && self.passes(
-                        gpu,
-                        &bounds::sample_from_terms(
-                            n_dot_l.lane(k),
-                            h_dot_n.lane(k),
-                            &case.shading,
-                            &self.diffuse_bounds,
-                            &self.specular_bounds,
-                        ),
-                    );
-                // A lane on a path the four cannot share, or a failure, gets the one-sample
-                // check, which also makes the mismatch record.
-                if !passed {
-                    if let Err(m) = self.check(case, gpu) {
-                        return Some((base + k, m));
-                    }
+        let c = at.map(|i| &cases[i]);
+        let lanes = |v: [[f32; 4]; LANES]| [0, 1, 2].map(|i| [v[0][i], v[1][i], v[2][i], v[3][i]]);
+        let (n_dot_l, h_dot_n, ok) = ball4::lighting_terms(
+            lanes(c.map(|c| c.position_eye)),
+            lanes(c.map(|c| c.normal_eye)),
+            lanes(c.map(|c| c.shading.light_in_eye_space)),
+        );
+        for k in 0..LANES {
+            let (case, gpu) = (c[k], &results[at[k]]);
+            let passed = ok[k]
+                && self.passes(
+                    gpu,
+                    &bounds::sample_from_terms(
+                        n_dot_l.lane(k),
+                        h_dot_n.lane(k),
+                        &case.shading,
+                        &self.diffuse_bounds,
+                        &self.specular_bounds,
+                    ),
+                );
+            // A lane on a path the four cannot share, or a failure, gets the one-sample
+            // check, which also makes the mismatch record.
+            if !passed {
+                if let Err(m) = self.check(case, gpu) {
+                    return Some((at[k], m));
                 }
             }
         }
-        (quads * LANES..cases.len().min(results.len()))
-            .find_map(|i| self.check(&cases[i], &results[i]).err().map(|m| (i, m)))
+        None
     }
 
     /// Whether every observed output lies inside its interval.
@@ -765,6 +860,157 @@ mod tests {
     /// The judge's AVX2 variant and its baseline one give the same verdicts at every bound:
     /// each output in turn set to the f32 just outside its interval, and just inside, in one
     /// lane of a quad.
+    /// The ramp pairs the filter's soundness tests use: smooth, toon (flat bands with sharp
+    /// edges), a colour ramp, random texels, and a one-texel ramp.
+    fn filter_ramps() -> Vec<(Ramp, Ramp)> {
+        use crate::assets::ramps::{builtin_ramp, RampRole};
+        let b = |role, name| builtin_ramp(role, name).unwrap();
+        vec![
+            (
+                b(RampRole::Diffuse, "standard"),
+                b(RampRole::Specular, "standard"),
+            ),
+            (b(RampRole::Diffuse, "toon"), b(RampRole::Specular, "toon")),
+            (
+                b(RampRole::Diffuse, "coolwarm"),
+                b(RampRole::Specular, "none"),
+            ),
+            (random_ramp(21, 256), random_ramp(22, 7)),
+            (random_ramp(23, 1), random_ramp(24, 300)),
+        ]
+    }
+
+    /// The filter's inner ball of every output lies inside the full analysis's interval, on
+    /// 10,000,000 samples of the counter generator (grazing lights and highlights a quarter
+    /// each) over five ramp pairs, and on the near-degenerate cases of [`random_cases`]; the
+    /// share it holds is printed.
+    #[test]
+    fn inner_bounds_lie_inside_the_full_intervals() {
+        use crate::reference::counter::{key_of, shading_case_at};
+        let ramps = filter_ramps();
+        const PER_PAIR: u32 = 2_000_000;
+        let results = crate::harness::par_chunks(&ramps, 1, 1, |first, pairs| {
+            let mut with_radius = [0u64; 11];
+            for (k, (d, s)) in pairs.iter().enumerate().map(|(j, p)| (first + j, p)) {
+                let (db, sb) = (bounds::RampBounds::new(d, 8), bounds::RampBounds::new(s, 8));
+                for i in 0..PER_PAIR {
+                    let c = shading_case_at(key_of(77, k as u64), i);
+                    let m = &c.shading;
+                    let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+                    let (p, n, l) = (
+                        xyz(c.position_eye),
+                        xyz(c.normal_eye),
+                        xyz(m.light_in_eye_space),
+                    );
+                    let full = bounds::shading_sample(p, n, l, m, &db, &sb);
+                    let inner = filter::shading_inner(p, n, l, m, d, s);
+                    let intervals = [
+                        full.n_dot_l,
+                        full.h_dot_n,
+                        full.specular,
+                        full.diffuse_coord,
+                        full.specular,
+                        full.phong[0],
+                        full.phong[1],
+                        full.phong[2],
+                        full.artsy[0],
+                        full.artsy[1],
+                        full.artsy[2],
+                    ];
+                    for (j, iv) in intervals.iter().enumerate() {
+                        let (x, r) = (inner.point[j], inner.radius[j]);
+                        if r < 0.0 {
+                            continue;
+                        }
+                        with_radius[j] += 1;
+                        assert!(
+                        iv.lo <= x - r && x + r <= iv.hi,
+                        "case {i} of ramp pair {k}, output {j}: inner {x} ± {r} leaves [{}, {}]",
+                        iv.lo,
+                        iv.hi
+                    );
+                    }
+                }
+            }
+            with_radius
+        });
+        let total = PER_PAIR as f64 * ramps.len() as f64;
+        for j in 0..11 {
+            let n: u64 = results.iter().map(|r| r[j]).sum();
+            eprintln!(
+                "output {j}: an inner bound in {:.2} % of samples",
+                100.0 * n as f64 / total
+            );
+        }
+    }
+
+    /// With the filter on, the judge's verdict is the full analysis's for GPU values set at,
+    /// and one f32 beside, each end of every output's inner ball and full interval, and at
+    /// random values about them: 1,000,000 samples, 8 results each.
+    #[test]
+    fn the_filter_changes_no_verdict() {
+        use crate::reference::counter::{key_of, shading_case_at};
+        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
+        let ramps = filter_ramps();
+        let set = |r: &ShadingResult, word: usize, x: f32| {
+            let mut words: [f32; 16] = bytemuck::cast(*r);
+            words[word] = x;
+            bytemuck::cast::<[f32; 16], ShadingResult>(words)
+        };
+        let (mut accepted, mut judged) = (0u64, 0u64);
+        for (k, (d, s)) in ramps.iter().enumerate() {
+            let judge = ShadingJudge::new(d, s, 8);
+            let full = judge.clone().unfiltered();
+            let mut rng = Rng::new(k as u64);
+            for i in 0..200_000u32 {
+                let c = shading_case_at(key_of(78, k as u64), i);
+                let base = reference_result(&c, d, s);
+                let m = &c.shading;
+                let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+                let inner = filter::shading_inner(
+                    xyz(c.position_eye),
+                    xyz(c.normal_eye),
+                    xyz(m.light_in_eye_space),
+                    m,
+                    d,
+                    s,
+                );
+                let j = (i as usize) % 11;
+                // The full interval of output j, from the one-sample check of a NaN there.
+                let Err(miss) = full.check(&c, &set(&base, WORDS[j], f32::NAN)) else {
+                    panic!("NaN passed");
+                };
+                let (lo, hi) = (miss.interval.lo, miss.interval.hi);
+                let (x, rad) = (inner.point[j], inner.radius[j].max(0.0));
+                let near = |v: f64| v as f32;
+                let mut values = vec![
+                    near(x - rad),
+                    near(x + rad),
+                    near(x + rad).next_up(),
+                    near(x - rad).next_down(),
+                    near(lo),
+                    near(lo).next_down(),
+                    near(hi).next_up(),
+                ];
+                let u = f64::from(rng.unit());
+                values.push(near(lo + (hi - lo) * (3.0 * u - 1.0)));
+                for v in values {
+                    let r = set(&base, WORDS[j], v);
+                    let filtered = judge.check_filtered(&c, &r).map(|m| m.field);
+                    let unfiltered = full.check(&c, &r).map_err(|m| m.field);
+                    assert_eq!(
+                        filtered,
+                        unfiltered.err(),
+                        "case {i} of ramp pair {k}, output {j} = {v} (inner {x} ± {rad}, full [{lo}, {hi}])"
+                    );
+                    accepted += judge.inner_accepts(&c, &r) as u64;
+                    judged += 1;
+                }
+            }
+        }
+        eprintln!("{judged} results judged, {accepted} accepted by the inner test");
+    }
+
     #[test]
     fn judge_variants_agree_at_the_bounds() {
         #[cfg(target_arch = "x86_64")]
