@@ -2,8 +2,9 @@
 //! dispatch, read back, reference bounds, compare) and edge-quad vertices classified and
 //! verified per second on `blob`.
 //!
-//! `cargo run --release --example bench_harness [-- [gl] [phases] [streamed] [edges] [rounds N]]`:
-//! `gl` for llvmpipe-GL instead of Vulkan; naming parts runs only those (default all three);
+//! `cargo run --release --example bench_harness [-- [gl] [phases] [streamed] [edges] [mesh] [rounds N] [FILE.obj ...]]`:
+//! `gl` for llvmpipe-GL instead of Vulkan; naming parts runs only those (default all four);
+//! `mesh` times `EdgeMesh::build` on a 1.3 M-triangle icosphere and on each OBJ file named;
 //! `rounds N` streamed rounds (default 3). The streamed rounds also print the process's core
 //! time per sample (all threads, the driver's included), which drifts less than the wall time
 //! when the machine is shared.
@@ -14,14 +15,16 @@ use artrender::assets::models::builtin;
 use artrender::assets::ramps::{builtin_ramp, RampRole};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
-use artrender::harness::edges::check_edges;
+use artrender::harness::edges::{check_edges, check_edges_unfiltered, EdgeStats};
 use artrender::harness::kernels::Kernels;
 use artrender::harness::shading::{
     check_batch, fill_random_cases, random_cases, Observed, ShadingJudge,
 };
 use artrender::harness::sub_texel_bits;
+use artrender::reference::cases::OutlineResult;
 use artrender::reference::edge_mesh::EdgeMesh;
-use artrender::reference::scene::Scene;
+use artrender::reference::edge_mesh::EdgeVertex;
+use artrender::reference::scene::{Frame, Scene};
 
 fn main() {
     let backend = if std::env::args().any(|a| a == "gl") {
@@ -38,7 +41,7 @@ fn main() {
     const N: usize = 1 << 20;
     let args: Vec<String> = std::env::args().collect();
     let only = |part: &str| {
-        let parts = ["phases", "streamed", "edges"];
+        let parts = ["phases", "streamed", "edges", "mesh"];
         let named: Vec<&String> = args
             .iter()
             .filter(|a| parts.contains(&a.as_str()))
@@ -111,13 +114,28 @@ fn main() {
             rates[rates.len() - 1]
         );
     }
-    if !only("edges") {
-        return;
+    if only("edges") {
+        bench_edges(&kernels, rounds as usize);
     }
+    if only("mesh") {
+        let files = args.iter().filter(|a| a.ends_with(".obj"));
+        bench_edge_mesh(files, rounds.max(5) as usize);
+    }
+}
+
+/// `check_edges` or `check_edges_unfiltered`.
+type Check = fn(&Frame, &[EdgeVertex], &[OutlineResult]) -> EdgeStats;
+
+/// Edge-quad vertices verified per second on `blob`, end to end (`k_outline` run and read
+/// back, then judged), with the filtered and the unfiltered judge on the same results.
+fn bench_edges(kernels: &Kernels, rounds: usize) {
     let mesh = builtin("blob").unwrap();
     let edges = EdgeMesh::build(&mesh);
+    let n = edges.vertices.len();
     let mut scene = Scene::course_default();
-    for round in 0..3 {
+    let (mut filtered, mut unfiltered) = (Vec::new(), Vec::new());
+    let (mut full, mut judged) = (0, 0);
+    for round in 0..rounds {
         scene.camera = Scene::course_default()
             .camera
             .orbit(round as f32 * 40.0, 20.0);
@@ -126,20 +144,140 @@ fn main() {
         let r = kernels
             .run_outline(&frame, &edges.vertices)
             .expect("dispatch");
-        let t1 = Instant::now();
-        let stats = check_edges(&frame, &edges.vertices, &r);
-        let t2 = Instant::now();
-        assert!(stats.mismatches.is_empty());
-        let total = (t2 - t0).as_secs_f64();
+        let gpu = t0.elapsed().as_secs_f64();
+        let time = |check: Check| {
+            let t = Instant::now();
+            let stats = check(&frame, &edges.vertices, &r);
+            assert!(stats.mismatches.is_empty());
+            (t.elapsed().as_secs_f64(), stats)
+        };
+        let (old, old_stats) = time(check_edges_unfiltered);
+        let (new, stats) = time(check_edges);
+        assert_eq!(
+            EdgeStats {
+                full_analysis: 0,
+                ..stats.clone()
+            },
+            EdgeStats {
+                full_analysis: 0,
+                ..old_stats
+            }
+        );
+        (full, judged) = (full + stats.full_analysis, judged + n);
+        filtered.push(n as f64 / (gpu + new) / 1e6);
+        unfiltered.push(n as f64 / (gpu + old) / 1e6);
         println!(
-            "edges (blob): {} edges / {} vertices in {total:.3} s = {:.2} M edges/s (GPU {:.3} s, reference+compare {:.3} s)",
-            edges.edge_count(),
-            edges.vertices.len(),
-            edges.edge_count() as f64 / total / 1e6,
-            (t1 - t0).as_secs_f64(),
-            (t2 - t1).as_secs_f64()
+            "edges (blob): {n} vertices; GPU {gpu:.3} s; judged filtered {new:.3} s ({:.2} M vertices/s end to end, {} to the full analysis), unfiltered {old:.3} s ({:.2} M/s)",
+            filtered[round],
+            stats.full_analysis,
+            unfiltered[round]
         );
     }
+    println!(
+        "edges (blob): median of {rounds} rounds {:.2} M vertices/s filtered, {:.2} M/s unfiltered; {full} of {judged} vertices ({:.4} %) went to the full analysis",
+        median(&mut filtered),
+        median(&mut unfiltered),
+        100.0 * full as f64 / judged as f64
+    );
+}
+
+/// `EdgeMesh::build` in triangles per second on one core: a subdivided icosahedron of
+/// 1,310,720 triangles with shared vertices (as the OBJ loader gives a smooth mesh), and each
+/// OBJ file named.
+fn bench_edge_mesh<'a>(files: impl Iterator<Item = &'a String>, rounds: usize) {
+    let mut meshes = vec![("icosphere".to_string(), icosphere(8))];
+    for f in files {
+        match artrender::assets::obj::load_obj(std::path::Path::new(f)) {
+            Ok(m) => meshes.push((f.clone(), m)),
+            Err(e) => println!("{f}: {e}"),
+        }
+    }
+    for (name, mesh) in &meshes {
+        let mut rates: Vec<f64> = (0..rounds)
+            .map(|_| {
+                let t = Instant::now();
+                std::hint::black_box(EdgeMesh::build(mesh));
+                mesh.triangles.len() as f64 / t.elapsed().as_secs_f64() / 1e6
+            })
+            .collect();
+        println!(
+            "EdgeMesh::build ({name}, {} triangles): median {:.2} M triangles/s of {rounds} rounds",
+            mesh.triangles.len(),
+            median(&mut rates)
+        );
+    }
+}
+
+/// A unit icosahedron subdivided `levels` times (20·4^levels triangles), vertices shared.
+fn icosphere(levels: u32) -> artrender::reference::mesh::Mesh {
+    use glam::Vec3;
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut p: Vec<Vec3> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .map(|c| Vec3::from(c).normalize())
+    .to_vec();
+    let mut triangles: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut middle = std::collections::HashMap::new();
+        let mut mid = |a: u32, b: u32, p: &mut Vec<Vec3>| {
+            *middle.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                p.push(((p[a as usize] + p[b as usize]) * 0.5).normalize());
+                p.len() as u32 - 1
+            })
+        };
+        let mut next = Vec::with_capacity(triangles.len() * 4);
+        for [a, b, c] in triangles {
+            let (ab, bc, ca) = (mid(a, b, &mut p), mid(b, c, &mut p), mid(c, a, &mut p));
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        triangles = next;
+    }
+    let mut mesh = artrender::reference::mesh::Mesh {
+        positions: p,
+        normals: Vec::new(),
+        triangles,
+    };
+    mesh.compute_normals();
+    mesh
+}
+
+/// The median (the upper one of an even count).
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
 }
 
 /// The process's user and system time so far, every thread's, from `/proc/self/stat` (in

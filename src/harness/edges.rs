@@ -1,6 +1,15 @@
 //! Edge classification: each edge-quad vertex's silhouette decision and position from the GPU,
 //! judged against the reference's bounds. A decision whose facing dot products may be 0 is
 //! ambiguous and accepts either answer; ambiguity is counted, so a run cannot pass vacuously.
+//!
+//! [`check_edges`] and [`check_edges_by_clip`] judge each vertex first with [`EdgeFilter`], a
+//! point evaluation with proved radii, and give the full interval analysis only what it cannot
+//! settle; [`check_edges_unfiltered`] and [`check_edges_by_clip_unfiltered`] give it every
+//! vertex. Both give the same results but for [`EdgeStats::full_analysis`].
+
+mod filter;
+
+pub use filter::EdgeFilter;
 
 use crate::reference::bounds::{self, OutlineBounds};
 use crate::reference::cases::{OutlineResult, SENTINEL_WORD};
@@ -103,6 +112,9 @@ pub struct EdgeStats {
     pub ambiguous_edges: usize,
     /// The failures (all of them).
     pub mismatches: Vec<EdgeMismatch>,
+    /// Vertices that went to the full interval analysis: those [`EdgeFilter`] could not
+    /// settle, or every vertex without the filter.
+    pub full_analysis: usize,
 }
 
 impl EdgeStats {
@@ -114,6 +126,7 @@ impl EdgeStats {
         self.silhouette_edges += other.silhouette_edges;
         self.ambiguous_edges += other.ambiguous_edges;
         self.mismatches.extend(other.mismatches);
+        self.full_analysis += other.full_analysis;
     }
 }
 
@@ -246,7 +259,7 @@ pub fn check_vertex_clip(
 
 /// Checks every vertex of an edge mesh.
 pub fn check_edges(frame: &Frame, vertices: &[EdgeVertex], results: &[OutlineResult]) -> EdgeStats {
-    check_all(frame, vertices, results, None)
+    check_all(frame, vertices, results, None, true)
 }
 
 /// Checks every vertex of an edge mesh from the clip positions alone (see
@@ -256,7 +269,38 @@ pub fn check_edges_by_clip(
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
 ) -> EdgeStats {
-    check_all(frame, vertices, results, Some(&EitherOrder::new(frame)))
+    check_all(
+        frame,
+        vertices,
+        results,
+        Some(&EitherOrder::new(frame)),
+        true,
+    )
+}
+
+/// [`check_edges`] with every vertex judged by the full interval analysis: the same results,
+/// slower; kept to measure and test the filter against.
+pub fn check_edges_unfiltered(
+    frame: &Frame,
+    vertices: &[EdgeVertex],
+    results: &[OutlineResult],
+) -> EdgeStats {
+    check_all(frame, vertices, results, None, false)
+}
+
+/// [`check_edges_by_clip`] with every vertex judged by the full interval analysis.
+pub fn check_edges_by_clip_unfiltered(
+    frame: &Frame,
+    vertices: &[EdgeVertex],
+    results: &[OutlineResult],
+) -> EdgeStats {
+    check_all(
+        frame,
+        vertices,
+        results,
+        Some(&EitherOrder::new(frame)),
+        false,
+    )
 }
 
 fn check_all(
@@ -264,8 +308,10 @@ fn check_all(
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
     by_clip: Option<&EitherOrder>,
+    filtered: bool,
 ) -> EdgeStats {
     let checked = vertices.len().min(results.len());
+    let filter = filtered.then(|| EdgeFilter::new(frame));
     let parts = crate::harness::par_chunks(&vertices[..checked], 4, 4096, |offset, chunk| {
         check_quads(
             frame,
@@ -273,6 +319,7 @@ fn check_all(
             chunk,
             &results[offset..offset + chunk.len()],
             by_clip,
+            filter.as_ref(),
         )
     });
     let mut stats = EdgeStats::default();
@@ -289,6 +336,41 @@ fn check_all(
     stats
 }
 
+/// One vertex judged as [`check_quads`] does: whether the decision is ambiguous, whether the
+/// GPU (or, from the clip position, the stage) put it on the silhouette, the verdict, and
+/// whether the full analysis was needed.
+pub fn judge_vertex(
+    frame: &Frame,
+    v: &EdgeVertex,
+    r: &OutlineResult,
+    by_clip: Option<&EitherOrder>,
+    filter: Option<&EdgeFilter>,
+) -> (bool, bool, Result<(), EdgeError>, bool) {
+    if let Some(f) = filter {
+        match by_clip {
+            Some(_) => {
+                if let Some(d) = f.judges_clip(v, r.clip) {
+                    return (false, d == Some(true), Ok(()), false);
+                }
+            }
+            None => {
+                if f.accepts(v, r) {
+                    return (false, r.silhouette == 1, Ok(()), false);
+                }
+            }
+        }
+    }
+    let b = bounds::outline_vertex(frame, v);
+    let (on_silhouette, checked) = match by_clip {
+        Some(order) => {
+            let d = check_vertex_clip(order, v, r.clip, &b);
+            (d == Ok(Some(true)), d.map(|_| ()))
+        }
+        None => (r.silhouette == 1, check_vertex(frame, v, r, &b)),
+    };
+    (b.silhouette.is_none(), on_silhouette, checked, true)
+}
+
 /// Checks whole quads starting at vertex `offset`.
 fn check_quads(
     frame: &Frame,
@@ -296,28 +378,20 @@ fn check_quads(
     vertices: &[EdgeVertex],
     results: &[OutlineResult],
     by_clip: Option<&EitherOrder>,
+    filter: Option<&EdgeFilter>,
 ) -> EdgeStats {
     let mut stats = EdgeStats::default();
     for (e, (quad, res)) in vertices.chunks(4).zip(results.chunks(4)).enumerate() {
         let mut any_sil = false;
         let mut any_amb = false;
         for (k, (v, r)) in quad.iter().zip(res).enumerate() {
-            let b = bounds::outline_vertex(frame, v);
-            if b.silhouette.is_none() {
-                stats.ambiguous += 1;
-                any_amb = true;
-            }
-            let (on_silhouette, checked) = match by_clip {
-                Some(order) => {
-                    let d = check_vertex_clip(order, v, r.clip, &b);
-                    (d == Ok(Some(true)), d.map(|_| ()))
-                }
-                None => (r.silhouette == 1, check_vertex(frame, v, r, &b)),
-            };
-            if on_silhouette {
-                stats.silhouette += 1;
-                any_sil = true;
-            }
+            let (ambiguous, on_silhouette, checked, full) =
+                judge_vertex(frame, v, r, by_clip, filter);
+            stats.ambiguous += usize::from(ambiguous);
+            any_amb |= ambiguous;
+            stats.silhouette += usize::from(on_silhouette);
+            any_sil |= on_silhouette;
+            stats.full_analysis += usize::from(full);
             if let Err(error) = checked {
                 stats.mismatches.push(EdgeMismatch {
                     vertex: offset + e * 4 + k,
