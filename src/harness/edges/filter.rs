@@ -221,9 +221,9 @@ impl EdgeFilter {
     /// one, or neither.
     fn within(point: &ClipPoint, gpu: [f32; 4]) -> Within {
         let mut all_inside = true;
-        for i in 0..4 {
+        for (i, &g) in gpu.iter().enumerate() {
             // |fl(g − v)| ≥ (1 − 2⁻⁵³)|g − v|: the comparisons allow for it.
-            let d = (f64::from(gpu[i]) - point.value[i]).abs();
+            let d = (f64::from(g) - point.value[i]).abs();
             if d > point.outer[i] * (1.0 + two_to_minus(50)) {
                 return Within::No;
             }
@@ -253,7 +253,9 @@ impl EdgeFilter {
             let d = self.displaced(v);
             for (k, &(value, inner, _)) in d.iter().enumerate() {
                 let off = (f64::from(gpu.displaced[k]) - value).abs();
-                if !(off <= inner * (1.0 - two_to_minus(50))) {
+                // A NaN is never within.
+                let within = off <= inner * (1.0 - two_to_minus(50));
+                if !within {
                     return false;
                 }
             }
