@@ -20,7 +20,7 @@ use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::edges::{check_edges, check_edges_unfiltered, EdgeStats};
 use artrender::harness::kernels::Kernels;
 use artrender::harness::shading::{
-    check_batch, fill_random_cases, random_cases, Observed, ShadingJudge,
+    check_batch, fill_random_cases, make_counter_cases, random_cases, Observed, ShadingJudge,
 };
 use artrender::harness::sub_texel_bits;
 use artrender::reference::cases::OutlineResult;
@@ -188,9 +188,12 @@ fn main() {
         let t1 = Instant::now();
         fill_random_cases(0, 0, &mut out);
         let t2 = Instant::now();
+        make_counter_cases(key_of(0, 0), 0, &mut out);
+        let t3 = Instant::now();
         println!(
-            "making a case on one core: counter {:.0} ns, SplitMix and make_case {:.0} ns",
+            "making a case on one core: counter {:.0} ns (compiled for AVX2, as the stream's judge makes them: {:.0} ns); SplitMix and make_case {:.0} ns",
             (t1 - t0).as_secs_f64() * 1e9 / N as f64,
+            (t3 - t2).as_secs_f64() * 1e9 / N as f64,
             (t2 - t1).as_secs_f64() * 1e9 / N as f64
         );
     }

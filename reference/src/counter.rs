@@ -148,10 +148,27 @@ pub fn colour_pair(a: u32, b: u32, c: u32) -> [[f32; 4]; 2] {
     [[hi(a), lo(a), hi(b), 1.0], [lo(b), hi(c), lo(c), 1.0]]
 }
 
+/// Words a case is made of.
+pub const WORDS: usize = 16;
+
 /// Case `index` of the stream `key`.
 pub fn shading_case_at(key: Key, index: u32) -> ShadingCase {
     let base = case_base(key, index);
-    let w = |j: u32| draw(key, base, j);
+    case_from_words(std::array::from_fn(|j| draw(key, base, j as u32)))
+}
+
+/// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each.
+#[inline(always)]
+pub fn shading_cases_at(key: Key, first: u32, out: &mut [ShadingCase]) {
+    for (i, c) in out.iter_mut().enumerate() {
+        *c = shading_case_at(key, first.wrapping_add(i as u32));
+    }
+}
+
+/// The case made of these words (word j is [`draw`]`(key, base, j)`).
+#[inline(always)]
+fn case_from_words(words: [u32; WORDS]) -> ShadingCase {
+    let w = |j: u32| words[j as usize];
     let kind = w(0) >> 30;
     // The point, in units of 2⁻¹⁰: x, y in [-1536, 1536), z in (-20480, -1536].
     let w1 = w(1);
@@ -296,6 +313,21 @@ mod tests {
             (40_000..60_000).contains(&highlight),
             "{highlight} near the highlight"
         );
+    }
+
+    #[test]
+    fn blocks_of_cases_are_the_single_cases() {
+        let key = key_of(5, 9);
+        let mut out = vec![bytemuck::Zeroable::zeroed(); 1003];
+        let first = u32::MAX - 500;
+        shading_cases_at(key, first, &mut out);
+        for (i, c) in out.iter().enumerate() {
+            assert_eq!(
+                *c,
+                shading_case_at(key, first.wrapping_add(i as u32)),
+                "case {i}"
+            );
+        }
     }
 
     #[test]

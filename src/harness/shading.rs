@@ -13,6 +13,7 @@ use glam::Vec3;
 use crate::reference::blinn_phong as bp;
 use crate::reference::bounds;
 use crate::reference::cases::{ShadingCase, ShadingResult};
+use crate::reference::counter::{self, Key};
 use crate::reference::filter;
 use crate::reference::interval::{ulps_outside, Interval};
 use crate::reference::ramp::{self, Ramp};
@@ -82,6 +83,24 @@ pub fn make_case(u: &[f32; UNIFORMS_PER_CASE]) -> ShadingCase {
             _pad: [0.0; 3],
         },
     }
+}
+
+/// [`counter::shading_cases_at`], compiled for AVX2 where the CPU has it (eight lanes of 32-bit
+/// multiplies in one instruction; baseline x86-64 has none).
+pub fn make_counter_cases(key: Key, first: u32, out: &mut [ShadingCase]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above; that is the only requirement of a
+        // function whose target features are AVX2.
+        return unsafe { counter_cases_avx2(key, first, out) };
+    }
+    counter::shading_cases_at(key, first, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn counter_cases_avx2(key: Key, first: u32, out: &mut [ShadingCase]) {
+    counter::shading_cases_at(key, first, out)
 }
 
 /// A small, fast, seeded generator (SplitMix64) for bulk cases.

@@ -9,7 +9,7 @@ use super::{map_after, max_batch, sized, workgroups, Kernels};
 use crate::error::{Error, Result};
 use crate::gpu::render::{ramp_bind_group, ramp_texture};
 use crate::reference::cases::{CounterBatch, ShadingCase, ShadingResult};
-use crate::reference::counter::{shading_case_at, Key};
+use crate::reference::counter::Key;
 use crate::reference::ramp::Ramp;
 
 /// Cases per chunk: 5 MiB of cases, small enough that the chunks in flight stay within the
@@ -449,9 +449,7 @@ where
                     r.chunks(FILL_BLOCK).enumerate().find_map(|(b, results)| {
                         let at = first + b * FILL_BLOCK;
                         let cases = &mut block[..results.len()];
-                        for (i, c) in cases.iter_mut().enumerate() {
-                            *c = shading_case_at(key, (at + i) as u32);
-                        }
+                        crate::harness::shading::make_counter_cases(key, at as u32, cases);
                         (self.judge)(at, cases, results)
                     })
                 }
