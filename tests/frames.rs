@@ -10,10 +10,12 @@ use common::mutant;
 
 use artrender::assets::models::builtin;
 use artrender::assets::ramps::{resolve_ramp, RampRole};
-use artrender::gpu::render::{GpuModel, Renderer};
+use artrender::gpu::render::{GpuModel, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
-use artrender::harness::frames::{check_frame, FrameCheck, FrameSpec};
+use artrender::harness::frames::{
+    check_frame, verify_frame, verify_frame_unfiltered, FrameCheck, FrameSpec, Precision,
+};
 use artrender::harness::properties::{views, View, VIEW_MODELS};
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::mesh::Mesh;
@@ -151,6 +153,76 @@ fn whole_frames(gpu: &Gpu) {
     );
 }
 
+/// The inner test of the frame check changes no verdict: frames of the Phong and artsy stages
+/// in random views, as the GPU drew them and with bytes moved by 1 to 8 at one pixel in ten
+/// (so that pixels fail, and pass at and beside the inner bounds), judged with and without
+/// the filter, give the same counts, verdicts and failures.
+fn frame_filter_changes_no_verdict(gpu: &Gpu) {
+    let renderer = Renderer::new(gpu, &ShaderSources::builtin()).expect("pipelines");
+    let precision = Precision::of(&gpu.info);
+    let mut runner = TestRunner::deterministic();
+    let mut rng = 0x2545_f491_u64;
+    let (mut frames, mut failures) = (0, 0);
+    for name in VIEW_MODELS {
+        let m = model(&renderer, name);
+        for stage in STAGES.iter().filter(|s| s.style != Style::Unlit) {
+            for view in random_views(&mut runner, 4) {
+                let scene = view.scene();
+                let (mut image, _) = frame(&renderer, &m, stage, &scene, (256, 192));
+                for moved in [false, true] {
+                    if moved {
+                        for p in image.pixels_mut() {
+                            rng = rng
+                                .wrapping_mul(6364136223846793005)
+                                .wrapping_add(1442695040888963407);
+                            if (rng >> 33) % 10 == 0 {
+                                let c = ((rng >> 40) % 3) as usize;
+                                let by = 1 + ((rng >> 45) % 8) as u8;
+                                p.0[c] = if rng >> 63 == 0 {
+                                    p.0[c].saturating_add(by)
+                                } else {
+                                    p.0[c].saturating_sub(by)
+                                };
+                            }
+                        }
+                    }
+                    let (d, s) = stage_ramps(stage);
+                    let spec = FrameSpec {
+                        mesh: &m.mesh,
+                        edges: &m.edges,
+                        scene: &scene,
+                        style: stage.style,
+                        outline: stage.outline,
+                        diffuse: &d,
+                        specular: &s,
+                        width: 256,
+                        height: 192,
+                    };
+                    let a = verify_frame(&image, &spec, precision);
+                    let b = verify_frame_unfiltered(&image, &spec, precision);
+                    assert_eq!(a.counts, b.counts, "{name}, {}, moved {moved}", stage.file);
+                    assert_eq!(
+                        a.verdicts, b.verdicts,
+                        "{name}, {}, moved {moved}",
+                        stage.file
+                    );
+                    assert_eq!(
+                        a.failures, b.failures,
+                        "{name}, {}, moved {moved}",
+                        stage.file
+                    );
+                    frames += 1;
+                    failures += a.counts.failures;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{frames} frames judged alike with and without the filter ({failures} failing pixels)"
+    );
+    assert!(failures > 1000, "the moved frames failed: {failures}");
+}
+
 fn course_view(gpu: &Gpu) {
     let renderer = Renderer::new(gpu, &ShaderSources::builtin()).expect("pipelines");
     let m = model(&renderer, "sphere");
@@ -233,6 +305,10 @@ fn model_view_as_normal_matrix(gpu: &Gpu) {
 
 gpu_test!(whole_frames_match_reference, super::whole_frames);
 gpu_test!(course_view_frames_match_reference, super::course_view);
+gpu_test!(
+    frame_filter_changes_no_verdict,
+    super::frame_filter_changes_no_verdict
+);
 gpu_test!(
     whole_frame_mutant_unnormalised_normal_is_caught,
     super::unnormalised_normal

@@ -23,6 +23,7 @@ use crate::harness::{par_chunks, sub_pixel_bits, sub_texel_bits};
 use crate::reference::blinn_phong as bp;
 use crate::reference::bounds;
 use crate::reference::edge_mesh::EdgeMesh;
+use crate::reference::filter;
 use crate::reference::interval::{self as iv, Interval};
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::{self, Ramp};
@@ -376,6 +377,8 @@ struct Judge<'a> {
     light: [Interval; 3],
     bits: u32,
     background: Allowed,
+    /// Whether a pixel is first tried against the inner bounds of its nominal colour.
+    filtered: bool,
 }
 
 impl Judge<'_> {
@@ -424,6 +427,57 @@ impl Judge<'_> {
         to_rgba8(colour).0
     }
 
+    /// Whether the pixel's bytes lie within the inner bounds of the colour of its nominal
+    /// triangle at the nominal varyings ([`crate::reference::filter`]): a point inside that
+    /// candidate's varyings, so its allowed colours are inside the candidate's colour
+    /// interval, and the bytes inside the unorm range of those colours are inside the
+    /// candidate's allowed range (`unorm8_range` grows with its interval). The full judgement
+    /// would pass the pixel too.
+    fn inner_accepts(&self, band: &Band, p: &Pixel, gpu: [u8; 4]) -> bool {
+        let (Some(triangle), Some(nominal)) = (p.triangle, &p.nominal) else {
+            return false;
+        };
+        let outputs = match self.spec.style {
+            Style::Phong => 5..8,
+            Style::Artsy => 8..11,
+            Style::Unlit => return false,
+        };
+        let Some(v) = band
+            .candidates_of(p)
+            .iter()
+            .find(|c| c.triangle == triangle)
+            .and_then(|c| c.varyings)
+        else {
+            return false;
+        };
+        let inside = |iv: &[Interval; 3], x: &[f32; 3]| {
+            iv.iter()
+                .zip(x)
+                .all(|(i, &x)| i.lo <= f64::from(x) && f64::from(x) <= i.hi)
+        };
+        if gpu[3] != 255
+            || !inside(&v.position_eye, &nominal.position_eye)
+            || !inside(&v.normal_eye, &nominal.normal_eye)
+        {
+            return false;
+        }
+        let inner = filter::shading_inner(
+            nominal.position_eye,
+            nominal.normal_eye,
+            self.shading.light().to_array(),
+            &self.shading,
+            self.spec.diffuse,
+            self.spec.specular,
+        );
+        outputs.enumerate().all(|(c, k)| {
+            let (x, r) = (inner.point[k], inner.radius[k]);
+            r >= 0.0 && {
+                let (lo, hi) = unorm8_range(Interval::new(x - r, x + r));
+                (lo..=hi).contains(&gpu[c])
+            }
+        })
+    }
+
     /// The verdict of one pixel, with the allowed ranges where it failed.
     fn judge(&self, band: &Band, p: &Pixel, gpu: [u8; 4]) -> (PixelVerdict, Option<Vec<Allowed>>) {
         let pass = match p.class {
@@ -431,7 +485,7 @@ impl Judge<'_> {
             PixelClass::NotCovered => PixelVerdict::Skipped,
             PixelClass::Ambiguous => PixelVerdict::Ambiguous,
         };
-        if p.unresolved {
+        if p.unresolved || (self.filtered && self.inner_accepts(band, p, gpu)) {
             return (pass, None);
         }
         let black = allowed(Source::Outline, [Interval::point(0.0); 3]);
@@ -491,6 +545,27 @@ pub fn verify_frame_as(
     frame: &Frame,
     precision: Precision,
 ) -> FrameCheck {
+    verify_frame_with(gpu, spec, frame, precision, true)
+}
+
+/// [`verify_frame`] with every pixel given the full judgement (no inner test first), to test
+/// that the filter changes no verdict.
+pub fn verify_frame_unfiltered(
+    gpu: &RgbaImage,
+    spec: &FrameSpec,
+    precision: Precision,
+) -> FrameCheck {
+    let frame = spec.scene.frame(spec.width as f32 / spec.height as f32);
+    verify_frame_with(gpu, spec, &frame, precision, false)
+}
+
+fn verify_frame_with(
+    gpu: &RgbaImage,
+    spec: &FrameSpec,
+    frame: &Frame,
+    precision: Precision,
+    filtered: bool,
+) -> FrameCheck {
     assert_eq!(gpu.dimensions(), (spec.width, spec.height), "frame size");
     let viewport = Viewport {
         width: spec.width,
@@ -511,6 +586,7 @@ pub fn verify_frame_as(
         shading,
         bits: precision.sub_texel_bits,
         background: allowed(Source::Background, [clear[0], clear[1], clear[2]]),
+        filtered,
     };
     // Interleaved, so that each thread's contiguous chunk mixes the busy middle bands of the
     // frame with the empty ones at the top and bottom.
