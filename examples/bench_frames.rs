@@ -13,7 +13,7 @@ use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::gpu::render::{FrameRequest, Renderer};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
-use artrender::harness::frames::{verify_frame, FrameSpec, Precision};
+use artrender::harness::frames::{verify_frame, verify_frame_unfiltered, FrameSpec, Precision};
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::scene::Scene;
 use artrender::stages::STAGES;
@@ -55,7 +55,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let edges = EdgeMesh::build(&mesh);
         let model = renderer.upload_model_with_edges(&mesh, &edges);
         let base = Scene::course_default();
-        let (mut render, mut reference) = (Duration::ZERO, Duration::ZERO);
+        let (mut render, mut reference, mut unfiltered) =
+            (Duration::ZERO, Duration::ZERO, Duration::ZERO);
         let mut last = None;
         for f in 0..frames + 1 {
             // A slowly turning camera, so that each frame is a new view.
@@ -87,10 +88,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let t1 = Instant::now();
             let check = verify_frame(&image, &spec, precision);
             let t2 = Instant::now();
+            // The same frame judged without the inner test first, for comparison.
+            let full = verify_frame_unfiltered(&image, &spec, precision);
+            let t3 = Instant::now();
+            assert_eq!(full.counts, check.counts, "the filter changed a verdict");
             // The first frame warms caches and the driver up; it is not timed.
             if f > 0 {
                 render += t1 - t0;
                 reference += t2 - t1;
+                unfiltered += t3 - t2;
             }
             if !check.passed() {
                 println!("{name}: frame {f} FAILED\n{}", check.summary());
@@ -100,12 +106,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let total = render + reference;
         println!(
             "{name} ({} triangles, {} edges), stage 5 at {W}x{H}: {:.2} frames/s verified \
-             (render + readback {:.1} ms, reference + compare {:.1} ms per frame)",
+             (render + readback {:.1} ms, reference + compare {:.1} ms per frame; without the \
+             inner test first {:.1} ms, {:.2} frames/s)",
             mesh.triangles.len(),
             edges.edge_count(),
             f64::from(frames) / total.as_secs_f64(),
             render.as_secs_f64() * 1e3 / f64::from(frames),
             reference.as_secs_f64() * 1e3 / f64::from(frames),
+            unfiltered.as_secs_f64() * 1e3 / f64::from(frames),
+            f64::from(frames) / (render + unfiltered).as_secs_f64(),
         );
         if let Some(c) = last {
             println!("  last frame: {}", c.summary().lines().next().unwrap_or(""));
