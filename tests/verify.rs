@@ -65,6 +65,70 @@ fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
     dir
 }
 
+/// A failing shading sample is shrunk toward the course's scene, and the same seed gives the
+/// same minimal case: its record names the seed, batch and index it was found at, the inputs
+/// the mistake does not depend on take the course's values, and the message says so.
+#[test]
+fn a_failing_sample_is_shrunk_and_its_seed_reproduces_it() {
+    let backend = backends()[0];
+    // The half vector slightly off: only h·n and what follows from it are wrong.
+    let shaders = planted(
+        "shrunk",
+        "blinn_phong.wgsl",
+        "let h = normalize(l + v);",
+        "let h = normalize(l + v * 1.001);",
+    );
+    let record = |name: &str| {
+        let report = temp_dir(name);
+        let (out, s) = verify(
+            backend,
+            &report,
+            &[
+                "--cases",
+                "3",
+                "--seed",
+                "9",
+                "--shader",
+                shaders.to_str().unwrap(),
+            ],
+        );
+        assert_eq!(out.status.code(), Some(1), "{s}");
+        let check = &s["checks"][0];
+        assert_eq!(check["name"], "shading-kernel");
+        let message = check["message"].as_str().unwrap().to_string();
+        let path = check["record"].as_str().unwrap().to_string();
+        let record: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        (message, record)
+    };
+    let (message, a) = record("shrunk-a");
+    let (_, b) = record("shrunk-b");
+    assert_eq!(a, b, "the same seed, the same record");
+    assert_eq!(a["seed"], 9);
+    assert_eq!(a["field"], "h_dot_n", "{a}");
+    assert!(a["shrink_steps"].as_u64().unwrap() > 0);
+    assert_ne!(a["case"], a["case_as_found"]);
+    // ka, Ia and the shininess do not enter h·n: they are the course's.
+    assert_eq!(
+        a["case"]["ka"],
+        serde_json::json!([1.0, 0.4000000059604645, 0.4000000059604645])
+    );
+    assert_eq!(
+        a["case"]["Ia"],
+        serde_json::json!([
+            0.30000001192092896,
+            0.30000001192092896,
+            0.30000001192092896
+        ])
+    );
+    assert_eq!(a["case"]["s"], 50.0);
+    assert!(
+        message.contains("shrunk toward the course's scene"),
+        "{message}"
+    );
+    assert!(message.contains("of seed 9"), "{message}");
+}
+
 #[test]
 fn an_exported_and_unchanged_shader_set_passes() {
     let backend = backends()[0];
