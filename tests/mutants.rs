@@ -131,11 +131,12 @@ fn model_view_as_normal_matrix(gpu: &Gpu) {
 }
 
 fn unwritten_results(gpu: &Gpu) {
-    // A kernel that runs but writes nothing must be caught by the sentinel, not pass.
+    // A kernel that runs but writes nothing must be caught by the sentinel, not pass (the
+    // shading check runs k_shading_counter, on the cases it makes).
     let s = mutant(
         ShaderFile::Kernels,
-        "    shading_results[i] = ShadingResult(",
-        "    let unused = ShadingResult(",
+        "    shading_results[i] = shade_case(shading_case_at(",
+        "    let unused = shade_case(shading_case_at(",
     );
     shading_mutant(gpu, "unwritten", s, "was never written");
 }
