@@ -8,6 +8,7 @@ pub mod assets;
 pub mod error;
 pub mod glsl;
 pub mod gpu;
+pub mod grade;
 pub mod harness;
 pub mod report;
 pub mod stages;

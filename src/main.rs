@@ -55,6 +55,9 @@ enum Command {
     /// Open the interactive viewer: the course app's window, with a trackball camera,
     /// screenshots and hot reload of shader and ramp files.
     View(artrender::viewer::ViewerArgs),
+    /// Grade a class: every submission of a folder verified in a child process of its own,
+    /// scored by the course's rubric, and reported in one table (exit 0 once it ran).
+    Grade(artrender::grade::GradeArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -626,6 +629,7 @@ fn main() -> ExitCode {
             force,
         }) => export_shaders(dir, *glsl, dialect, *force).map(|()| true),
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
+        Command::Grade(args) => artrender::grade::run(args),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

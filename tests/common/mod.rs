@@ -8,6 +8,7 @@
 #![allow(dead_code, unreachable_pub)]
 
 pub mod cli;
+pub mod variants;
 
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::{adapters, BackendChoice, Gpu};

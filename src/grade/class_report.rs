@@ -1,0 +1,478 @@
+//! The class report: one row per submission in `grades.json` (for machines, and the record the
+//! next run reuses unchanged submissions from), `grades.csv` (for spreadsheets) and a
+//! self-contained `index.html` (for people), sorted by name with a summary line on top.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::rubric::{ItemScore, Rubric, FILES};
+use crate::error::{Error, Result};
+use crate::stages::{ensure_dir, write_atomic};
+
+/// One file's verdict in a row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FileVerdict {
+    /// `phong.frag`, ...
+    pub file: String,
+    /// pass, fail, starter, unjudged or does not compile.
+    pub verdict: String,
+    /// The diagnosis's sentence for the file (its compile error where it does not compile).
+    pub sentence: String,
+    /// The slips the diagnosis named.
+    #[serde(default)]
+    pub slips: Vec<String>,
+    /// The diagnosis's term lines.
+    #[serde(default)]
+    pub terms: Vec<String>,
+}
+
+/// One check's outcome in a row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckOutcome {
+    /// The check's name.
+    pub name: String,
+    /// Whether it passed.
+    pub passed: bool,
+    /// Its failure message.
+    pub message: Option<String>,
+}
+
+/// One submission's row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The student: the entry's name without `.zip` or `.tar.gz`.
+    pub name: String,
+    /// The entry's file name in the submissions folder.
+    pub entry: String,
+    /// Where the six files were found, relative to the entry (`.` for the entry itself).
+    pub found: Option<String>,
+    /// `graded`, `timed out`, `crashed`, `error` (artrender could not verify it) or
+    /// `bad input` (no six files, or an archive refused).
+    pub status: String,
+    /// For every status but `graded`: what happened, in one line.
+    pub problem: Option<String>,
+    /// Whether every check passed.
+    pub passed: bool,
+    /// The verdict of each of the six files.
+    pub files: Vec<FileVerdict>,
+    /// The checks that ran.
+    pub checks: Vec<CheckOutcome>,
+    /// What the GLSL front end accepted with a warning.
+    pub warnings: Vec<String>,
+    /// Seconds the grading took.
+    pub seconds: f64,
+    /// The submission's own report, relative to the class report.
+    pub report: Option<String>,
+    /// The points awarded.
+    pub score: u32,
+    /// The rubric's items, each awarded or not with the reason.
+    pub items: Vec<ItemScore>,
+    /// The content hash its grading was made for (see `cache.rs`).
+    pub hash: String,
+    /// The `--timeout` it was graded with, in seconds.
+    pub timeout: u64,
+}
+
+impl Row {
+    /// A row for a submission that could not be graded: every file unjudged, `problem` the
+    /// reason.
+    pub fn not_graded(name: &str, entry: &str, status: &str, problem: String) -> Row {
+        Row {
+            name: name.into(),
+            entry: entry.into(),
+            found: None,
+            status: status.into(),
+            problem: Some(problem.clone()),
+            passed: false,
+            files: FILES
+                .iter()
+                .map(|f| FileVerdict {
+                    file: f.to_string(),
+                    verdict: "unjudged".into(),
+                    sentence: problem.clone(),
+                    slips: Vec::new(),
+                    terms: Vec::new(),
+                })
+                .collect(),
+            checks: Vec::new(),
+            warnings: Vec::new(),
+            seconds: 0.0,
+            report: None,
+            score: 0,
+            items: Vec::new(),
+            hash: String::new(),
+            timeout: 0,
+        }
+    }
+
+    /// The verdict of `file`.
+    pub fn verdict(&self, file: &str) -> &str {
+        self.files
+            .iter()
+            .find(|f| f.file == file)
+            .map_or("unjudged", |f| f.verdict.as_str())
+    }
+
+    /// One line per file that is not `pass`: `file: sentence`.
+    pub fn diagnosis_lines(&self) -> Vec<String> {
+        if let Some(p) = &self.problem {
+            return vec![p.clone()];
+        }
+        self.files
+            .iter()
+            .filter(|f| f.verdict != "pass")
+            .map(|f| {
+                if f.sentence.starts_with(&f.file) {
+                    f.sentence.clone()
+                } else {
+                    format!("{}: {}", f.file, f.sentence)
+                }
+            })
+            .collect()
+    }
+}
+
+/// The whole class.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Class {
+    /// False while the grading runs; rows graded so far are kept for the next run.
+    pub complete: bool,
+    /// The artrender version that graded it.
+    pub artrender: String,
+    /// The submissions folder, as given.
+    pub submissions: String,
+    /// The seed every submission was verified with.
+    pub seed: u64,
+    /// `--cases`.
+    pub cases: u32,
+    /// `--dialect`, if given.
+    pub dialect: Option<String>,
+    /// The rubric.
+    pub rubric: Rubric,
+    /// The most points a submission can get.
+    pub max_score: u32,
+    /// Submissions graded in this run.
+    pub graded: usize,
+    /// Submissions whose rows were reused from the previous run (their files unchanged).
+    pub unchanged: usize,
+    /// The summary line.
+    pub summary: String,
+    /// The rows, sorted by name.
+    pub rows: Vec<Row>,
+}
+
+/// The summary line: how many submissions pass each check and file, and the commonest slips.
+pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
+    let n = rows.len();
+    let graded = rows.iter().filter(|r| r.status == "graded").count();
+    let all = rows.iter().filter(|r| r.passed).count();
+    let mut parts = vec![format!(
+        "{n} submission{}: {graded} graded, {all} pass every check",
+        if n == 1 { "" } else { "s" }
+    )];
+    let not_graded: BTreeMap<&str, usize> =
+        rows.iter()
+            .filter(|r| r.status != "graded")
+            .fold(BTreeMap::new(), |mut m, r| {
+                *m.entry(r.status.as_str()).or_default() += 1;
+                m
+            });
+    if !not_graded.is_empty() {
+        parts.push(
+            not_graded
+                .iter()
+                .map(|(s, k)| format!("{k} {s}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+    }
+    let files: Vec<String> = FILES
+        .iter()
+        .map(|f| {
+            let k = rows.iter().filter(|r| r.verdict(f) == "pass").count();
+            format!("{f} {k}")
+        })
+        .collect();
+    parts.push(format!("passing: {}", files.join(", ")));
+    let mut slips: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in rows {
+        for f in &r.files {
+            for s in &f.slips {
+                *slips.entry(s.as_str()).or_default() += 1;
+            }
+        }
+    }
+    let mut common: Vec<(&str, usize)> = slips.into_iter().collect();
+    common.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    if !common.is_empty() {
+        let top: Vec<String> = common
+            .iter()
+            .take(5)
+            .map(|(s, k)| format!("{s} ({k})"))
+            .collect();
+        parts.push(format!("most common slips: {}", top.join(", ")));
+    }
+    if n > 0 {
+        let mean = rows.iter().map(|r| r.score as f64).sum::<f64>() / n as f64;
+        parts.push(format!("mean score {mean:.1} of {}", rubric.total()));
+    }
+    parts.join("; ")
+}
+
+/// Writes `grades.json`, `grades.csv` and `index.html` into `dir`, each atomically.
+pub fn write_class(dir: &Path, class: &Class) -> Result<()> {
+    ensure_dir(dir)?;
+    let json = serde_json::to_string_pretty(class).map_err(|e| Error::Usage(e.to_string()))?;
+    write_atomic(&dir.join("grades.json"), json.as_bytes())?;
+    write_atomic(&dir.join("grades.csv"), csv(class).as_bytes())?;
+    write_atomic(&dir.join("index.html"), html(class).as_bytes())
+}
+
+/// Reads the `grades.json` a previous run left in `dir`, if any that this version can read.
+pub fn read_previous(dir: &Path) -> Option<Class> {
+    let text = std::fs::read_to_string(dir.join("grades.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn csv(class: &Class) -> String {
+    let mut header: Vec<String> =
+        vec!["name".into(), "status".into(), "score".into(), "max".into()];
+    header.extend(FILES.iter().map(|f| f.to_string()));
+    header.extend(
+        class
+            .rubric
+            .items
+            .iter()
+            .map(|i| format!("{} ({})", i.name, i.points)),
+    );
+    header.extend(
+        ["diagnosis", "warnings", "seconds", "found in", "report"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    let mut out = header
+        .iter()
+        .map(|h| csv_field(h))
+        .collect::<Vec<_>>()
+        .join(",");
+    out.push('\n');
+    for r in &class.rows {
+        let mut fields = vec![
+            r.name.clone(),
+            r.status.clone(),
+            r.score.to_string(),
+            class.max_score.to_string(),
+        ];
+        fields.extend(FILES.iter().map(|f| r.verdict(f).to_string()));
+        fields.extend(r.items.iter().map(|i| i.awarded.to_string()));
+        fields.push(r.diagnosis_lines().join(" | "));
+        fields.push(r.warnings.len().to_string());
+        fields.push(format!("{:.1}", r.seconds));
+        fields.push(r.found.clone().unwrap_or_default());
+        fields.push(r.report.clone().unwrap_or_default());
+        out.push_str(
+            &fields
+                .iter()
+                .map(|f| csv_field(f))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        out.push('\n');
+    }
+    out
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A relative link, each path segment percent-encoded where it holds more than safe characters.
+fn href(path: &str) -> String {
+    path.split('/')
+        .map(|seg| {
+            seg.bytes()
+                .map(|b| {
+                    if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
+                        (b as char).to_string()
+                    } else {
+                        format!("%{b:02X}")
+                    }
+                })
+                .collect::<String>()
+        })
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+fn html(class: &Class) -> String {
+    let mut rows = String::new();
+    for (k, r) in class.rows.iter().enumerate() {
+        let verdicts: String = FILES
+            .iter()
+            .map(|f| {
+                let v = r.verdict(f);
+                format!(
+                    "<td class=\"v {}\" data-file=\"{f}\">{}</td>",
+                    v.replace(' ', "-"),
+                    escape(v)
+                )
+            })
+            .collect();
+        let items: String = r
+            .items
+            .iter()
+            .map(|i| {
+                let why = i
+                    .reason
+                    .as_ref()
+                    .map(|w| format!(": {}", escape(w)))
+                    .unwrap_or_default();
+                format!(
+                    "<li class=\"{}\">{} ({}/{}){why}</li>",
+                    if i.awarded == i.points {
+                        "got"
+                    } else {
+                        "missed"
+                    },
+                    escape(&i.name),
+                    i.awarded,
+                    i.points
+                )
+            })
+            .collect();
+        let diagnosis: String = r
+            .diagnosis_lines()
+            .iter()
+            .map(|d| format!("<li>{}</li>", escape(d)))
+            .collect();
+        let warnings: String = r
+            .warnings
+            .iter()
+            .map(|w| format!("<li>{}</li>", escape(w)))
+            .collect();
+        let link = r
+            .report
+            .as_ref()
+            .map(|p| format!("<a href=\"{}\">report</a>", escape(&href(p))))
+            .unwrap_or_default();
+        let found = r
+            .found
+            .as_ref()
+            .map(|f| format!("<div class=\"found\">files in {}</div>", escape(f)))
+            .unwrap_or_default();
+        rows.push_str(&format!(
+            "<tr class=\"row\" id=\"row-{k}\" data-name=\"{name}\" data-status=\"{status}\" data-score=\"{score}\">\
+             <td class=\"name\">{name}{found}</td><td class=\"status\">{status}</td>\
+             <td class=\"score\">{score}/{max}</td>{verdicts}<td class=\"seconds\">{seconds:.1} s</td><td>{link}</td></tr>\n\
+             <tr class=\"detail\"><td colspan=\"11\"><ul class=\"diagnosis\">{diagnosis}</ul>\
+             <details><summary>rubric</summary><ul class=\"items\">{items}</ul></details>{warn}</td></tr>\n",
+            name = escape(&r.name),
+            status = escape(&r.status),
+            score = r.score,
+            max = class.max_score,
+            seconds = r.seconds,
+            warn = if warnings.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "<details><summary>{} warning{}</summary><ul class=\"warnings\">{warnings}</ul></details>",
+                    r.warnings.len(),
+                    if r.warnings.len() == 1 { "" } else { "s" }
+                )
+            },
+        ));
+    }
+    let head: String = FILES.iter().map(|f| format!("<th>{f}</th>")).collect();
+    let rubric: String = class
+        .rubric
+        .items
+        .iter()
+        .map(|i| {
+            format!(
+                "<li>{} ({} points): {}</li>",
+                escape(&i.name),
+                i.points,
+                escape(&i.requires.join(", "))
+            )
+        })
+        .collect();
+    let dialect = class
+        .dialect
+        .as_ref()
+        .map(|d| format!(", dialect {}", escape(d)))
+        .unwrap_or_default();
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>artrender: class report</title>
+<style>
+body {{ font-family: sans-serif; margin: 1.5em; }}
+table {{ border-collapse: collapse; }}
+td, th {{ border-bottom: 1px solid #ddd; padding: 0.25em 0.5em; text-align: left; vertical-align: top; }}
+tr.detail td {{ border-bottom: 2px solid #999; font-size: 0.9em; }}
+td.v.pass {{ background: #d7f5d7; }} td.v.fail {{ background: #f8d0d0; }}
+td.v.starter {{ background: #f3e6c0; }} td.v.does-not-compile {{ background: #f0b0b0; }}
+td.v.unjudged {{ background: #eee; color: #666; }}
+li.missed {{ color: #900; }} .found {{ font-size: 0.8em; color: #666; }}
+.incomplete {{ color: #b00; font-weight: bold; }}
+</style></head><body>
+<h1>Class report{incomplete}</h1>
+<p id="summary">{summary}</p>
+<p>Seed {seed}, --cases {cases}{dialect}; artrender {version}; scored by {rubric_name} ({max} points).
+{graded} graded in this run, {unchanged} unchanged since the last.</p>
+<table id="grades"><thead><tr><th>name</th><th>status</th><th>score</th>{head}<th>time</th><th></th></tr></thead>
+<tbody>
+{rows}</tbody></table>
+<h2>Rubric</h2><ul id="rubric">{rubric}</ul>
+<script>
+document.body.dataset.rows = document.querySelectorAll('tr.row').length;
+</script>
+</body></html>
+"#,
+        incomplete = if class.complete {
+            ""
+        } else {
+            " <span class=\"incomplete\">INCOMPLETE</span>"
+        },
+        summary = escape(&class.summary),
+        seed = class.seed,
+        cases = class.cases,
+        version = escape(&class.artrender),
+        rubric_name = escape(&class.rubric.name),
+        max = class.max_score,
+        graded = class.graded,
+        unchanged = class.unchanged,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_quotes_what_needs_it() {
+        assert_eq!(csv_field("plain"), "plain");
+        assert_eq!(csv_field("a, b"), "\"a, b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    }
+
+    #[test]
+    fn links_are_percent_encoded_per_segment() {
+        assert_eq!(
+            href("reports/Ana María.zip/index.html"),
+            "reports/Ana%20Mar%C3%ADa.zip/index.html"
+        );
+    }
+}

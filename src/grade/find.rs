@@ -1,0 +1,382 @@
+//! The entries of a submissions folder, the folder inside each that holds the six files, and
+//! archives unpacked safely: never beside the input, nothing outside the destination (no `..`,
+//! no absolute paths, no links), and a bound on the unpacked size and the number of files.
+
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+
+use super::rubric::FILES;
+
+/// The most bytes one archive may unpack to.
+pub const MAX_UNPACKED_BYTES: u64 = 64 << 20;
+/// The most entries one archive may hold.
+pub const MAX_ARCHIVE_ENTRIES: usize = 10_000;
+/// How deep below an entry the six files are looked for.
+const MAX_DEPTH: usize = 8;
+
+/// What kind of entry a submission is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A folder.
+    Folder,
+    /// A `.zip` archive.
+    Zip,
+    /// A `.tar.gz` or `.tgz` archive.
+    TarGz,
+    /// Anything else: a row that says so.
+    Other,
+}
+
+/// One entry of the submissions folder.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    /// The student: the file name without the archive's extension.
+    pub name: String,
+    /// The file name in the submissions folder.
+    pub file_name: String,
+    /// Its path.
+    pub path: PathBuf,
+    /// Its kind.
+    pub kind: Kind,
+}
+
+/// The entries of `dir`, sorted by name; hidden ones (`.name`) are left out.
+pub fn entries(dir: &Path) -> std::io::Result<Vec<Entry>> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir)? {
+        let e = e?;
+        let file_name = e.file_name().to_string_lossy().into_owned();
+        if file_name.starts_with('.') {
+            continue;
+        }
+        let path = e.path();
+        let lower = file_name.to_lowercase();
+        let (kind, name) = if path.is_dir() {
+            (Kind::Folder, file_name.clone())
+        } else if let Some(stem) = strip_suffix_ci(&file_name, &lower, ".zip") {
+            (Kind::Zip, stem)
+        } else if let Some(stem) = strip_suffix_ci(&file_name, &lower, ".tar.gz")
+            .or_else(|| strip_suffix_ci(&file_name, &lower, ".tgz"))
+        {
+            (Kind::TarGz, stem)
+        } else {
+            (Kind::Other, file_name.clone())
+        };
+        out.push(Entry {
+            name,
+            file_name,
+            path,
+            kind,
+        });
+    }
+    out.sort_by(|a, b| a.name.cmp(&b.name).then(a.file_name.cmp(&b.file_name)));
+    Ok(out)
+}
+
+fn strip_suffix_ci(name: &str, lower: &str, suffix: &str) -> Option<String> {
+    lower
+        .ends_with(suffix)
+        .then(|| name[..name.len() - suffix.len()].to_string())
+}
+
+/// The folder under `root` that holds the six files, or why there is none, in one line.
+/// Hidden folders and `__MACOSX` are not searched, nor are links followed.
+pub fn find_shaders(root: &Path) -> Result<PathBuf, String> {
+    let mut found: Vec<(PathBuf, Vec<&str>)> = Vec::new();
+    let mut stack = vec![(root.to_path_buf(), 0usize)];
+    while let Some((dir, depth)) = stack.pop() {
+        let Ok(read) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        let mut held = Vec::new();
+        for e in read.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let Ok(t) = e.file_type() else { continue };
+            if t.is_dir() {
+                if depth < MAX_DEPTH && !name.starts_with('.') && name != "__MACOSX" {
+                    stack.push((e.path(), depth + 1));
+                }
+            } else if t.is_file() {
+                if let Some(f) = FILES.iter().find(|f| **f == name) {
+                    held.push(*f);
+                }
+            }
+        }
+        if !held.is_empty() {
+            held.sort_by_key(|f| FILES.iter().position(|g| g == f));
+            found.push((dir, held));
+        }
+    }
+    let rel = |p: &Path| relative(root, p);
+    let complete: Vec<&PathBuf> = found
+        .iter()
+        .filter(|(_, h)| h.len() == FILES.len())
+        .map(|(p, _)| p)
+        .collect();
+    match complete.len() {
+        1 => return Ok(complete[0].clone()),
+        0 => {}
+        _ => {
+            let mut names: Vec<String> = complete.iter().map(|p| rel(p)).collect();
+            names.sort();
+            return Err(format!(
+                "{} folders hold the six files: {}; a submission must hold one set",
+                names.len(),
+                names.join(" and ")
+            ));
+        }
+    }
+    if found.is_empty() {
+        return Err(format!(
+            "none of the six files ({}) is in it",
+            FILES.join(", ")
+        ));
+    }
+    found.sort_by(|a, b| b.1.len().cmp(&a.1.len()).then(a.0.cmp(&b.0)));
+    let (dir, held) = &found[0];
+    let missing: Vec<&str> = FILES
+        .iter()
+        .filter(|f| !held.contains(f))
+        .copied()
+        .collect();
+    Err(format!(
+        "no folder holds all six files: {} holds {} but not {}",
+        rel(dir),
+        held.join(", "),
+        missing.join(", ")
+    ))
+}
+
+/// `path` relative to `root`, `.` for the root itself.
+pub fn relative(root: &Path, path: &Path) -> String {
+    match path.strip_prefix(root) {
+        Ok(p) if p.as_os_str().is_empty() => ".".into(),
+        Ok(p) => p.display().to_string(),
+        Err(_) => path.display().to_string(),
+    }
+}
+
+/// Unpacks `archive` into `dest` (which must not exist yet: it is made under a temporary name
+/// and renamed into place). Every refusal is one line: `archive is corrupt: ...`, `archive
+/// holds a link: ...`, `archive is too large: ...`.
+pub fn unpack(archive: &Path, kind: Kind, dest: &Path) -> Result<(), String> {
+    let name = dest
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dest.with_file_name(format!(".{name}.partial"));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let _ = std::fs::remove_dir_all(dest);
+    std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
+    let result = match kind {
+        Kind::Zip => unpack_zip(archive, &tmp),
+        Kind::TarGz => unpack_tar_gz(archive, &tmp),
+        _ => Err("not an archive".to_string()),
+    };
+    match result {
+        Ok(()) => std::fs::rename(&tmp, dest).map_err(|e| {
+            let _ = std::fs::remove_dir_all(&tmp);
+            format!("{}: cannot write: {e}", dest.display())
+        }),
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// Checks an archive member's path: relative, never climbing out; returns it.
+fn safe_path(name: &str) -> Result<PathBuf, String> {
+    let path = Path::new(name);
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::Normal(n) => out.push(n),
+            Component::CurDir => {}
+            Component::ParentDir => {
+                return Err(format!(
+                    "archive holds a path that climbs out of its folder: {name}"
+                ))
+            }
+            Component::RootDir | Component::Prefix(_) => {
+                return Err(format!("archive holds an absolute path: {name}"))
+            }
+        }
+    }
+    if name.contains('\\') {
+        // A Windows path (`..\x`, `C:\x`) reads as one name on Unix: refuse what it would be.
+        let parts: Vec<&str> = name.split('\\').collect();
+        if parts.contains(&"..") {
+            return Err(format!(
+                "archive holds a path that climbs out of its folder: {name}"
+            ));
+        }
+        if name.starts_with('\\') || parts[0].ends_with(':') {
+            return Err(format!("archive holds an absolute path: {name}"));
+        }
+    }
+    Ok(out)
+}
+
+/// Adds `size` to the running total, refusing past the bounds.
+fn account(total: &mut u64, count: &mut usize, size: u64) -> Result<(), String> {
+    *count += 1;
+    if *count > MAX_ARCHIVE_ENTRIES {
+        return Err(format!(
+            "archive is too large: more than {MAX_ARCHIVE_ENTRIES} entries"
+        ));
+    }
+    *total = total.saturating_add(size);
+    if *total > MAX_UNPACKED_BYTES {
+        return Err(format!(
+            "archive is too large: it unpacks to more than {} MiB",
+            MAX_UNPACKED_BYTES >> 20
+        ));
+    }
+    Ok(())
+}
+
+/// Writes one member, reading at most what is left of the bound (a member may lie about its
+/// size).
+fn write_member(reader: &mut dyn Read, to: &Path, total: &mut u64) -> Result<(), String> {
+    if let Some(parent) = to.parent() {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("{}: cannot write: {e}", parent.display()))?;
+    }
+    let mut file =
+        std::fs::File::create(to).map_err(|e| format!("{}: cannot write: {e}", to.display()))?;
+    let left = MAX_UNPACKED_BYTES.saturating_sub(*total);
+    let copied = std::io::copy(&mut reader.take(left + 1), &mut file)
+        .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+    *total += copied;
+    if *total > MAX_UNPACKED_BYTES {
+        return Err(format!(
+            "archive is too large: it unpacks to more than {} MiB",
+            MAX_UNPACKED_BYTES >> 20
+        ));
+    }
+    Ok(())
+}
+
+/// An error message as words: the first letter lower case, no trailing full stop.
+fn words(s: &str) -> String {
+    let s = s.trim().trim_end_matches('.');
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) if c.clone().next().is_some_and(|n| n.is_lowercase()) => {
+            f.to_lowercase().chain(c).collect()
+        }
+        _ => s.to_string(),
+    }
+}
+
+fn unpack_zip(archive: &Path, dest: &Path) -> Result<(), String> {
+    let file = std::fs::File::open(archive).map_err(|e| format!("cannot read: {e}"))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+    if zip.len() > MAX_ARCHIVE_ENTRIES {
+        return Err(format!(
+            "archive is too large: {} entries (at most {MAX_ARCHIVE_ENTRIES})",
+            zip.len()
+        ));
+    }
+    let (mut declared, mut count, mut total) = (0u64, 0usize, 0u64);
+    // Every member's path and kind first, so that a refused archive writes nothing.
+    for i in 0..zip.len() {
+        let f = zip
+            .by_index(i)
+            .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+        if f.is_symlink() {
+            return Err(format!("archive holds a link: {}", f.name()));
+        }
+        safe_path(f.name())?;
+        account(&mut declared, &mut count, f.size())?;
+    }
+    for i in 0..zip.len() {
+        let mut f = zip
+            .by_index(i)
+            .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+        let rel = safe_path(f.name())?;
+        let to = dest.join(rel);
+        if f.is_dir() {
+            std::fs::create_dir_all(&to)
+                .map_err(|e| format!("{}: cannot write: {e}", to.display()))?;
+        } else {
+            write_member(&mut f, &to, &mut total)?;
+        }
+    }
+    Ok(())
+}
+
+fn unpack_tar_gz(archive: &Path, dest: &Path) -> Result<(), String> {
+    let open = || -> Result<tar::Archive<flate2::read::GzDecoder<std::fs::File>>, String> {
+        let file = std::fs::File::open(archive).map_err(|e| format!("cannot read: {e}"))?;
+        Ok(tar::Archive::new(flate2::read::GzDecoder::new(file)))
+    };
+    let corrupt = |e: std::io::Error| format!("archive is corrupt: {}", words(&e.to_string()));
+    // First pass: every member's path and kind (refused archives write nothing); the second
+    // writes.
+    for pass in 0..2 {
+        let mut tar = open()?;
+        let (mut count, mut total) = (0usize, 0u64);
+        for member in tar.entries().map_err(corrupt)? {
+            let mut member = member.map_err(corrupt)?;
+            let name = String::from_utf8_lossy(&member.path_bytes()).into_owned();
+            let kind = member.header().entry_type();
+            if kind.is_symlink() || kind.is_hard_link() {
+                return Err(format!("archive holds a link: {name}"));
+            }
+            let rel = safe_path(&name)?;
+            if kind.is_dir() {
+                if pass == 1 {
+                    let to = dest.join(rel);
+                    std::fs::create_dir_all(&to)
+                        .map_err(|e| format!("{}: cannot write: {e}", to.display()))?;
+                }
+                continue;
+            }
+            if !kind.is_file() {
+                return Err(format!(
+                    "archive holds something that is not a file or a folder: {name}"
+                ));
+            }
+            let size = member.header().size().map_err(corrupt)?;
+            if pass == 0 {
+                account(&mut total, &mut count, size)?;
+                // Read through it, so that a corrupt stream is found before anything is written.
+                std::io::copy(
+                    &mut (&mut member).take(MAX_UNPACKED_BYTES),
+                    &mut std::io::sink(),
+                )
+                .map_err(corrupt)?;
+            } else {
+                write_member(&mut member, &dest.join(rel), &mut total)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_that_climb_out_or_are_absolute_are_refused() {
+        assert!(safe_path("alice/shaders/phong.frag").is_ok());
+        assert!(safe_path("./phong.frag").is_ok());
+        assert!(safe_path("../phong.frag")
+            .unwrap_err()
+            .contains("climbs out"));
+        assert!(safe_path("a/../../x").unwrap_err().contains("climbs out"));
+        assert!(safe_path("/etc/passwd").unwrap_err().contains("absolute"));
+        assert!(safe_path("..\\x").unwrap_err().contains("climbs out"));
+        assert!(safe_path("C:\\x").unwrap_err().contains("absolute"));
+    }
+
+    #[test]
+    fn messages_read_as_words() {
+        assert_eq!(words("Invalid gzip header."), "invalid gzip header");
+        assert_eq!(words("EOCD not found"), "EOCD not found");
+    }
+}

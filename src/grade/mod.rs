@@ -1,0 +1,522 @@
+//! `artrender grade`: a whole class of submissions, each verified in a child process of its
+//! own with the same seed, scored by a rubric, and reported as one table (`index.html`,
+//! `grades.csv`, `grades.json`) with a link to each submission's own report.
+//!
+//! The output folder holds `reports/ENTRY/` (each submission's `verify` report, with the child's
+//! `stderr.txt`) and `unpacked/ENTRY/` (archives, unpacked there and never beside the input).
+//! Nothing is written inside the submissions folder. A second run with the same output folder
+//! grades only the submissions whose content hash changed ([`cache`]).
+
+pub mod cache;
+pub mod child;
+pub mod class_report;
+pub mod find;
+pub mod rubric;
+
+use std::collections::VecDeque;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use clap::Args;
+
+use crate::error::{Error, Result};
+use crate::gpu::BackendChoice;
+use crate::stages::{ensure_dir, write_atomic};
+use cache::HashParams;
+use child::ChildJob;
+use class_report::{write_class, Class, Row};
+use find::Kind;
+use rubric::Rubric;
+
+/// `artrender grade`'s options.
+#[derive(Args, Debug)]
+pub struct GradeArgs {
+    /// The submissions: a folder holding one entry per student (a folder with the six files,
+    /// possibly nested, or a .zip or .tar.gz of one).
+    pub submissions: PathBuf,
+    /// The output folder (created if missing; never inside SUBMISSIONS).
+    #[arg(short, long, default_value = "artrender-grades")]
+    pub output: PathBuf,
+    /// Submissions verified at once [default: the cores this machine can run at once].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub jobs: Option<u32>,
+    /// The seed every submission is verified with [default: the previous grading's in the
+    /// output folder, else drawn afresh and printed]. At most 2^53 - 1.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=(1u64 << 53) - 1))]
+    pub seed: Option<u64>,
+    /// The scale of each submission's verification (as `verify --cases`).
+    #[arg(long, default_value_t = DEFAULT_CASES, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub cases: u32,
+    /// Read every submission in this naming (course, course-2018) [default: each its own].
+    #[arg(long)]
+    pub dialect: Option<String>,
+    /// Seconds a submission may take before it is stopped and marked "timed out".
+    #[arg(long, default_value_t = 120, value_parser = clap::value_parser!(u64).range(1..=86_400))]
+    pub timeout: u64,
+    /// A rubric as a TOML file ([[item]] with name, points, file, requires) [default: the
+    /// course's].
+    #[arg(long, value_name = "FILE")]
+    pub rubric: Option<PathBuf>,
+    /// Grade every submission again, changed or not.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the class as one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// GPU backend of every child.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+}
+
+/// `grade`'s default `--cases`: a fifth of `verify`'s, a few seconds a submission on lavapipe;
+/// every slip of the catalogue is still caught (the diagnosis batch does not scale with it).
+pub const DEFAULT_CASES: u32 = 20;
+
+/// A submission waiting for its child.
+struct Pending {
+    index: usize,
+    job: ChildJob,
+}
+
+/// The canonical form of `path`, or of its nearest existing ancestor with the rest appended.
+fn canonical(path: &Path) -> PathBuf {
+    let abs = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(path)
+    };
+    let mut tail = Vec::new();
+    let mut at = abs.as_path();
+    loop {
+        if let Ok(c) = at.canonicalize() {
+            return tail.iter().rev().fold(c, |p, t| p.join(t));
+        }
+        match (at.parent(), at.file_name()) {
+            (Some(parent), Some(name)) => {
+                tail.push(name.to_os_string());
+                at = parent;
+            }
+            _ => return abs,
+        }
+    }
+}
+
+fn backend_name(b: BackendChoice) -> &'static str {
+    match b {
+        BackendChoice::Auto => "auto",
+        BackendChoice::Vulkan => "vulkan",
+        BackendChoice::Gl => "gl",
+    }
+}
+
+/// Grades the class. Fails only for usage or input errors before any grading (exit 2); every
+/// submission's own trouble is its row.
+pub fn run(args: &GradeArgs) -> Result<bool> {
+    let subs = &args.submissions;
+    match std::fs::metadata(subs) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => {
+            return Err(Error::Usage(format!(
+                "{}: is a file, not a folder of submissions",
+                subs.display()
+            )))
+        }
+        Err(source) => {
+            return Err(Error::Read {
+                path: subs.clone(),
+                source,
+            })
+        }
+    }
+    let out = &args.output;
+    if canonical(out).starts_with(canonical(subs)) {
+        return Err(Error::Usage(format!(
+            "{}: the output folder is inside the submissions folder {}, where nothing is written; give another",
+            out.display(),
+            subs.display()
+        )));
+    }
+    if let Some(d) = &args.dialect {
+        crate::glsl::dialect::Dialect::by_name(d).map_err(Error::Usage)?;
+    }
+    let rubric = match &args.rubric {
+        Some(p) => Rubric::from_file(p)?,
+        None => Rubric::course(),
+    };
+    let entries = find::entries(subs).map_err(|source| Error::Read {
+        path: subs.clone(),
+        source,
+    })?;
+    ensure_dir(out)?;
+    let previous = class_report::read_previous(out);
+    let seed = args
+        .seed
+        .or_else(|| previous.as_ref().map(|p| p.seed))
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos() as u64)
+                & ((1 << 53) - 1)
+        });
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let backend = backend_name(args.backend);
+    let params = HashParams {
+        seed,
+        cases: args.cases,
+        dialect: args.dialect.as_deref(),
+        backend,
+    };
+    let timeout = Duration::from_secs(args.timeout);
+    let reuse = |entry: &str, hash: &str| -> Option<Row> {
+        if args.force {
+            return None;
+        }
+        let row = previous
+            .as_ref()?
+            .rows
+            .iter()
+            .find(|r| r.entry == entry && r.hash == hash)?;
+        // A timeout that was shorter than now could end differently; a report deleted since
+        // is made again.
+        let short = row.status == "timed out" && row.timeout < args.timeout;
+        let gone = row.report.as_ref().is_some_and(|r| !out.join(r).exists());
+        (!short && !gone).then(|| row.clone())
+    };
+
+    // Every entry's row, from the cache or to be graded.
+    let mut rows: Vec<Row> = Vec::new();
+    let mut pending: VecDeque<Pending> = VecDeque::new();
+    let mut unchanged = 0;
+    for e in &entries {
+        let bad = |problem: String| {
+            let mut row = Row::not_graded(&e.name, &e.file_name, "bad input", problem.clone());
+            row.hash = cache::of_problem(&problem, &params);
+            row.timeout = args.timeout;
+            row
+        };
+        let root = match e.kind {
+            Kind::Other => {
+                rows.push(bad(
+                    "not a submission: neither a folder nor a .zip or .tar.gz archive".into(),
+                ));
+                continue;
+            }
+            Kind::Folder => e.path.clone(),
+            Kind::Zip | Kind::TarGz => {
+                let hash = cache::of_file(&e.path, &params);
+                if let Some(row) = reuse(&e.file_name, &hash) {
+                    rows.push(row);
+                    unchanged += 1;
+                    continue;
+                }
+                let dest = out.join("unpacked").join(&e.file_name);
+                ensure_dir(&out.join("unpacked"))?;
+                if let Err(problem) = find::unpack(&e.path, e.kind, &dest) {
+                    let mut row = bad(problem);
+                    row.hash = hash;
+                    rows.push(row);
+                    continue;
+                }
+                let mut shaders = match find::find_shaders(&dest) {
+                    Ok(dir) => dir,
+                    Err(problem) => {
+                        let mut row = bad(problem);
+                        row.hash = hash;
+                        rows.push(row);
+                        continue;
+                    }
+                };
+                if shaders.is_relative() {
+                    shaders = canonical(&shaders);
+                }
+                let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
+                row.found = Some(find::relative(&dest, &shaders));
+                row.hash = hash;
+                pending.push_back(Pending {
+                    index: rows.len(),
+                    job: job_for(args, seed, out, &e.file_name, shaders, timeout),
+                });
+                rows.push(row);
+                continue;
+            }
+        };
+        match find::find_shaders(&root) {
+            Err(problem) => {
+                let row = bad(problem);
+                if reuse(&e.file_name, &row.hash).is_some() {
+                    unchanged += 1;
+                }
+                rows.push(row);
+            }
+            Ok(dir) => {
+                let hash = cache::of_shaders(&dir, &params);
+                if let Some(row) = reuse(&e.file_name, &hash) {
+                    rows.push(row);
+                    unchanged += 1;
+                    continue;
+                }
+                let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
+                row.found = Some(find::relative(&root, &dir));
+                row.hash = hash;
+                pending.push_back(Pending {
+                    index: rows.len(),
+                    job: job_for(args, seed, out, &e.file_name, canonical(&dir), timeout),
+                });
+                rows.push(row);
+            }
+        }
+    }
+    let graded = rows.len() - unchanged;
+    let to_run = pending.len();
+    let jobs = jobs.min(to_run.max(1));
+    // Lavapipe's rasterizer threads default to one a core in every child: with several
+    // children at once, share the cores out instead.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let lavapipe_threads = (jobs > 1).then(|| (cores / jobs).max(1));
+    for p in pending.iter_mut() {
+        p.job.lavapipe_threads = lavapipe_threads;
+    }
+    eprintln!(
+        "grading {} submission{} of {} with seed {seed}, --cases {}, {} at once ({} unchanged since the last grading)",
+        to_run,
+        if to_run == 1 { "" } else { "s" },
+        subs.display(),
+        args.cases,
+        jobs,
+        unchanged
+    );
+
+    let mut class = Class {
+        complete: false,
+        artrender: env!("CARGO_PKG_VERSION").into(),
+        submissions: subs.display().to_string(),
+        seed,
+        cases: args.cases,
+        dialect: args.dialect.clone(),
+        max_score: rubric.total(),
+        rubric,
+        graded,
+        unchanged,
+        summary: String::new(),
+        rows: Vec::new(),
+    };
+    let publish = |class: &mut Class, rows: &[Row], complete: bool| -> Result<()> {
+        let mut sorted: Vec<Row> = rows.to_vec();
+        for r in &mut sorted {
+            r.items = class.rubric.score(r);
+            r.score = r.items.iter().map(|i| i.awarded).sum();
+        }
+        sorted.sort_by(|a, b| a.name.cmp(&b.name).then(a.entry.cmp(&b.entry)));
+        class.summary = class_report::summary_line(&sorted, &class.rubric);
+        class.rows = sorted;
+        class.complete = complete;
+        write_class(out, class)
+    };
+    publish(&mut class, &rows, false)?;
+
+    // The children: `jobs` workers take the next submission; results come back here.
+    let queue = Arc::new(Mutex::new(pending));
+    let (tx, rx) = mpsc::channel::<(usize, ChildJob, child::ChildEnd, f64)>();
+    let running = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let mut workers = Vec::new();
+    for _ in 0..jobs {
+        let queue = Arc::clone(&queue);
+        let tx = tx.clone();
+        let running = Arc::clone(&running);
+        workers.push(std::thread::spawn(move || loop {
+            let next = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None);
+            let Some(p) = next else { break };
+            running.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            let start = Instant::now();
+            let end = child::run(&p.job);
+            let secs = start.elapsed().as_secs_f64();
+            running.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
+            if tx.send((p.index, p.job, end, secs)).is_err() {
+                break;
+            }
+        }));
+    }
+    drop(tx);
+    let bar = progress_bar(to_run);
+    let (mut done, mut failed) = (0usize, 0usize);
+    let started = Instant::now();
+    loop {
+        let message = |done: usize, failed: usize| {
+            let run = running.load(std::sync::atomic::Ordering::SeqCst);
+            format!(
+                "{run} running, {failed} failed to run, {} waiting",
+                to_run.saturating_sub(done + run)
+            )
+        };
+        let got = rx.recv_timeout(Duration::from_millis(500));
+        let (index, job, end, secs) = match got {
+            Ok(x) => x,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Some(b) = &bar {
+                    b.set_message(message(done, failed));
+                }
+                continue;
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        };
+        let stderr = match &end {
+            child::ChildEnd::Exited(_, _, e) | child::ChildEnd::Signal(_, e) => e.clone(),
+            _ => String::new(),
+        };
+        let row = &mut rows[index];
+        child::fill_row(row, end, &job);
+        row.seconds = secs;
+        row.timeout = args.timeout;
+        let report_rel = format!("reports/{}/index.html", row.entry);
+        if out.join(&report_rel).exists() {
+            row.report = Some(report_rel);
+            let _ = write_atomic(
+                &out.join("reports").join(&row.entry).join("stderr.txt"),
+                stderr.as_bytes(),
+            );
+        }
+        done += 1;
+        if row.status != "graded" {
+            failed += 1;
+        }
+        let line = format!(
+            "[{done}/{to_run}] {}: {} ({secs:.1} s)",
+            row.name,
+            outcome(row)
+        );
+        match &bar {
+            Some(b) => {
+                b.println(line);
+                b.set_position(done as u64);
+                b.set_message(message(done, failed));
+            }
+            None => eprintln!("{line}"),
+        }
+        publish(&mut class, &rows, false)?;
+    }
+    for w in workers {
+        let _ = w.join();
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    publish(&mut class, &rows, true)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&class).map_err(|e| Error::Usage(e.to_string()))?
+        );
+    } else {
+        print_table(&class);
+    }
+    eprintln!(
+        "{} graded, {} unchanged in {elapsed:.1} s{}; class report in {}",
+        class.graded,
+        class.unchanged,
+        if to_run > 0 {
+            format!(" ({:.1} s a submission)", elapsed / to_run as f64)
+        } else {
+            String::new()
+        },
+        out.join("index.html").display()
+    );
+    Ok(true)
+}
+
+fn job_for(
+    args: &GradeArgs,
+    seed: u64,
+    out: &Path,
+    entry: &str,
+    shaders: PathBuf,
+    timeout: Duration,
+) -> ChildJob {
+    ChildJob {
+        shaders,
+        report: canonical(&out.join("reports").join(entry)),
+        seed,
+        cases: args.cases,
+        dialect: args.dialect.clone(),
+        backend: backend_name(args.backend).into(),
+        timeout,
+        lavapipe_threads: None,
+    }
+}
+
+/// The progress bar, only where stderr is a terminal.
+fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() || total == 0 {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:30} {pos}/{len} done, {msg}; about {eta} left",
+    ) {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(Duration::from_millis(500));
+    Some(bar)
+}
+
+/// A row's outcome in a few words.
+fn outcome(row: &Row) -> String {
+    if let Some(p) = &row.problem {
+        return format!("{}: {p}", row.status);
+    }
+    let failing: Vec<String> = row
+        .files
+        .iter()
+        .filter(|f| f.verdict != "pass")
+        .map(|f| format!("{} {}", f.file, f.verdict))
+        .collect();
+    if failing.is_empty() {
+        "every file passes".into()
+    } else {
+        failing.join(", ")
+    }
+}
+
+fn print_table(class: &Class) {
+    println!("{}", class.summary);
+    let width = class
+        .rows
+        .iter()
+        .map(|r| r.name.chars().count())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    println!(
+        "{:<width$}  {:>7}  {:<10}  {:>8}  files",
+        "name", "score", "status", "time"
+    );
+    for r in &class.rows {
+        println!(
+            "{:<width$}  {:>7}  {:<10}  {:>6.1} s  {}",
+            r.name,
+            format!("{}/{}", r.score, class.max_score),
+            r.status,
+            r.seconds,
+            outcome(r)
+        );
+        if r.problem.is_none() {
+            for line in r.diagnosis_lines() {
+                println!("    {line}");
+            }
+        }
+        let missed: Vec<String> = r
+            .items
+            .iter()
+            .filter(|i| i.awarded < i.points)
+            .map(|i| format!("{} ({})", i.name, i.points))
+            .collect();
+        if !missed.is_empty() && r.problem.is_none() {
+            println!("    not awarded: {}", missed.join("; "));
+        }
+    }
+}
