@@ -209,15 +209,11 @@ fn last_lines(text: &str) -> String {
 }
 
 fn not_graded(row: &mut Row, status: &str, problem: String) {
-    let keep = (
-        row.name.clone(),
-        row.entry.clone(),
-        row.found.clone(),
-        row.report.clone(),
-    );
-    *row = Row::not_graded(&keep.0, &keep.1, status, problem);
-    row.found = keep.2;
-    row.report = keep.3;
+    let mut fresh = Row::not_graded(&row.name, &row.entry, status, problem);
+    fresh.found = row.found.take();
+    fresh.report = row.report.take();
+    fresh.hash = std::mem::take(&mut row.hash);
+    *row = fresh;
 }
 
 /// A child that printed no summary but exited 2: where its error lines name files of the six,

@@ -166,10 +166,9 @@ pub struct Class {
 /// The summary line: how many submissions pass each check and file, and the commonest slips.
 pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
     let n = rows.len();
-    let graded = rows.iter().filter(|r| r.status == "graded").count();
     let all = rows.iter().filter(|r| r.passed).count();
     let mut parts = vec![format!(
-        "{n} submission{}: {graded} graded, {all} pass every check",
+        "{n} submission{}, {all} passing every check",
         if n == 1 { "" } else { "s" }
     )];
     let not_graded: BTreeMap<&str, usize> =

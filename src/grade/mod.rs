@@ -70,9 +70,10 @@ pub struct GradeArgs {
     pub backend: BackendChoice,
 }
 
-/// `grade`'s default `--cases`: a fifth of `verify`'s, a few seconds a submission on lavapipe;
-/// every slip of the catalogue is still caught (the diagnosis batch does not scale with it).
-pub const DEFAULT_CASES: u32 = 20;
+/// `grade`'s default `--cases`: a tenth of `verify`'s, a few seconds a submission on lavapipe.
+/// Every slip of the catalogue is caught and named at this scale (`tests/diagnosis.rs` runs
+/// each variant at `--cases 10`; the diagnostic batch does not scale with it).
+pub const DEFAULT_CASES: u32 = 10;
 
 /// A submission waiting for its child.
 struct Pending {

@@ -7,6 +7,7 @@
 
 #![allow(dead_code, unreachable_pub)]
 
+pub mod class;
 pub mod cli;
 pub mod variants;
 
