@@ -112,11 +112,10 @@ pub fn run(job: &ChildJob) -> ChildEnd {
         }
     };
     let Some(status) = status else {
-        // The whole group: the child and anything it started.
-        // SAFETY: kill(2) with a negative pid signals the process group the child leads; it
-        // touches no memory of this process.
-        unsafe {
-            libc::kill(-(child.id() as i32), libc::SIGKILL);
+        // The whole group: the child and anything it started (the child leads the group).
+        let group = rustix::process::Pid::from_child(&child);
+        if rustix::process::kill_process_group(group, rustix::process::Signal::KILL).is_err() {
+            let _ = child.kill();
         }
         let _ = child.wait();
         let _ = (out.join(), err.join());
@@ -349,4 +348,97 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
         .collect();
     row.checks = checks;
     row.warnings = strings(&s["warnings"]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn job() -> ChildJob {
+        ChildJob {
+            shaders: PathBuf::from("/class/alice/shaders"),
+            report: PathBuf::from("/grades/reports/alice"),
+            seed: 1,
+            cases: 10,
+            dialect: None,
+            backend: "auto".into(),
+            timeout: Duration::from_secs(120),
+            lavapipe_threads: None,
+        }
+    }
+
+    fn row() -> Row {
+        let mut r = Row::not_graded("alice", "alice", "graded", String::new());
+        r.hash = "h".into();
+        r.found = Some("shaders".into());
+        r
+    }
+
+    #[test]
+    fn a_signal_is_a_driver_crash_named_by_its_signal() {
+        let mut r = row();
+        fill_row(
+            &mut r,
+            ChildEnd::Signal(libc::SIGSEGV, String::new()),
+            &job(),
+        );
+        assert_eq!(r.status, "crashed");
+        assert_eq!(
+            r.problem.as_deref(),
+            Some("the GPU driver crashed (segmentation fault, SIGSEGV)")
+        );
+        assert_eq!(
+            (r.hash.as_str(), r.found.as_deref()),
+            ("h", Some("shaders"))
+        );
+        let mut r = row();
+        fill_row(
+            &mut r,
+            ChildEnd::Signal(libc::SIGABRT, "free(): invalid pointer\n".into()),
+            &job(),
+        );
+        assert_eq!(
+            r.problem.as_deref(),
+            Some("the GPU driver crashed (aborted, SIGABRT): free(): invalid pointer")
+        );
+        let mut r = row();
+        fill_row(&mut r, ChildEnd::TimedOut, &job());
+        assert_eq!(
+            (r.status.as_str(), r.problem.as_deref()),
+            ("timed out", Some("timed out after 120 s"))
+        );
+    }
+
+    #[test]
+    fn errors_without_a_summary_give_each_file_its_line() {
+        let stderr =
+            "artrender: /class/alice/shaders/phong.frag:18:14: Unknown function 'normalise'\n\
+                      artrender: /class/alice/shaders/outline.vert:3:1: expected `;`\n";
+        let mut r = row();
+        fill_row(
+            &mut r,
+            ChildEnd::Exited(2, String::new(), stderr.into()),
+            &job(),
+        );
+        assert_eq!(r.status, "graded");
+        assert_eq!(r.verdict("phong.frag"), "does not compile");
+        assert_eq!(r.verdict("outline.vert"), "does not compile");
+        assert_eq!(r.verdict("artsy.frag"), "unjudged");
+        assert_eq!(
+            r.files[1].sentence,
+            "phong.frag:18:14: Unknown function 'normalise'"
+        );
+        let mut r = row();
+        let other = "artrender: no GPU adapter found for Vulkan: install a software one\n";
+        fill_row(
+            &mut r,
+            ChildEnd::Exited(2, String::new(), other.into()),
+            &job(),
+        );
+        assert_eq!(r.status, "error");
+        assert_eq!(
+            r.problem.as_deref(),
+            Some("no GPU adapter found for Vulkan: install a software one")
+        );
+    }
 }
