@@ -2,7 +2,7 @@
 //! levels down, a failing one (the half vector from 1), one that does not compile, the starter's
 //! outline.vert, one that hangs for real (a loop that never ends, stopped by `--timeout`), a
 //! folder without the six files, one with two candidate folders, a good `.zip` in the other
-//! naming, a `.tar.gz` with a `../` path, one with a link, and a corrupt `.zip`. Every row's
+//! naming, a `.tar.gz` with a `../` path, one with a link, a corrupt `.zip` and one that unpacks past 64 MiB. Every row's
 //! verdicts and score are asserted from `grades.json`; nothing is written inside the class
 //! folder; a second run grades nothing, a changed file grades one; the class report opens in
 //! headless Chromium.
@@ -161,6 +161,11 @@ fn build_class(root: &Path) -> PathBuf {
         b"PK\x03\x04 this is not a whole zip archive",
     )
     .unwrap();
+    // 65 MiB of zeros: a 65 KiB archive that unpacks past the bound.
+    std::fs::create_dir_all(scratch.join("jack")).unwrap();
+    std::fs::write(scratch.join("jack/phong.frag"), vec![0u8; 65 << 20]).unwrap();
+    zip_folder(&scratch.join("jack"), &class.join("jack.zip"), "shaders");
+    std::fs::remove_dir_all(scratch.join("jack")).unwrap();
     write_submission(
         &class.join("kim"),
         "course",
@@ -300,7 +305,7 @@ fn grade_a_class() {
     assert_eq!(g["max_score"], 30);
     assert_eq!(
         (g["graded"].as_u64(), g["unchanged"].as_u64()),
-        (Some(11), Some(0))
+        (Some(12), Some(0))
     );
     assert!(stderr.contains("grading 6 submissions"), "{stderr}");
     let names: Vec<&str> = g["rows"]
@@ -311,7 +316,10 @@ fn grade_a_class() {
         .collect();
     assert_eq!(
         names,
-        ["alice", "bob", "carol", "dave", "eve", "frank", "gina", "hank", "henry", "ivan", "kim"],
+        [
+            "alice", "bob", "carol", "dave", "eve", "frank", "gina", "hank", "henry", "ivan",
+            "jack", "kim"
+        ],
         "sorted by name"
     );
 
@@ -402,6 +410,10 @@ fn grade_a_class() {
     );
     bad_input(row(&g, "henry"), "archive holds a link: shaders/notes.txt");
     bad_input(row(&g, "ivan"), "archive is corrupt: ");
+    bad_input(
+        row(&g, "jack"),
+        "archive is too large: it unpacks to more than 64 MiB",
+    );
     assert!(
         !out.join("unpacked/gina.tar.gz").exists(),
         "a refused archive leaves nothing"
@@ -410,12 +422,12 @@ fn grade_a_class() {
 
     let summary = g["summary"].as_str().unwrap();
     assert!(
-        summary.starts_with("11 submissions, 2 passing every check; 5 bad input, 1 timed out; passing: phong.vert 4, phong.frag 3,"),
+        summary.starts_with("12 submissions, 2 passing every check; 6 bad input, 1 timed out; passing: phong.vert 4, phong.frag 3,"),
         "{summary}"
     );
     assert!(summary.contains("half-vector-from-one (1)"), "{summary}");
     let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 12, "{csv}");
+    assert_eq!(csv.lines().count(), 13, "{csv}");
     assert!(
         csv.lines()
             .nth(1)
@@ -426,22 +438,22 @@ fn grade_a_class() {
 
     // The class report in a browser: every row, the diagnosis, the links.
     let dom = dom_of(&out.join("index.html"), &root.join("profile"));
-    assert!(dom.contains("data-rows=\"11\""), "{dom}");
+    assert!(dom.contains("data-rows=\"12\""), "{dom}");
     assert!(dom.contains("the half vector adds 1 where it should add l"));
     assert!(dom.contains("href=\"reports/alice/index.html\""));
     assert!(dom.contains("timed out after 45 s"));
-    assert!(dom.contains("11 submissions, 2 passing every check"));
+    assert!(dom.contains("12 submissions, 2 passing every check"));
 
     // Again, without the seed: the previous grading's is taken, and nothing changed.
     let again = grade(&[&[c][..], &common[..]].concat());
     let g2 = parse(&again);
     assert_eq!(
         (g2["graded"].as_u64(), g2["unchanged"].as_u64()),
-        (Some(0), Some(11))
+        (Some(0), Some(12))
     );
     assert_eq!(g2["seed"], 7);
     assert_eq!(g2["rows"], g["rows"]);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("0 graded, 11 unchanged"));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("0 graded, 12 unchanged"));
 
     // Another rubric scores the same rows again, without grading.
     let rubric = root.join("rubric.toml");
@@ -460,7 +472,7 @@ fn grade_a_class() {
     let g4 = parse(&grade(&[&[c][..], &common[..]].concat()));
     assert_eq!(
         (g4["graded"].as_u64(), g4["unchanged"].as_u64()),
-        (Some(1), Some(10))
+        (Some(1), Some(11))
     );
     all_pass(row(&g4, "bob"));
     assert_eq!(row(&g4, "alice"), row(&g, "alice"));
