@@ -26,7 +26,14 @@ use serde_json::Value;
 const TIMEOUT: &str = "45";
 
 fn grade(args: &[&str]) -> Output {
+    grade_in(&std::env::temp_dir(), args)
+}
+
+/// `artrender grade ARGS` run in the folder `cwd` (the class run gives relative paths, as a
+/// grader at a terminal would).
+fn grade_in(cwd: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_artrender"))
+        .current_dir(cwd)
         .arg("grade")
         .args(args)
         .output()
@@ -274,7 +281,7 @@ fn grade_a_class() {
     let class = build_class(&root);
     let out = root.join("grades");
     let before = tree(&class);
-    let (c, o) = (class.to_str().unwrap(), out.to_str().unwrap());
+    let (c, o) = ("class", "grades");
     let common = [
         "-o",
         o,
@@ -288,7 +295,7 @@ fn grade_a_class() {
     ];
     let mut first = vec![c, "--seed", "7"];
     first.extend(common);
-    let ran = grade(&first);
+    let ran = grade_in(&root, &first);
     let stderr = String::from_utf8_lossy(&ran.stderr).into_owned();
     eprintln!("{stderr}");
     let g = parse(&ran);
@@ -445,7 +452,7 @@ fn grade_a_class() {
     assert!(dom.contains("12 submissions, 2 passing every check"));
 
     // Again, without the seed: the previous grading's is taken, and nothing changed.
-    let again = grade(&[&[c][..], &common[..]].concat());
+    let again = grade_in(&root, &[&[c][..], &common[..]].concat());
     let g2 = parse(&again);
     assert_eq!(
         (g2["graded"].as_u64(), g2["unchanged"].as_u64()),
@@ -460,7 +467,7 @@ fn grade_a_class() {
     std::fs::write(&rubric, "[[item]]\nname = \"The half vector\"\npoints = 4\nfile = \"phong.frag\"\nrequires = [\"phong.frag is not does not compile\", \"phong.frag has no slip half-vector-from-one\"]\n").unwrap();
     let mut with_rubric = vec![c, "--rubric", rubric.to_str().unwrap()];
     with_rubric.extend(common);
-    let g3 = parse(&grade(&with_rubric));
+    let g3 = parse(&grade_in(&root, &with_rubric));
     assert_eq!(g3["graded"], 0);
     assert_eq!(g3["max_score"], 4);
     assert_eq!(row(&g3, "alice")["score"], 4);
@@ -469,7 +476,7 @@ fn grade_a_class() {
 
     // Bob mends his file: only he is graded again.
     write_submission(&class.join("bob"), "course", None);
-    let g4 = parse(&grade(&[&[c][..], &common[..]].concat()));
+    let g4 = parse(&grade_in(&root, &[&[c][..], &common[..]].concat()));
     assert_eq!(
         (g4["graded"].as_u64(), g4["unchanged"].as_u64()),
         (Some(1), Some(11))

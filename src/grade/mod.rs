@@ -223,7 +223,7 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
                     rows.push(row);
                     continue;
                 }
-                let mut shaders = match find::find_shaders(&dest) {
+                let shaders = match find::find_shaders(&dest) {
                     Ok(dir) => dir,
                     Err(problem) => {
                         let mut row = bad(problem);
@@ -232,15 +232,12 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
                         continue;
                     }
                 };
-                if shaders.is_relative() {
-                    shaders = canonical(&shaders);
-                }
                 let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
                 row.found = Some(find::relative(&dest, &shaders));
                 row.hash = hash;
                 pending.push_back(Pending {
                     index: rows.len(),
-                    job: job_for(args, seed, out, &e.file_name, shaders, timeout),
+                    job: job_for(args, seed, out, &e.file_name, canonical(&shaders), timeout),
                 });
                 rows.push(row);
                 continue;
