@@ -429,7 +429,7 @@ fn grade_a_class() {
 
     let summary = g["summary"].as_str().unwrap();
     assert!(
-        summary.starts_with("12 submissions, 2 passing every check; 6 bad input, 1 timed out; passing: phong.vert 4, phong.frag 3,"),
+        summary.starts_with("12 submissions, 2 passing every check; 6 bad input, 1 timed out; passing: phong.vert 4, phong.frag 3, artsy.vert 5, artsy.frag 5, outline.vert 4, outline.frag 2; checks passed: shading-kernel 3, fragments 3, edges 4, frames 2;"),
         "{summary}"
     );
     assert!(summary.contains("half-vector-from-one (1)"), "{summary}");

@@ -195,6 +195,17 @@ pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
         })
         .collect();
     parts.push(format!("passing: {}", files.join(", ")));
+    let checks: Vec<String> = super::rubric::CHECKS
+        .iter()
+        .map(|c| {
+            let k = rows
+                .iter()
+                .filter(|r| r.checks.iter().any(|k| k.name == *c && k.passed))
+                .count();
+            format!("{c} {k}")
+        })
+        .collect();
+    parts.push(format!("checks passed: {}", checks.join(", ")));
     let mut slips: BTreeMap<&str, usize> = BTreeMap::new();
     for r in rows {
         for f in &r.files {
