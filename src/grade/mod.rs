@@ -458,6 +458,7 @@ fn progress_bar(total: usize) -> Option<indicatif::ProgressBar> {
     ) {
         bar.set_style(style);
     }
+    bar.set_message(format!("0 running, 0 failed to run, {total} waiting"));
     bar.enable_steady_tick(Duration::from_millis(500));
     Some(bar)
 }
