@@ -7,7 +7,9 @@
 
 #![allow(dead_code, unreachable_pub)]
 
+pub mod class;
 pub mod cli;
+pub mod variants;
 
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::{adapters, BackendChoice, Gpu};
