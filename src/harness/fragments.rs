@@ -25,12 +25,13 @@ pub struct PixelMismatch {
 pub struct FrameCheck {
     /// Pixels a fragment was written to.
     pub covered: usize,
-    /// Failures.
+    /// The first failing pixel (in row order), if any: a failing frame is shrunk, and each
+    /// step needs only whether it still fails and where first.
     pub mismatches: Vec<PixelMismatch>,
 }
 
-/// Checks every covered pixel of a captured frame. Only the colour of `style` is judged:
-/// the captured frame has no intermediates.
+/// Checks every covered pixel of a captured frame up to the first that fails. Only the colour
+/// of `style` is judged: the captured frame has no intermediates.
 pub fn check_frame(
     frame: &CapturedFrame,
     style: Style,
@@ -71,21 +72,18 @@ pub fn check_frame(
         });
     }
     let judge = ShadingJudge::new(diffuse, specular, sub_texel_bits).observing(observed);
-    // Every failure, each found by the batch judge from the one after the last.
+    // The first failure of each thread's share; the lowest of them is the frame's first.
     let failures = super::par_chunks(&cases, 4, 4096, |offset, chunk| {
-        let mut found = Vec::new();
-        let mut at = 0;
-        while let Some((i, m)) = judge.first_failure(&chunk[at..], &results[offset + at..]) {
-            found.push((offset + at + i, m));
-            at += i + 1;
-        }
-        found
+        judge
+            .first_failure(chunk, &results[offset..offset + chunk.len()])
+            .map(|(i, m)| (offset + i, m))
     });
     FrameCheck {
         covered: cases.len(),
         mismatches: failures
             .into_iter()
             .flatten()
+            .take(1)
             .map(|(k, mismatch)| PixelMismatch {
                 x: pixels[k] % frame.width,
                 y: pixels[k] / frame.width,
