@@ -175,7 +175,7 @@ fn frame_filter_changes_no_verdict(gpu: &Gpu) {
                             rng = rng
                                 .wrapping_mul(6364136223846793005)
                                 .wrapping_add(1442695040888963407);
-                            if (rng >> 33) % 10 == 0 {
+                            if (rng >> 33).is_multiple_of(10) {
                                 let c = ((rng >> 40) % 3) as usize;
                                 let by = 1 + ((rng >> 45) % 8) as u8;
                                 p.0[c] = if rng >> 63 == 0 {
