@@ -7,6 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
+use artrender::gpu::shaders::ShaderFile;
 use common::cli::{artrender, backends, edit_file, temp_dir, verify};
 
 /// Asserts exit code 2 and that stderr holds `needle`, with no panic.
@@ -74,7 +75,7 @@ fn a_shader_folder_without_wgsl_files_is_refused() {
         &format!(
             "{}: no .wgsl file of the shader interface in this folder (expected one or more of \
              common.wgsl, blinn_phong.wgsl, ramp.wgsl, silhouette.wgsl, surface.wgsl, unlit.wgsl, \
-             phong.wgsl, artsy.wgsl, outline.wgsl, capture.wgsl, outline_capture.wgsl, kernels.wgsl)",
+             phong.wgsl, artsy.wgsl, outline.wgsl, capture.wgsl, outline_capture.wgsl, counter.wgsl, kernels.wgsl)",
             empty.display()
         ),
     );
@@ -137,7 +138,8 @@ fn the_summary_names_whose_shader_files_ran_and_which_were_not_read() {
         let yours = shaders.join("ramp.wgsl").display().to_string();
         assert_eq!(files["yours"], serde_json::json!([yours]), "{s}");
         let built_in = files["built_in"].as_array().unwrap();
-        assert_eq!(built_in.len(), 11, "{s}");
+        // Every file of the interface but the one given.
+        assert_eq!(built_in.len(), ShaderFile::ALL.len() - 1, "{s}");
         assert!(!built_in.iter().any(|f| f == "ramp.wgsl"), "{s}");
         assert_eq!(files["ignored"].as_array().unwrap().len(), 2, "{s}");
         assert!(stderr.contains("shader files: yours: "), "{stderr}");
