@@ -252,25 +252,15 @@ impl Kernels {
         first: u32,
         count: usize,
     ) -> Result<Vec<ShadingCase>> {
-        let batch = max_batch(&self.gpu, size_of::<ShadingCase>()).max(1);
-        let mut out = Vec::with_capacity(count);
-        for at in (0..count).step_by(batch) {
-            let n = batch.min(count - at);
-            let bytes = self.dispatch_counter(
-                &self.counter_cases,
-                &self.cases_layout,
-                CounterBatch {
-                    key,
-                    first: first.wrapping_add(at as u32),
-                    count: n as u32,
-                },
-                6,
-                size_of::<ShadingCase>(),
-                None,
-            )?;
-            out.extend_from_slice(&bytemuck::pod_collect_to_vec::<u8, ShadingCase>(&bytes));
-        }
-        Ok(out)
+        self.counter_batches(
+            &self.counter_cases,
+            &self.cases_layout,
+            key,
+            first,
+            count,
+            6,
+            None,
+        )
     }
 
     /// Runs `k_shading_counter` on the cases `first .. first + count` of the stream `key`,
@@ -286,23 +276,47 @@ impl Kernels {
         let d = ramp_texture(&self.gpu, diffuse);
         let s = ramp_texture(&self.gpu, specular);
         let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
-        let batch = max_batch(&self.gpu, size_of::<ShadingResult>()).max(1);
+        self.counter_batches(
+            &self.shading_counter,
+            &self.counter_layout,
+            key,
+            first,
+            count,
+            2,
+            Some(&ramps),
+        )
+    }
+
+    /// Records `T` of the cases `first .. first + count` of the stream `key` from a counter
+    /// kernel writing them at `output_binding`, in as many dispatches as the device needs.
+    #[allow(clippy::too_many_arguments)]
+    fn counter_batches<T: bytemuck::Pod>(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        layout: &wgpu::BindGroupLayout,
+        key: Key,
+        first: u32,
+        count: usize,
+        output_binding: u32,
+        group1: Option<&wgpu::BindGroup>,
+    ) -> Result<Vec<T>> {
+        let batch = max_batch(&self.gpu, size_of::<T>()).max(1);
         let mut out = Vec::with_capacity(count);
         for at in (0..count).step_by(batch) {
-            let n = batch.min(count - at);
+            let batch = CounterBatch {
+                key,
+                first: first.wrapping_add(at as u32),
+                count: batch.min(count - at) as u32,
+            };
             let bytes = self.dispatch_counter(
-                &self.shading_counter,
-                &self.counter_layout,
-                CounterBatch {
-                    key,
-                    first: first.wrapping_add(at as u32),
-                    count: n as u32,
-                },
-                2,
-                size_of::<ShadingResult>(),
-                Some(&ramps),
+                pipeline,
+                layout,
+                batch,
+                output_binding,
+                size_of::<T>(),
+                group1,
             )?;
-            out.extend_from_slice(&bytemuck::pod_collect_to_vec::<u8, ShadingResult>(&bytes));
+            out.extend_from_slice(&bytemuck::pod_collect_to_vec::<u8, T>(&bytes));
         }
         Ok(out)
     }
