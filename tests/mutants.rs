@@ -63,11 +63,13 @@ fn unnormalised_normal(gpu: &Gpu) {
         "let n = normalize(normal_eye);",
         "let n = normal_eye;",
     );
+    // The first wrong value is n·l, scaled by the normal's length; or, in a case where n·l is
+    // so near 0 that the scaled value stays inside its bounds, h·n. Either names the function.
     shading_mutant(
         gpu,
         "unnormalised",
         s.clone(),
-        "lighting_terms (blinn_phong.wgsl): n·l",
+        "lighting_terms (blinn_phong.wgsl): ",
     );
     // The real fragment stage is caught per pixel too.
     let renderer = Renderer::new(gpu, &s).expect("pipelines");
