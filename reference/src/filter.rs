@@ -17,7 +17,8 @@
 //!   3 ULP), exp2 by 3 + 2|y| ULP of its result, for every x in h·n's set: from x^s ± the
 //!   lower of the two sides, `x^s · (1 − e^(−t)(1 − ε))` with t = ln2·s·(a + r/(x ln 2))
 //!   for an x-set of radius r around x, ε = (3 + 2|y|)·2⁻²⁴ (an ULP is at least 2⁻²⁴ of
-//!   the value). (1 − e^(−t) ≥ t − t²/2 keeps transcendentals out of the radius.)
+//!   the value). (1 − e^(−t) ≥ t − t²/2 keeps transcendentals out of the radius.) x^s itself
+//!   comes from [`pow_pos`], an f64 evaluation whose error bound [`pow_error`] is taken off.
 //! - a filtered lookup: the exact bilinear value at the coordinate ± 1/255 (one unit of the
 //!   8-bit format).
 //! - a colour Σ of products with non-negative factors: the exact sum ± γ₄·Σ|terms| for every
@@ -34,8 +35,10 @@
 //! The argument is checked, not only made: `shading::tests` set each output of millions of
 //! random and adversarial samples at and beside both radii and both interval ends and require
 //! the filtered judge to give the full analysis's verdict every time.
-
-use glam::Vec3;
+//!
+//! **Lanes.** [`shading_inner_lanes`] takes `N` independent samples and computes each stage
+//! for all of them in turn, branch-free, so that the judge's four-lane copy fills vector
+//! registers; every lane is bit for bit [`shading_inner`] of its sample (a test checks that).
 
 use crate::interval::{F32_UNIT_ROUNDOFF, LOG2_ABS_ERROR};
 use crate::ramp::Ramp;
@@ -63,11 +66,38 @@ impl Inner {
     }
 }
 
+/// [`Inner`] of `N` samples at once: output `k` of lane `i` is `point[k][i] ± radius[k][i]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InnerLanes<const N: usize> {
+    /// The point of each output, lane by lane.
+    pub point: [[f64; N]; OUTPUTS],
+    /// The radius of each output, lane by lane (negative: none).
+    pub radius: [[f64; N]; OUTPUTS],
+}
+
+impl<const N: usize> InnerLanes<N> {
+    /// Lane `i` as one sample's [`Inner`].
+    pub fn lane(&self, i: usize) -> Inner {
+        Inner {
+            point: std::array::from_fn(|k| self.point[k][i]),
+            radius: std::array::from_fn(|k| self.radius[k][i]),
+        }
+    }
+
+    /// Whether each lane's `values[i]` lies within output `k`'s radius of its point.
+    #[inline(always)]
+    pub fn accepts(&self, k: usize, values: [f32; N]) -> [bool; N] {
+        std::array::from_fn(|i| {
+            (f64::from(values[i]) - self.point[k][i]).abs() <= self.radius[k][i]
+        })
+    }
+}
+
 /// The least h·n (less its radius) the specular rule takes: far above f32's denormals.
 const SMALLEST_BASE: f64 = 1.0 / (1u64 << 60) as f64;
 
 /// The least specular intensity the relative rule takes: the point and its radius stay normal
-/// f32s, where the CPU's powf is within 1 ULP.
+/// f32s.
 const SMALLEST_POINT: f64 = 1.0 / (1u128 << 120) as f64;
 
 /// Below this the specular intensity is one a GPU may flush to 0 (the analysis allows 2⁻¹²⁶
@@ -88,36 +118,100 @@ fn cut(radius: f64, magnitude: f64) -> f64 {
     radius * (1.0 - REL) - ABS * magnitude
 }
 
-/// The exact dot product of two f32 vectors (products exact in f64, the two sums within 2⁻⁵²
-/// of Σ|aᵢbᵢ|) and Σ|aᵢbᵢ|.
+/// `x^s` for `x` in [2⁻⁶¹, 2] and `s` in [1, 2¹⁶], in f64 arithmetic alone (no library call,
+/// no branch, so that lanes of it share vector registers), within [`pow_error`] of the
+/// exact value relative to it. Other arguments give some finite or NaN value, never a trap.
+///
+/// log2 x = e + log2 m with m in [√½, √2], and log2 m = (2/ln 2)·atanh z with
+/// z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its odd series to z¹⁵: the rest is below
+/// |z|¹⁷/(17(1 − z²)) < 6·10⁻¹⁵, 1.7·10⁻¹⁴ of log2 once scaled. exp2 y = 2ᵏ·e^(f ln 2) with
+/// k = y rounded to an integer, |f| ≤ ½, by Taylor's series to the 11th power: the rest is
+/// below 0.347¹²/12!·e^0.347 < 9·10⁻¹⁵ of the value. y = s·log2 x is clamped to ±1000, far
+/// outside the range the callers use.
 #[inline(always)]
-fn dot64(a: Vec3, b: Vec3) -> (f64, f64) {
-    let p = [
-        f64::from(a.x) * f64::from(b.x),
-        f64::from(a.y) * f64::from(b.y),
-        f64::from(a.z) * f64::from(b.z),
+pub fn pow_pos(x: f64, s: f64) -> f64 {
+    pow_pos_lanes([x], [s])[0]
+}
+
+/// [`pow_pos`] of `N` pairs, each step for every lane in turn.
+#[inline(always)]
+pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
+    const MANTISSA: u64 = (1 << 52) - 1;
+    const ONE: u64 = 1023 << 52;
+    const LOG2_SERIES: [f64; 7] = [
+        1.0 / 13.0,
+        1.0 / 11.0,
+        1.0 / 9.0,
+        1.0 / 7.0,
+        1.0 / 5.0,
+        1.0 / 3.0,
+        1.0,
     ];
-    (p[0] + p[1] + p[2], p[0].abs() + p[1].abs() + p[2].abs())
+    const EXP_SERIES: [f64; 11] = [
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        1.0 / 2.0,
+        1.0,
+        1.0,
+    ];
+    let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; N] { std::array::from_fn(f) };
+    // The exponent e and the mantissa m in [1, 2); then m in [√½, √2).
+    let bits = x.map(f64::to_bits);
+    let m = lanes(&|i| f64::from_bits((bits[i] & MANTISSA) | ONE));
+    let high = m.map(|m| m > std::f64::consts::SQRT_2);
+    let m = lanes(&|i| if high[i] { 0.5 * m[i] } else { m[i] });
+    // The exponent as an f64, exactly: its 11 bits in the mantissa of 2⁵².
+    const TWO_POW_52: f64 = (1u64 << 52) as f64;
+    let e = lanes(&|i| {
+        let biased = f64::from_bits(((bits[i] >> 52) & 0x7ff) | TWO_POW_52.to_bits()) - TWO_POW_52;
+        biased - 1023.0 + if high[i] { 1.0 } else { 0.0 }
+    });
+    let z = lanes(&|i| (m[i] - 1.0) / (m[i] + 1.0));
+    let z2 = lanes(&|i| z[i] * z[i]);
+    let mut series = [1.0 / 15.0; N];
+    for c in LOG2_SERIES {
+        for i in 0..N {
+            series[i] = series[i] * z2[i] + c;
+        }
+    }
+    let y = lanes(&|i| {
+        let log2 = e[i] + (2.0 / std::f64::consts::LN_2) * z[i] * series[i];
+        (s[i] * log2).clamp(-1000.0, 1000.0)
+    });
+    let k = y.map(f64::round_ties_even);
+    let g = lanes(&|i| (y[i] - k[i]) * std::f64::consts::LN_2);
+    let mut p = [1.0 / 39_916_800.0; N];
+    for c in EXP_SERIES {
+        for i in 0..N {
+            p[i] = p[i] * g[i] + c;
+        }
+    }
+    // 2^k as two factors, each a normal f64 for |k| ≤ 1000: 2^j from the bits of j + 1023
+    // placed in the exponent, by adding 2⁵² to it as an f64 (exact) and shifting.
+    let scale = |j: f64| f64::from_bits(((j + 1023.0 + TWO_POW_52).to_bits() & 0x7ff) << 52);
+    let half = lanes(&|i| (0.5 * k[i]).round_ties_even());
+    lanes(&|i| p[i] * scale(half[i]) * scale(k[i] - half[i]))
 }
 
-/// The CPU's `normalize`: x · (1/√(x·x)) in f32 (glam's), an allowed evaluation.
+/// A bound on [`pow_pos`]'s error relative to the exact x^s, for x in [2^e, 2^(e+1)):
+/// 2⁻⁴⁰·(1 + s·(|e| + 2)). The error of y = s·log2 x is below s·(1.7·10⁻¹⁴ + 12 roundings of
+/// 2⁻⁵³ of |log2 x| ≤ |e| + 1) and moves the value by ln 2 of it; exp2's own part is below
+/// 2·10⁻¹⁴. The bound is over fifty times that (a test compares `pow_pos` with the library's
+/// `pow` on millions of arguments).
 #[inline(always)]
-fn unit(v: Vec3) -> Vec3 {
-    v * (1.0 / v.dot(v).sqrt())
+pub fn pow_error(s: f64, e: f64) -> f64 {
+    const TWO_POW_MINUS_40: f64 = 1.0 / (1u64 << 40) as f64;
+    TWO_POW_MINUS_40 * (1.0 + s * (e.abs() + 2.0))
 }
 
-/// The exact bilinear lookup of `ramp` at coordinate `u` (clamped at the edges), per channel.
-#[inline(always)]
-fn lookup(ramp: &Ramp, u: f64) -> [f64; 3] {
-    let x = u * ramp.width() as f64 - 0.5;
-    let left = x.floor();
-    let w = x - left;
-    let (a, b) = (ramp.bytes(left as i64), ramp.bytes(left as i64 + 1));
-    std::array::from_fn(|c| (f64::from(a[c]) * (1.0 - w) + f64::from(b[c]) * w) / 255.0)
-}
-
-/// The inner bounds of one sample's outputs (preconditions as for the lighting terms).
-/// Inlined, so that the judge's AVX2 copy compiles it for AVX2 too.
+/// The inner bounds of one sample's outputs (preconditions as for the lighting terms):
+/// [`shading_inner_lanes`] of one lane.
 #[inline(always)]
 pub fn shading_inner(
     position_eye: [f32; 3],
@@ -127,107 +221,304 @@ pub fn shading_inner(
     diffuse_ramp: &Ramp,
     specular_ramp: &Ramp,
 ) -> Inner {
-    let p = Vec3::from_array(position_eye);
-    let n = unit(Vec3::from_array(normal_eye));
-    let l = unit(Vec3::from_array(light_eye) - p);
-    let v = unit(-p);
-    let h = unit(l + v);
-    let mut point = [0.0; OUTPUTS];
-    let mut radius = [-1.0; OUTPUTS];
+    shading_inner_lanes(
+        [position_eye],
+        [normal_eye],
+        [light_eye],
+        [m],
+        diffuse_ramp,
+        specular_ramp,
+    )
+    .lane(0)
+}
+
+/// The inner bounds of `N` samples' outputs, lane `i` from the sample of index `i` of each
+/// argument. Each step runs for every lane in turn, without branches, so that the compiler
+/// packs the lanes into vector registers. Inlined, so that the judge's AVX2 copy compiles it
+/// for AVX2 too.
+#[inline(always)]
+pub fn shading_inner_lanes<const N: usize>(
+    position_eye: [[f32; 3]; N],
+    normal_eye: [[f32; 3]; N],
+    light_eye: [[f32; 3]; N],
+    m: [&Shading; N],
+    diffuse_ramp: &Ramp,
+    specular_ramp: &Ramp,
+) -> InnerLanes<N> {
+    use std::array::from_fn;
+    let mut point = [[0.0; N]; OUTPUTS];
+    let mut radius = [[-1.0; N]; OUTPUTS];
     // n·l and h·n: the dot products' own allowance about the exact dot of the CPU's vectors.
+    let p = soa(position_eye);
+    let n = unit(soa(normal_eye));
+    let l = unit(from_fn(|c| from_fn(|i| light_eye[i][c] - p[c][i])));
+    let v = unit(p.map(|x| x.map(|x| -x)));
+    let h = unit(from_fn(|c| from_fn(|i| l[c][i] + v[c][i])));
     let (nl, nl_abs) = dot64(n, l);
     let (hn, hn_abs) = dot64(h, n);
-    let r_nl = cut(gamma(3.0) * nl_abs, nl_abs);
-    let r_hn = cut(gamma(3.0) * hn_abs, hn_abs);
+    let r_nl: [f64; N] = from_fn(|i| cut(gamma(3.0) * nl_abs[i], nl_abs[i]));
+    let r_hn: [f64; N] = from_fn(|i| cut(gamma(3.0) * hn_abs[i], hn_abs[i]));
     (point[0], radius[0]) = (nl, r_nl);
     (point[1], radius[1]) = (hn, r_hn);
     // The specular intensity (and the specular ramp coordinate, the same function), for h·n
     // clearly positive. An f32 step of x moves x^s by about s·2⁻²³ of it, less than the band
     // 2·s·a·ln2 of log2's allowance (a ≥ 2⁻²¹ on [0.5, 2]; below 0.5, a = 3 ULP of
-    // |log2 x| ≥ 1 is at least 3·2⁻²⁴ · |log2 x|), so the set is an interval.
-    let s = f64::from(m.shininess);
-    let spec = if hn - r_hn > SMALLEST_BASE && s.is_finite() && s >= 1.0 {
-        // The anchor: x^s at the f32 nearest the exact h·n, itself in h·n's set; x's set
-        // about it still has radius r.
-        let x = hn as f32;
-        let r = r_hn - (f64::from(x) - hn).abs();
-        // The CPU's powf is within 1 ULP (2⁻²³ of the value): taken off the radius below.
-        let value = f64::from(x.powf(m.shininess));
-        // |log2 x| from below without a logarithm: x < 2^(e+1) for x's binary exponent e.
-        let exponent = ((x.to_bits() >> 23) & 0xff) as i32 - 127;
-        let log2_below = f64::from(-exponent - 1).max(0.0);
-        let x = f64::from(x);
+    // |log2 x| ≥ 1 is at least 3·2⁻²⁴ · |log2 x|), so the set is an interval. Every lane is
+    // computed; `has_spec` says where the rule applies.
+    let s: [f64; N] = from_fn(|i| f64::from(m[i].shininess));
+    // The anchor: x^s at the f32 nearest the exact h·n, itself in h·n's set; x's set about it
+    // still has radius r.
+    let anchor: [f32; N] = hn.map(|x| x as f32);
+    let x = anchor.map(f64::from);
+    let value = pow_pos_lanes(x, s);
+    // |log2 x| from below without a logarithm: x < 2^(e+1) for x's binary exponent e.
+    let exponent: [f64; N] = anchor.map(|x| f64::from(((x.to_bits() >> 23) & 0xff) as i32 - 127));
+    let log2_below = exponent.map(|e| (-e - 1.0).max(0.0));
+    let rel: [f64; N] = from_fn(|i| {
+        let (s, x) = (s[i], x[i]);
+        let r = r_hn[i] - (x - hn[i]).abs();
         let a = if (0.5..=2.0).contains(&x) {
             LOG2_ABS_ERROR
         } else {
-            3.0 * F32_UNIT_ROUNDOFF * log2_below
+            3.0 * F32_UNIT_ROUNDOFF * log2_below[i]
         };
         let t = (std::f64::consts::LN_2 * s * a + s * r / x).min(1.0);
-        let eps = (3.0 + 2.0 * s * log2_below) * F32_UNIT_ROUNDOFF;
-        let rel = (t - 0.5 * t * t) + eps * (1.0 - t) - 2.0 * F32_UNIT_ROUNDOFF;
-        if value > SMALLEST_POINT && rel > 0.0 {
-            Some((value, cut(value * rel, value)))
-        } else if value < FLUSHED * (1.0 - 1e-6) {
-            // x^s below 2⁻¹²⁷ (powf is within 2⁻¹⁴⁹ there): the ball [0, 2⁻¹²⁷].
-            Some((0.5 * FLUSHED, 0.5 * FLUSHED))
-        } else {
-            None
-        }
-    } else {
-        None
-    };
+        let eps = (3.0 + 2.0 * s * log2_below[i]) * F32_UNIT_ROUNDOFF;
+        (t - 0.5 * t * t) + eps * (1.0 - t) - pow_error(s, exponent[i])
+    });
+    let applies: [bool; N] =
+        from_fn(|i| hn[i] - r_hn[i] > SMALLEST_BASE && s[i].is_finite() && s[i] >= 1.0);
+    let relative: [bool; N] = from_fn(|i| value[i] > SMALLEST_POINT && rel[i] > 0.0);
+    // x^s below 2⁻¹²⁷: the ball [0, 2⁻¹²⁷].
+    let flushed = value.map(|v| v < FLUSHED * (1.0 - 1e-6));
+    let has_spec: [bool; N] = from_fn(|i| applies[i] && (relative[i] || flushed[i]));
     // Where h·n's whole set is at most 0 the analysis gives exactly 0.
-    let zero = (hn + r_hn <= 0.0).then_some((0.0, 0.0));
-    if let Some((value, r)) = spec.or(zero) {
-        (point[2], radius[2]) = (value, r);
-        (point[4], radius[4]) = (value, r);
+    let zero: [bool; N] = from_fn(|i| hn[i] + r_hn[i] <= 0.0);
+    // The specular outputs take the rule where it applies, else 0 where that holds.
+    let sv: [f64; N] = from_fn(|i| match (has_spec[i], relative[i]) {
+        (true, true) => value[i],
+        (true, false) => 0.5 * FLUSHED,
+        _ => 0.0,
+    });
+    let sr: [f64; N] = from_fn(|i| match (has_spec[i], relative[i]) {
+        (true, true) => cut(value[i] * rel[i], value[i]),
+        (true, false) => 0.5 * FLUSHED,
+        _ => 0.0,
+    });
+    let known: [bool; N] = from_fn(|i| has_spec[i] || zero[i]);
+    for i in 0..N {
+        if known[i] {
+            (point[2][i], radius[2][i]) = (sv[i], sr[i]);
+            (point[4][i], radius[4][i]) = (sv[i], sr[i]);
+        }
     }
+    // The colours take 0 first.
+    let sp: [f64; N] = from_fn(|i| if zero[i] { 0.0 } else { sv[i] });
+    let spr: [f64; N] = from_fn(|i| if zero[i] { 0.0 } else { sr[i] });
     // The diffuse ramp coordinate 0.5·n·l + 0.5: n·l's radius halved, plus its own γ₂ band at
-    // the smallest magnitude n·l's set holds (a step of n·l moves it by half a step; the
-    // band is wider).
-    let dc = 0.5 * nl + 0.5;
-    radius[3] = cut(
-        0.5 * r_nl + gamma(2.0) * (0.5 * (nl.abs() - r_nl).max(0.0) + 0.5),
-        1.0,
-    );
+    // the smallest magnitude n·l's set holds (a step of n·l moves it by half a step; the band
+    // is wider).
+    let dc: [f64; N] = nl.map(|nl| 0.5 * nl + 0.5);
     point[3] = dc;
+    radius[3] = from_fn(|i| {
+        cut(
+            0.5 * r_nl[i] + gamma(2.0) * (0.5 * (nl[i].abs() - r_nl[i]).max(0.0) + 0.5),
+            1.0,
+        )
+    });
+    // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative, and
+    // takes every value of [0, n·l + r] where the set straddles 0.
+    let (dp, dr): ([f64; N], [f64; N]) = (
+        from_fn(|i| {
+            if nl[i] - r_nl[i] > 0.0 {
+                nl[i]
+            } else if nl[i] + r_nl[i] < 0.0 {
+                0.0
+            } else {
+                0.5 * (nl[i] + r_nl[i])
+            }
+        }),
+        from_fn(|i| {
+            if nl[i] - r_nl[i] > 0.0 {
+                r_nl[i]
+            } else if nl[i] + r_nl[i] < 0.0 {
+                0.0
+            } else {
+                0.5 * (nl[i] + r_nl[i])
+            }
+        }),
+    );
+    // Artsy: the lookups at the coordinates' points ± 1/255 each.
+    let unorm = cut(1.0 / 255.0, 1.0);
+    let dl = lookup(diffuse_ramp, dc);
+    let sl = lookup(specular_ramp, sp);
     // The colours: Σ of three products with non-negative coefficients (ka·Ia, kd·Id, ks·Is are
     // exact in f64). Each factor's set is an interval about its point; their radii add,
     // scaled, and the γ₄ band is taken at the smallest terms the factors allow.
-    let colour = |c: usize, d: Option<(f64, f64)>, sp: Option<(f64, f64)>| -> (f64, f64) {
-        let ambient = f64::from(m.ka[c]) * f64::from(m.ia[c]);
-        let kd = f64::from(m.kd[c]) * f64::from(m.id[c]);
-        let ks = f64::from(m.ks[c]) * f64::from(m.is[c]);
-        match (d, sp) {
-            (Some((d, rd)), Some((sv, rs))) if kd >= 0.0 && ks >= 0.0 && ambient >= 0.0 => {
-                let sum = ambient + kd * d + ks * sv;
-                let least = ambient + kd * (d - rd).max(0.0) + ks * (sv - rs).max(0.0);
-                (sum, cut(kd * rd + ks * rs + gamma(4.0) * least, sum))
+    for c in 0..3 {
+        let ambient: [f64; N] = from_fn(|i| f64::from(m[i].ka[c]) * f64::from(m[i].ia[c]));
+        let kd: [f64; N] = from_fn(|i| f64::from(m[i].kd[c]) * f64::from(m[i].id[c]));
+        let ks: [f64; N] = from_fn(|i| f64::from(m[i].ks[c]) * f64::from(m[i].is[c]));
+        let ok: [bool; N] =
+            from_fn(|i| known[i] && kd[i] >= 0.0 && ks[i] >= 0.0 && ambient[i] >= 0.0);
+        let colour = |d: [f64; N], rd: [f64; N], sv: [f64; N], rs: [f64; N]| {
+            let sum: [f64; N] = from_fn(|i| ambient[i] + kd[i] * d[i] + ks[i] * sv[i]);
+            let least: [f64; N] = from_fn(|i| {
+                ambient[i] + kd[i] * (d[i] - rd[i]).max(0.0) + ks[i] * (sv[i] - rs[i]).max(0.0)
+            });
+            let r: [f64; N] = from_fn(|i| {
+                let r = cut(
+                    kd[i] * rd[i] + ks[i] * rs[i] + gamma(4.0) * least[i],
+                    sum[i],
+                );
+                if ok[i] {
+                    r
+                } else {
+                    -1.0
+                }
+            });
+            (from_fn(|i| if ok[i] { sum[i] } else { 0.0 }), r)
+        };
+        (point[5 + c], radius[5 + c]) = colour(dp, dr, sp, spr);
+        (point[8 + c], radius[8 + c]) = colour(dl[c], [unorm; N], sl[c], [unorm; N]);
+    }
+    InnerLanes { point, radius }
+}
+
+/// Three-component vectors of `N` lanes as one array of lanes per component.
+#[inline(always)]
+fn soa<const N: usize>(v: [[f32; 3]; N]) -> [[f32; N]; 3] {
+    std::array::from_fn(|c| std::array::from_fn(|i| v[i][c]))
+}
+
+/// The CPU's `normalize` of each lane: x · (1/√(x·x)) in f32 (with x·x summed left to right,
+/// as glam's `Vec3::dot`), an allowed evaluation.
+#[inline(always)]
+fn unit<const N: usize>(v: [[f32; N]; 3]) -> [[f32; N]; 3] {
+    let inv: [f32; N] = std::array::from_fn(|i| {
+        1.0 / (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt()
+    });
+    v.map(|c| std::array::from_fn(|i| c[i] * inv[i]))
+}
+
+/// The exact dot product of two f32 vectors in each lane (products exact in f64, the two sums
+/// within 2⁻⁵² of Σ|aᵢbᵢ|) and Σ|aᵢbᵢ|.
+#[inline(always)]
+fn dot64<const N: usize>(a: [[f32; N]; 3], b: [[f32; N]; 3]) -> ([f64; N], [f64; N]) {
+    let p: [[f64; N]; 3] =
+        std::array::from_fn(|c| std::array::from_fn(|i| f64::from(a[c][i]) * f64::from(b[c][i])));
+    (
+        std::array::from_fn(|i| p[0][i] + p[1][i] + p[2][i]),
+        std::array::from_fn(|i| p[0][i].abs() + p[1][i].abs() + p[2][i].abs()),
+    )
+}
+
+/// The exact bilinear lookup of `ramp` at coordinate `u` (clamped at the edges) in each lane,
+/// per channel.
+#[inline(always)]
+fn lookup<const N: usize>(ramp: &Ramp, u: [f64; N]) -> [[f64; N]; 3] {
+    let x: [f64; N] = u.map(|u| u * ramp.width() as f64 - 0.5);
+    let left = x.map(f64::floor);
+    let w: [f64; N] = std::array::from_fn(|i| x[i] - left[i]);
+    let texels: [([u8; 4], [u8; 4]); N] = std::array::from_fn(|i| {
+        let j = left[i] as i64;
+        (ramp.bytes(j), ramp.bytes(j + 1))
+    });
+    std::array::from_fn(|c| {
+        std::array::from_fn(|i| {
+            let (a, b) = texels[i];
+            (f64::from(a[c]) * (1.0 - w[i]) + f64::from(b[c]) * w[i]) / 255.0
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::counter::{key_of, mix32, shading_case_at};
+
+    /// A uniform f64 in [0, 1) from two hashed words.
+    fn unit_at(i: u32, salt: u32) -> f64 {
+        let hi = u64::from(mix32(i ^ salt));
+        let lo = u64::from(mix32(i.wrapping_mul(0x9e37_79b9) ^ salt ^ 0x5bd1_e995));
+        ((hi << 21) ^ lo) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `pow_pos` lies within a sixteenth of `pow_error` of the library's `pow` (itself within
+    /// an ULP, 2⁻⁵² of the value) on 4,000,000 pairs: f32 bases log-uniform over [2⁻⁶¹, 1],
+    /// a quarter of them within 2⁻¹⁰ of 1 and some just above 1, and shininess log-uniform
+    /// over [1, 2¹⁶] where the result stays a normal f64.
+    #[test]
+    fn pow_pos_is_within_its_error_bound() {
+        let mut worst = 0.0f64;
+        for i in 0..4_000_000u32 {
+            let (u, w) = (unit_at(i, 1), unit_at(i, 2));
+            let x = match i % 4 {
+                0 => 1.0 - u / 1024.0,
+                1 => 1.0 + u / (1u64 << 22) as f64,
+                _ => (-61.0 * u).exp2(),
+            } as f32;
+            let s = (16.0 * w).exp2();
+            let (x, e) = (
+                f64::from(x),
+                f64::from(((x.to_bits() >> 23) & 0xff) as i32 - 127),
+            );
+            let exact = x.powf(s);
+            if !(1e-290..1e290).contains(&exact) {
+                continue;
             }
-            _ => (0.0, -1.0),
+            let error = (pow_pos(x, s) - exact).abs() / exact;
+            let bound = pow_error(s, e);
+            assert!(
+                error <= bound / 16.0,
+                "{x}^{s}: relative error {error:e}, bound {bound:e}"
+            );
+            worst = worst.max(error / bound);
         }
-    };
-    // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative,
-    // and takes every value of [0, n·l + r] where the set straddles 0; the specular
-    // intensity is 0 where h·n's whole set is at most 0.
-    let diffuse = if nl - r_nl > 0.0 {
-        (nl, r_nl)
-    } else if nl + r_nl < 0.0 {
-        (0.0, 0.0)
-    } else {
-        (0.5 * (nl + r_nl), 0.5 * (nl + r_nl))
-    };
-    let specular = zero.or(spec);
-    for c in 0..3 {
-        (point[5 + c], radius[5 + c]) = colour(c, Some(diffuse), specular);
+        eprintln!("worst error: {worst:.2e} of the bound");
     }
-    // Artsy: the lookups at the coordinates' points ± 1/255 each.
-    let unorm = cut(1.0 / 255.0, 1.0);
-    let d = lookup(diffuse_ramp, dc);
-    let s_lookup = specular.map(|(u, _)| lookup(specular_ramp, u));
-    for c in 0..3 {
-        (point[8 + c], radius[8 + c]) =
-            colour(c, Some((d[c], unorm)), s_lookup.map(|sv| (sv[c], unorm)));
+
+    /// Every lane of a four-lane filter is bit for bit the one-sample filter of its sample.
+    #[test]
+    fn lanes_are_the_one_sample_filter() {
+        let key = key_of(91, 0);
+        let d = Ramp::new(vec![[0, 0, 0, 255], [90, 160, 255, 255], [255; 4]]);
+        let s = Ramp::new(vec![[0, 0, 0, 255], [255; 4]]);
+        let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
+        for q in 0..200_000u32 {
+            let cases: [_; 4] = std::array::from_fn(|k| shading_case_at(key, 4 * q + k as u32));
+            let lanes = shading_inner_lanes(
+                cases.map(|c| xyz(c.position_eye)),
+                cases.map(|c| xyz(c.normal_eye)),
+                cases.map(|c| xyz(c.shading.light_in_eye_space)),
+                [0, 1, 2, 3].map(|k| &cases[k].shading),
+                &d,
+                &s,
+            );
+            for (k, c) in cases.iter().enumerate() {
+                let one = shading_inner(
+                    xyz(c.position_eye),
+                    xyz(c.normal_eye),
+                    xyz(c.shading.light_in_eye_space),
+                    &c.shading,
+                    &d,
+                    &s,
+                );
+                let bits = |v: [f64; OUTPUTS]| v.map(f64::to_bits);
+                let lane = lanes.lane(k);
+                assert_eq!(
+                    bits(lane.point),
+                    bits(one.point),
+                    "case {}",
+                    4 * q + k as u32
+                );
+                assert_eq!(
+                    bits(lane.radius),
+                    bits(one.radius),
+                    "case {}",
+                    4 * q + k as u32
+                );
+            }
+        }
     }
-    Inner { point, radius }
 }

@@ -419,31 +419,48 @@ impl<'a> ShadingJudge<'a> {
     /// ([`crate::reference::filter`]): then the full analysis accepts it too.
     #[inline(always)]
     pub fn inner_accepts(&self, case: &ShadingCase, gpu: &ShadingResult) -> bool {
+        self.inner_accepts_lanes([case], [gpu])[0]
+    }
+
+    /// [`ShadingJudge::inner_accepts`] of `N` samples at once, lane by lane
+    /// ([`filter::shading_inner_lanes`]).
+    #[inline(always)]
+    fn inner_accepts_lanes<const N: usize>(
+        &self,
+        case: [&ShadingCase; N],
+        gpu: [&ShadingResult; N],
+    ) -> [bool; N] {
         let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
-        let inner = filter::shading_inner(
-            xyz(case.position_eye),
-            xyz(case.normal_eye),
-            xyz(case.shading.light_in_eye_space),
-            &case.shading,
+        let inner = filter::shading_inner_lanes(
+            case.map(|c| xyz(c.position_eye)),
+            case.map(|c| xyz(c.normal_eye)),
+            case.map(|c| xyz(c.shading.light_in_eye_space)),
+            case.map(|c| &c.shading),
             self.diffuse,
             self.specular,
         );
-        let values = [
-            gpu.n_dot_l,
-            gpu.h_dot_n,
-            gpu.specular,
-            gpu.diffuse_coord,
-            gpu.specular_coord,
-            gpu.phong[0],
-            gpu.phong[1],
-            gpu.phong[2],
-            gpu.artsy[0],
-            gpu.artsy[1],
-            gpu.artsy[2],
-        ];
-        let mut all = true;
+        let values = |g: &ShadingResult| {
+            [
+                g.n_dot_l,
+                g.h_dot_n,
+                g.specular,
+                g.diffuse_coord,
+                g.specular_coord,
+                g.phong[0],
+                g.phong[1],
+                g.phong[2],
+                g.artsy[0],
+                g.artsy[1],
+                g.artsy[2],
+            ]
+        };
+        let values = gpu.map(values);
+        let mut all = [true; N];
         for k in self.observed.outputs() {
-            all &= inner.accepts(k, values[k]);
+            let ok = inner.accepts(k, std::array::from_fn(|i| values[i][k]));
+            for i in 0..N {
+                all[i] &= ok[i];
+            }
         }
         all
     }
@@ -591,22 +608,29 @@ impl ShadingJudge<'_> {
     ) -> Option<(usize, ShadingMismatch)> {
         use crate::reference::ball4::LANES;
         let len = cases.len().min(results.len());
-        // Samples the inner test does not accept, four at a time for the full analysis. They
-        // are taken in order and each group is judged before any later sample, so the first
-        // failure found is the lowest.
+        // The inner test four samples at a time; the samples it does not accept, four at a
+        // time for the full analysis. They are taken in order and each group is judged before
+        // any later sample, so the first failure found is the lowest.
         let mut pending = [0usize; LANES];
         let mut waiting = 0;
-        for i in 0..len {
-            if self.filtered && self.inner_accepts(&cases[i], &results[i]) {
-                continue;
-            }
-            pending[waiting] = i;
-            waiting += 1;
-            if waiting == LANES {
-                if let Some(f) = self.quad_failure(cases, results, pending) {
-                    return Some(f);
+        for first in (0..len).step_by(LANES) {
+            let n = (len - first).min(LANES);
+            // A short last group repeats its last sample in the lanes past the end.
+            let at: [usize; LANES] = std::array::from_fn(|k| first + k.min(n - 1));
+            let accepted = if self.filtered {
+                self.inner_accepts_lanes(at.map(|i| &cases[i]), at.map(|i| &results[i]))
+            } else {
+                [false; LANES]
+            };
+            for (&i, _) in at[..n].iter().zip(accepted).filter(|(_, a)| !a) {
+                pending[waiting] = i;
+                waiting += 1;
+                if waiting == LANES {
+                    if let Some(f) = self.quad_failure(cases, results, pending) {
+                        return Some(f);
+                    }
+                    waiting = 0;
                 }
-                waiting = 0;
             }
         }
         pending[..waiting]
