@@ -192,7 +192,7 @@ mod tests {
         for p in [
             Vec2::ZERO,
             Vec2::new(0.3, -0.2),
-            Vec2::new(0.7071, 0.0),
+            Vec2::new(std::f32::consts::FRAC_1_SQRT_2, 0.0),
             Vec2::new(5.0, 3.0),
         ] {
             let s = sphere_point(p);
