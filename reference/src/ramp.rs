@@ -33,11 +33,13 @@ impl Ramp {
     }
 
     /// The number of texels.
+    #[inline]
     pub fn width(&self) -> usize {
         self.texels.len()
     }
 
     /// The bytes of texel `i` (clamped to the edges).
+    #[inline]
     pub fn bytes(&self, i: i64) -> [u8; 4] {
         self.texels[i.clamp(0, self.texels.len() as i64 - 1) as usize]
     }
