@@ -192,6 +192,8 @@ mod tests {
         for p in [
             Vec2::ZERO,
             Vec2::new(0.3, -0.2),
+            // Just inside the edge of the sphere part, at 1/√2 (not the constant itself).
+            #[allow(clippy::approx_constant)]
             Vec2::new(0.7071, 0.0),
             Vec2::new(5.0, 3.0),
         ] {
