@@ -36,6 +36,9 @@ use glam::{DVec3, Vec3};
 
 use crate::mesh::{face_normal, Mesh};
 
+#[cfg(test)]
+mod simple;
+
 /// One vertex of an edge quad, as the outline pipeline's vertex buffer holds it.
 ///
 /// Keep in sync with shaders/outline.wgsl (attribute locations 0 to 3, stride 48 bytes).
@@ -237,6 +240,10 @@ impl EdgeMesh {
 
 #[cfg(test)]
 mod tests {
+    use proptest::collection::vec;
+    use proptest::prelude::*;
+    use proptest::sample::Index;
+
     use super::*;
 
     fn mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> Mesh {
@@ -418,5 +425,161 @@ mod tests {
     fn output_is_deterministic() {
         let m = cube(true);
         assert_eq!(EdgeMesh::build(&m), EdgeMesh::build(&m));
+    }
+
+    /// The output as raw bits, so that −0.0 and 0.0 (or two NaNs) count as different.
+    fn bits(e: &EdgeMesh) -> (&[u32], &[[u32; 3]], usize, usize) {
+        (
+            bytemuck::cast_slice(&e.vertices),
+            &e.triangles,
+            e.boundary_edges,
+            e.degenerate_triangles,
+        )
+    }
+
+    fn assert_same_as_simple(m: &Mesh) {
+        let (fast, simple) = (EdgeMesh::build(m), simple::build(m));
+        assert!(bits(&fast) == bits(&simple), "{m:?}");
+    }
+
+    #[test]
+    fn fixed_meshes_match_the_simple_build() {
+        let mut meshes = vec![tetrahedron(), cube(false), cube(true)];
+        meshes.push(mesh(&SQUARE, &[[0, 1, 2], [0, 2, 3], [0, 1, 9], [1, 1, 2]]));
+        // One triangle forty times: forty quads open on each of its half-edges, and its flip
+        // forty times then matches them oldest first.
+        let mut fan = mesh(&SQUARE, &[[0, 1, 2]; 40]);
+        fan.triangles.extend([[0, 2, 1]; 41]);
+        meshes.push(fan);
+        for m in &meshes {
+            assert_same_as_simple(m);
+        }
+    }
+
+    /// A coordinate from a handful of values, so that positions repeat (and weld), triangles
+    /// are often degenerate, and both zeros, NaN and infinity appear.
+    fn coordinate() -> impl Strategy<Value = f32> + Clone {
+        prop_oneof![
+            4 => Just(0.0),
+            2 => Just(-0.0),
+            4 => Just(1.0),
+            2 => Just(-1.0),
+            1 => Just(0.5),
+            1 => Just(f32::NAN),
+            1 => Just(f32::INFINITY),
+            2 => -2.0f32..2.0,
+        ]
+    }
+
+    fn vec3(c: impl Strategy<Value = f32> + Clone) -> impl Strategy<Value = Vec3> {
+        (c.clone(), c.clone(), c).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+    }
+
+    /// A normal: mostly an arbitrary vector (sums of opposite ones cancel), at times zero, NaN,
+    /// or a signed zero in a component.
+    fn normal() -> impl Strategy<Value = Vec3> {
+        prop_oneof![
+            6 => vec3(-1.0f32..1.0),
+            2 => vec3(coordinate()),
+            1 => Just(Vec3::ZERO),
+            1 => Just(Vec3::NAN),
+        ]
+    }
+
+    /// A small mesh built to hit every rule: few positions (edges repeat, in both directions,
+    /// often three or more times), repeated positions (welding), indices out of range, repeated
+    /// indices, fewer or more normals than positions, and copies of earlier triangles, as they
+    /// are or flipped.
+    fn small_mesh() -> impl Strategy<Value = Mesh> {
+        (1usize..10)
+            .prop_flat_map(|n| {
+                (
+                    vec(vec3(coordinate()), n),
+                    vec(normal(), 0..=n + 1),
+                    vec(proptest::array::uniform3(0..n as u32 + 2), 0..40),
+                    vec((any::<Index>(), any::<bool>()), 0..20),
+                )
+            })
+            .prop_map(|(positions, normals, mut triangles, copies)| {
+                if !triangles.is_empty() {
+                    for (i, flip) in copies {
+                        let [a, b, c] = *i.get(&triangles);
+                        triangles.push(if flip { [a, c, b] } else { [a, b, c] });
+                    }
+                }
+                Mesh {
+                    positions,
+                    normals,
+                    triangles,
+                }
+            })
+    }
+
+    /// A w × h grid of quads in z = 0 whose triangles come in a random order, some flipped, some
+    /// given their own copies of their corners (seams to weld), some corners with −0.0: large
+    /// enough that many quads are open at once.
+    fn shuffled_grid() -> impl Strategy<Value = Mesh> {
+        (1u32..40, 1u32..40)
+            .prop_flat_map(|(w, h)| {
+                let cells = (2 * w * h) as usize;
+                (
+                    Just((w, h)),
+                    Just((0..cells).collect::<Vec<_>>()).prop_shuffle(),
+                    vec((any::<bool>(), 0u8..4), cells),
+                )
+            })
+            .prop_map(|((w, h), order, looks)| {
+                let id = |x: u32, y: u32| y * (w + 1) + x;
+                let mut positions: Vec<Vec3> = (0..=h)
+                    .flat_map(|y| (0..=w).map(move |x| Vec3::new(x as f32, y as f32, 0.0)))
+                    .collect();
+                let mut triangles = Vec::new();
+                for (t, (flip, look)) in order.into_iter().zip(looks) {
+                    let (x, y) = ((t as u32 / 2) % w, (t as u32 / 2) / w);
+                    let mut tri = if t % 2 == 0 {
+                        [id(x, y), id(x + 1, y), id(x + 1, y + 1)]
+                    } else {
+                        [id(x, y), id(x + 1, y + 1), id(x, y + 1)]
+                    };
+                    if flip {
+                        tri.swap(1, 2);
+                    }
+                    if look == 0 {
+                        // A seam: this face's own copies of its corners, one as −0.0.
+                        for v in &mut tri {
+                            positions.push(positions[*v as usize] * Vec3::new(1.0, 1.0, -1.0));
+                            *v = positions.len() as u32 - 1;
+                        }
+                    }
+                    triangles.push(tri);
+                }
+                let mut m = Mesh {
+                    positions,
+                    normals: Vec::new(),
+                    triangles,
+                };
+                m.compute_normals();
+                m
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        #[test]
+        fn small_meshes_match_the_simple_build(m in small_mesh()) {
+            let (fast, simple) = (EdgeMesh::build(&m), simple::build(&m));
+            prop_assert!(bits(&fast) == bits(&simple));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        #[test]
+        fn shuffled_grids_match_the_simple_build(m in shuffled_grid()) {
+            let (fast, simple) = (EdgeMesh::build(&m), simple::build(&m));
+            prop_assert!(bits(&fast) == bits(&simple));
+        }
     }
 }
