@@ -38,6 +38,7 @@ const MIN_SINE: f64 = 1e-12;
 ///
 /// Returns `None` for a degenerate triangle: a non-finite corner, a side of length zero, or
 /// corners so nearly collinear that the sine of the angle at `a` is at most 1e-12.
+#[inline]
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Option<Vec3> {
     let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
     let u = (b - a).try_normalize()?;
