@@ -30,7 +30,6 @@
 //! The output order depends only on the order of the triangles: hash maps serve lookups only.
 
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 use glam::{DVec3, Vec3};
 
@@ -70,29 +69,7 @@ pub struct EdgeMesh {
     pub degenerate_triangles: usize,
 }
 
-/// A multiply-rotate hash for the integer keys of the build's lookups, twice as fast overall
-/// as the default SipHash; the keys come from a model the user chose, so hash flooding is no
-/// concern.
-#[derive(Default)]
-struct IdHasher(u64);
-
-impl Hasher for IdHasher {
-    fn finish(&self) -> u64 {
-        // Folds the well-mixed high bits into the low bits that pick the bucket.
-        self.0 ^ (self.0 >> 32)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        // Not reached by the build's keys, which are tuples of u32.
-        bytes.iter().for_each(|&b| self.write_u32(b.into()));
-    }
-    fn write_u32(&mut self, i: u32) {
-        self.0 = (self.0.rotate_left(26) ^ u64::from(i)).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-}
-
-type Map<K, V> = HashMap<K, V, BuildHasherDefault<IdHasher>>;
-
-/// Marks the end of a chain of unmatched quads.
+/// Marks an empty slot of a lookup table, and a quad that no face has matched yet.
 const NONE: u32 = u32::MAX;
 
 /// A sum of normals shorter than this fraction of the sum of their lengths has cancelled:
@@ -100,77 +77,234 @@ const NONE: u32 = u32::MAX;
 const CANCELLED: f64 = 1e-6;
 
 /// The welding key of a position: −0.0 + 0.0 is +0.0, so both zeros share one key.
-fn weld_key(p: Vec3) -> (u32, u32, u32) {
+fn weld_key(p: Vec3) -> [u32; 3] {
     let p = p + Vec3::ZERO;
-    (p.x.to_bits(), p.y.to_bits(), p.z.to_bits())
+    [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]
 }
 
-/// Welded vertex ids and the smooth normal of each welded position.
-struct Welded {
+/// Multiplies by 2⁶⁴ / φ, so that the top bits of the product, which pick a table slot, depend
+/// on every bit of the key (Fibonacci hashing). The keys come from a model the user chose, so
+/// hash flooding is no concern.
+fn spread(key: u64) -> u64 {
+    key.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+}
+
+/// The slot count (a power of two, at least twice `len` so that probe runs stay short) and the
+/// shift that takes a [`spread`] hash to a slot.
+fn table_size(len: usize) -> (usize, u32) {
+    let slots = (2 * len).max(16).next_power_of_two();
+    (slots, 64 - slots.trailing_zeros())
+}
+
+/// What a quad needs of each mesh vertex: its own position and its displacement direction.
+struct Ends {
+    /// The welded id of each mesh vertex: equal ids, equal weld keys.
     id: Vec<u32>,
-    smooth: Vec<Option<Vec3>>,
+    /// The displacement direction of each mesh vertex (rule 6).
+    displacement: Vec<Vec3>,
 }
 
-fn weld(mesh: &Mesh) -> Welded {
-    let mut ids: Map<(u32, u32, u32), u32> = Map::default();
-    ids.reserve(mesh.positions.len());
-    let mut sums: Vec<(DVec3, f64)> = Vec::new();
-    let mut id = Vec::with_capacity(mesh.positions.len());
+/// Welds the mesh vertices by position (rule 1) and sums their normals (rule 6).
+fn weld(mesh: &Mesh) -> Ends {
+    let n = mesh.positions.len();
+    let (slots, shift) = table_size(n);
+    // Open addressing with linear probing; a slot holds a welded id, whose key is `keys[id]`.
+    let mut table = vec![NONE; slots];
+    let mut keys: Vec<[u32; 3]> = Vec::with_capacity(n);
+    // Per welded id: the sum of the finite normals and the sum of their lengths, in the order
+    // of the mesh vertices (the order matters to the last bit).
+    let mut sums: Vec<(DVec3, f64)> = Vec::with_capacity(n);
+    let mut id = Vec::with_capacity(n);
     for (i, p) in mesh.positions.iter().enumerate() {
-        let next = sums.len() as u32;
-        let w = *ids.entry(weld_key(*p)).or_insert(next);
-        if w == next {
-            sums.push((DVec3::ZERO, 0.0));
-        }
+        let key = weld_key(*p);
+        let hash = spread(spread(u64::from(key[0]) << 32 | u64::from(key[1])) ^ u64::from(key[2]));
+        let mut slot = (hash >> shift) as usize;
+        let w = loop {
+            match table[slot] {
+                NONE => {
+                    let w = keys.len() as u32;
+                    table[slot] = w;
+                    keys.push(key);
+                    sums.push((DVec3::ZERO, 0.0));
+                    break w;
+                }
+                w if keys[w as usize] == key => break w,
+                _ => slot = (slot + 1) & (slots - 1),
+            }
+        };
         let n = mesh.normals.get(i).map_or(DVec3::ZERO, |n| n.as_dvec3());
         if n.is_finite() {
-            sums[w as usize].0 += n;
-            sums[w as usize].1 += n.length();
+            let sum = &mut sums[w as usize];
+            sum.0 += n;
+            sum.1 += n.length();
         }
         id.push(w);
     }
-    let smooth = sums
+    let displacement = id
         .iter()
-        .map(|&(sum, total)| {
+        .enumerate()
+        .map(|(v, &w)| {
+            let (sum, total) = sums[w as usize];
+            // The smooth normal, worked out again for each vertex of the position: it is the
+            // same to the bit, and one welded position has few vertices.
             (sum.length() > CANCELLED * total)
                 .then(|| sum.normalize().as_vec3())
                 .filter(|n| n.is_finite())
+                .unwrap_or_else(|| mesh.normals.get(v).copied().unwrap_or(Vec3::ZERO))
         })
         .collect();
-    Welded { id, smooth }
+    Ends { id, displacement }
 }
 
-/// The quads still unmatched, by the half-edge (a, b) that created them; first in, first out
-/// where a non-manifold edge has several.
-#[derive(Default)]
+/// A quad by the mesh vertices at its ends and the triangles on its left and right.
+struct Quad {
+    ends: [u32; 2],
+    left: u32,
+    /// [`NONE`] on a boundary edge.
+    right: u32,
+}
+
+/// A slot of [`OpenQuads`]: the unmatched quads of one edge, oldest first.
+#[derive(Clone, Copy)]
+struct Open {
+    /// The half-edge (a, b) on welded ids that opened the quads, as `a << 32 | b`: all the
+    /// unmatched quads of an edge run the same way, since a face crossing the other way
+    /// would have matched one.
+    half_edge: u64,
+    /// The oldest unmatched quad, or [`NONE`] in an empty slot.
+    first: u32,
+    /// The newest; equal to `first` unless a non-manifold edge has several.
+    last: u32,
+}
+
+/// The half-edge `a << 32 | b` the other way round.
+fn reverse(half_edge: u64) -> u64 {
+    half_edge.rotate_left(32)
+}
+
+/// What [`OpenQuads::visit`] did with a half-edge.
+enum Visit {
+    /// It matched this quad, opened by the reverse half-edge.
+    Matched(u32),
+    /// No quad of the reverse half-edge was open: it opened the quad it was given.
+    Opened,
+}
+
+/// The quads still unmatched, by their edge; first in, first out where a non-manifold edge has
+/// several.
+///
+/// An open-addressing table with linear probing, keyed by the undirected edge so that one probe
+/// finds either the quads to match or the slot for a new one. It holds only the unmatched
+/// quads, which for a mesh whose triangles come in any spatially coherent order are few (the
+/// border of the part built so far): it stays small and in cache however large the mesh.
 struct OpenQuads {
-    first: Map<(u32, u32), u32>,
-    /// The next open quad of the same half-edge, or [`NONE`].
-    next: Vec<u32>,
+    slots: Vec<Open>,
+    shift: u32,
+    len: usize,
+    /// The quad after each one in the chain of its edge, for the rare edge that has several
+    /// unmatched quads.
+    later: HashMap<u32, u32>,
 }
 
 impl OpenQuads {
-    fn push(&mut self, half_edge: (u32, u32), q: u32) {
-        self.next.push(NONE);
-        if let Some(&first) = self.first.get(&half_edge) {
-            // A chain longer than one needs a non-manifold edge: rare, and short.
-            let mut last = first;
-            while self.next[last as usize] != NONE {
-                last = self.next[last as usize];
-            }
-            self.next[last as usize] = q;
-        } else {
-            self.first.insert(half_edge, q);
+    const EMPTY: Open = Open {
+        half_edge: 0,
+        first: NONE,
+        last: NONE,
+    };
+
+    fn new() -> Self {
+        let (slots, shift) = table_size(1024);
+        OpenQuads {
+            slots: vec![Self::EMPTY; slots],
+            shift,
+            len: 0,
+            later: HashMap::new(),
         }
     }
 
-    fn take(&mut self, half_edge: (u32, u32)) -> Option<u32> {
-        let q = *self.first.get(&half_edge)?;
-        match self.next[q as usize] {
-            NONE => self.first.remove(&half_edge),
-            next => self.first.insert(half_edge, next),
-        };
-        Some(q)
+    /// The slot where the edge of `half_edge` is looked for first: the same both ways round.
+    fn home(&self, half_edge: u64) -> usize {
+        (spread(half_edge.min(reverse(half_edge))) >> self.shift) as usize
+    }
+
+    /// Matches `half_edge` with the oldest open quad of its reverse, or else opens quad `q`
+    /// for it.
+    fn visit(&mut self, half_edge: u64, q: u32) -> Visit {
+        let mask = self.slots.len() - 1;
+        let mut slot = self.home(half_edge);
+        let reversed = reverse(half_edge);
+        loop {
+            let s = &mut self.slots[slot];
+            if s.first == NONE {
+                *s = Open {
+                    half_edge,
+                    first: q,
+                    last: q,
+                };
+                self.len += 1;
+                if 4 * self.len > self.slots.len() {
+                    self.grow();
+                }
+                return Visit::Opened;
+            }
+            if s.half_edge == reversed {
+                let first = s.first;
+                if first == s.last {
+                    self.remove(slot);
+                } else {
+                    s.first = self
+                        .later
+                        .remove(&first)
+                        .expect("a chain links to its last");
+                }
+                return Visit::Matched(first);
+            }
+            if s.half_edge == half_edge {
+                // A second face crossing the edge the same way (non-manifold edge or
+                // inconsistent winding): its quad waits behind the others.
+                self.later.insert(s.last, q);
+                s.last = q;
+                return Visit::Opened;
+            }
+            slot = (slot + 1) & mask;
+        }
+    }
+
+    /// Empties `slot`, moving later entries of its probe run back so that every entry stays
+    /// reachable from its home slot without crossing an empty one (no tombstones).
+    fn remove(&mut self, mut slot: usize) {
+        let mask = self.slots.len() - 1;
+        let mut next = slot;
+        loop {
+            next = (next + 1) & mask;
+            let s = self.slots[next];
+            if s.first == NONE {
+                break;
+            }
+            let home = self.home(s.half_edge);
+            // The entry may move to `slot` unless its home lies cyclically in (slot, next].
+            if (next.wrapping_sub(home) & mask) >= (next.wrapping_sub(slot) & mask) {
+                self.slots[slot] = s;
+                slot = next;
+            }
+        }
+        self.slots[slot] = Self::EMPTY;
+        self.len -= 1;
+    }
+
+    fn grow(&mut self) {
+        let (slots, shift) = table_size(self.slots.len());
+        let old = std::mem::replace(&mut self.slots, vec![Self::EMPTY; slots]);
+        self.shift = shift;
+        let mask = slots - 1;
+        for s in old.into_iter().filter(|s| s.first != NONE) {
+            let mut slot = self.home(s.half_edge);
+            while self.slots[slot].first != NONE {
+                slot = (slot + 1) & mask;
+            }
+            self.slots[slot] = s;
+        }
     }
 }
 
@@ -180,62 +314,87 @@ impl EdgeMesh {
     /// Never panics: indices out of range make a triangle count as degenerate and missing
     /// normals count as zero. Run [`Mesh::validate`] first to reject such meshes instead.
     pub fn build(mesh: &Mesh) -> EdgeMesh {
-        let welded = weld(mesh);
-        let mut out = EdgeMesh::default();
-        let mut open = OpenQuads::default();
-        let mut matched = 0;
+        let ends = weld(mesh);
+        // Every face normal first, in a loop of its own: the square roots and divisions of
+        // neighbouring triangles then overlap instead of waiting on one another.
+        let faces: Vec<Option<Vec3>> = (0..mesh.triangles.len())
+            .map(|t| mesh.corners(t).and_then(|[a, b, c]| face_normal(a, b, c)))
+            .collect();
+        let quads = pair(mesh, &ends, &faces);
+        // The face normal of a quad's side; quads come only from faces that have one.
+        let normal = |t: u32| faces[t as usize].unwrap_or_default();
 
-        for (t, tri) in mesh.triangles.iter().enumerate() {
-            let Some(left) = mesh.corners(t).and_then(|[a, b, c]| face_normal(a, b, c)) else {
-                out.degenerate_triangles += 1;
-                continue;
+        // Then the output, written once, in order, into vectors of the exact size.
+        let mut vertices = Vec::with_capacity(4 * quads.len());
+        let mut boundary_edges = 0;
+        for q in &quads {
+            let left = normal(q.left);
+            let right = if q.right == NONE {
+                boundary_edges += 1;
+                -left
+            } else {
+                normal(q.right)
             };
-            for (i, j) in [(0, 1), (1, 2), (2, 0)] {
-                let (vi, vj) = (tri[i] as usize, tri[j] as usize);
-                let (a, b) = (welded.id[vi], welded.id[vj]);
-                if let Some(q) = open.take((b, a)) {
-                    let start = 4 * q as usize;
-                    for v in &mut out.vertices[start..start + 4] {
-                        v.right_normal = left.to_array();
-                    }
-                    matched += 1;
-                } else {
-                    let q = out.add_quad(mesh, &welded, [vi, vj], left);
-                    open.push((a, b), q);
-                }
-            }
+            let (left_normal, right_normal) = (left.to_array(), right.to_array());
+            let vertex = |v: u32, normal: [f32; 3]| EdgeVertex {
+                position: mesh.positions[v as usize].to_array(),
+                normal,
+                left_normal,
+                right_normal,
+            };
+            let [a, b] = q
+                .ends
+                .map(|v| (v, ends.displacement[v as usize].to_array()));
+            vertices.extend_from_slice(&[
+                vertex(a.0, [0.0; 3]),
+                vertex(a.0, a.1),
+                vertex(b.0, [0.0; 3]),
+                vertex(b.0, b.1),
+            ]);
         }
-        out.boundary_edges = out.edge_count() - matched;
-        out
+        // (k0, k2, k3) and (k0, k3, k1) for each quad; a mapped range is written in place.
+        let triangles = (0..2 * quads.len() as u32)
+            .map(|k| {
+                let (k0, odd) = (4 * (k / 2), k % 2);
+                [k0, k0 + 2 + odd, k0 + 3 - 2 * odd]
+            })
+            .collect();
+        EdgeMesh {
+            vertices,
+            triangles,
+            boundary_edges,
+            degenerate_triangles: faces.iter().filter(|f| f.is_none()).count(),
+        }
     }
 
     /// The number of edges (and of quads).
     pub fn edge_count(&self) -> usize {
         self.vertices.len() / 4
     }
+}
 
-    /// Appends the quad of the half-edge from mesh vertex `ends[0]` to `ends[1]`; returns its
-    /// index.
-    fn add_quad(&mut self, mesh: &Mesh, welded: &Welded, ends: [usize; 2], left: Vec3) -> u32 {
-        let q = self.edge_count() as u32;
-        let k0 = 4 * q;
-        for v in ends {
-            let own = mesh.normals.get(v).copied().unwrap_or(Vec3::ZERO);
-            let smooth = welded.smooth[welded.id[v] as usize].unwrap_or(own);
-            for normal in [Vec3::ZERO, smooth] {
-                self.vertices.push(EdgeVertex {
-                    position: mesh.positions[v].to_array(),
-                    normal: normal.to_array(),
-                    left_normal: left.to_array(),
-                    right_normal: (-left).to_array(),
-                });
+/// The quads of rules 2 to 4, in the order they are created, each with the faces on its sides.
+fn pair(mesh: &Mesh, ends: &Ends, faces: &[Option<Vec3>]) -> Vec<Quad> {
+    // At most three quads a triangle; capacity never written costs no memory.
+    let mut quads: Vec<Quad> = Vec::with_capacity(3 * mesh.triangles.len());
+    let mut open = OpenQuads::new();
+    for (t, (tri, face)) in mesh.triangles.iter().zip(faces).enumerate() {
+        if face.is_none() {
+            continue;
+        }
+        let w = tri.map(|v| u64::from(ends.id[v as usize]));
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            match open.visit(w[i] << 32 | w[j], quads.len() as u32) {
+                Visit::Matched(q) => quads[q as usize].right = t as u32,
+                Visit::Opened => quads.push(Quad {
+                    ends: [tri[i], tri[j]],
+                    left: t as u32,
+                    right: NONE,
+                }),
             }
         }
-        let [k1, k2, k3] = [k0 + 1, k0 + 2, k0 + 3];
-        self.triangles.push([k0, k2, k3]);
-        self.triangles.push([k0, k3, k1]);
-        q
     }
+    quads
 }
 
 #[cfg(test)]
