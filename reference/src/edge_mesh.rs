@@ -27,7 +27,7 @@
 //!    joined outlines; where that sum (nearly) cancels, the corner's own normal is used. The
 //!    position stored is the corner's own position.
 //!
-//! The output order depends only on the order of the triangles: hash maps serve lookups only.
+//! The output order depends only on the order of the triangles: hash tables serve lookups only.
 
 use std::collections::HashMap;
 
