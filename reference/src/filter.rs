@@ -3,15 +3,21 @@
 //! point passes at once, and only the rest goes to the full analysis (the approach of filtered
 //! predicates: Shewchuk's adaptive predicates, CGAL's filtered kernels).
 //!
-//! **Why the radii lie inside.** The full analysis encloses every value the WGSL accuracy
-//! rules allow. The CPU's own f32 evaluation of the lighting terms (`normalize` as
-//! x · (1/√(x·x)) with correctly rounded operations, well within the 2 ULP of `inverseSqrt`
-//! and the 2.5 ULP divisions `normalize` inherits) is one allowed evaluation, so its unit
-//! vectors n̂, l̂, ĥ are allowed intermediates. From them each output's *own* allowance, which
-//! the analysis adds around every value its inputs may take, gives a set of allowed values
-//! around a point computed here in f64:
+//! **Why the radii lie inside.** The judge's verdict is the full analysis's, so each inner set
+//! must lie inside the analysis's interval (which itself encloses every value the WGSL accuracy
+//! rules allow). The analysis applies each rule to every value its inputs' intervals hold, so
+//! an output's inner set lies inside when it is made, by that output's *own* rule, from sets
+//! inside the analysis's intervals of the inputs:
 //!
-//! - `dot(a, b)` of f32 vectors: the exact Σaᵢbᵢ ± γ₃·Σ|aᵢbᵢ| (any order, fused or not).
+//! - n·l and h·n: the analysis's own midpoint ([`crate::ball`]'s unit vectors are f64
+//!   evaluations, reproduced here operation for operation, so the point is its midpoint bit
+//!   for bit; the interval analysis the frame checks use is centred on the same value within
+//!   the f64 rounding the cuts below absorb) and a radius below the analysis's own. That
+//!   radius is at least Σ(|aᵢ|·ρ(bᵢ) + |bᵢ|·ρ(aᵢ)) + γ₃·Σ|aᵢbᵢ| over the unit vectors, and
+//!   each unit vector's component c has ρ ≥ 10·2⁻²⁴·|c| in every form of the analysis (ball,
+//!   its interval fallback, intervals): the length's 2 ULP inverseSqrt and 2.5 ULP division
+//!   with a rounding each (6.5·2⁻²⁴, an ULP being at least 2⁻²⁴ of the value), then the
+//!   component's 2.5 ULP division and rounding. So (20 + 3)·2⁻²⁴·Σ|aᵢbᵢ| lies inside.
 //! - `0.5·x + 0.5`: the exact value ± γ₂·(0.5|x| + 0.5), for every x in x's set.
 //! - `pow(x, s)` = exp2(s·log2 x): log2 may be off by a (2⁻²¹ absolute on [0.5, 2], else
 //!   3 ULP), exp2 by 3 + 2|y| ULP of its result, for every x in h·n's set: from x^s ± the
@@ -24,9 +30,10 @@
 //! - a colour Σ of products with non-negative factors: the exact sum ± γ₄·Σ|terms| for every
 //!   value its factors may take; its factors' radii add, scaled by their coefficients.
 //!
-//! Each set is an interval of the real line, not a set of scattered f32 values: the rules
-//! allow any value within their bounds, and where an input moves by one f32 step the band
-//! around the result is wider than the step (checked per rule in the comments below). Every
+//! Each set is an interval of the real line, not a set of scattered f32 values: the analysis
+//! encloses the rules over real intervals of its inputs, and where an input moves by one f32
+//! step the band around the result is wider than the step (checked per rule in the comments
+//! below). Every
 //! radius is cut by 2⁻³⁰ of itself and by 2⁻⁴⁰ of the magnitudes involved, which is far more
 //! than the rounding of the few f64 operations here. Where a rule's premise fails (h·n below
 //! 2⁻⁶⁰ but not clearly at most 0, a specular intensity between 2⁻¹²⁷ and 2⁻¹²⁰) the radius
@@ -92,6 +99,11 @@ impl<const N: usize> InnerLanes<N> {
         })
     }
 }
+
+/// The radius of n·l and h·n about the analysis's midpoint, per unit of Σ|aᵢbᵢ| over the
+/// midpoints of the two unit vectors: a bound below the analysis's own radius (see the module
+/// documentation), 10 units of roundoff for each vector and 3 (below γ₃) for the dot product.
+const TERM_RADIUS: f64 = 20.0 * F32_UNIT_ROUNDOFF + 3.0 * F32_UNIT_ROUNDOFF;
 
 /// The least h·n (less its radius) the specular rule takes: far above f32's denormals.
 const SMALLEST_BASE: f64 = 1.0 / (1u64 << 60) as f64;
@@ -218,8 +230,8 @@ pub fn shading_inner(
     normal_eye: [f32; 3],
     light_eye: [f32; 3],
     m: &Shading,
-    diffuse_ramp: &Ramp,
-    specular_ramp: &Ramp,
+    diffuse_ramp: &RampTable,
+    specular_ramp: &RampTable,
 ) -> Inner {
     shading_inner_lanes(
         [position_eye],
@@ -242,22 +254,25 @@ pub fn shading_inner_lanes<const N: usize>(
     normal_eye: [[f32; 3]; N],
     light_eye: [[f32; 3]; N],
     m: [&Shading; N],
-    diffuse_ramp: &Ramp,
-    specular_ramp: &Ramp,
+    diffuse_ramp: &RampTable,
+    specular_ramp: &RampTable,
 ) -> InnerLanes<N> {
     use std::array::from_fn;
     let mut point = [[0.0; N]; OUTPUTS];
     let mut radius = [[-1.0; N]; OUTPUTS];
-    // n·l and h·n: the dot products' own allowance about the exact dot of the CPU's vectors.
+    // n·l and h·n: the full analysis's own midpoints (its unit vectors' midpoints are f64
+    // evaluations, reproduced here operation for operation), with a radius below its own.
     let p = soa(position_eye);
     let n = unit(soa(normal_eye));
-    let l = unit(from_fn(|c| from_fn(|i| light_eye[i][c] - p[c][i])));
+    let l = unit(from_fn(|c| {
+        from_fn(|i| f64::from(light_eye[i][c]) - p[c][i])
+    }));
     let v = unit(p.map(|x| x.map(|x| -x)));
     let h = unit(from_fn(|c| from_fn(|i| l[c][i] + v[c][i])));
     let (nl, nl_abs) = dot64(n, l);
     let (hn, hn_abs) = dot64(h, n);
-    let r_nl: [f64; N] = from_fn(|i| cut(gamma(3.0) * nl_abs[i], nl_abs[i]));
-    let r_hn: [f64; N] = from_fn(|i| cut(gamma(3.0) * hn_abs[i], hn_abs[i]));
+    let r_nl: [f64; N] = from_fn(|i| cut(TERM_RADIUS * nl_abs[i], nl_abs[i]));
+    let r_hn: [f64; N] = from_fn(|i| cut(TERM_RADIUS * hn_abs[i], hn_abs[i]));
     (point[0], radius[0]) = (nl, r_nl);
     (point[1], radius[1]) = (hn, r_hn);
     // The specular intensity (and the specular ramp coordinate, the same function), for h·n
@@ -385,50 +400,69 @@ pub fn shading_inner_lanes<const N: usize>(
     InnerLanes { point, radius }
 }
 
-/// Three-component vectors of `N` lanes as one array of lanes per component.
+/// Three-component f32 vectors of `N` lanes as one f64 array of lanes per component (exact).
 #[inline(always)]
-fn soa<const N: usize>(v: [[f32; 3]; N]) -> [[f32; N]; 3] {
-    std::array::from_fn(|c| std::array::from_fn(|i| v[i][c]))
+fn soa<const N: usize>(v: [[f32; 3]; N]) -> [[f64; N]; 3] {
+    std::array::from_fn(|c| std::array::from_fn(|i| f64::from(v[i][c])))
 }
 
-/// The CPU's `normalize` of each lane: x · (1/√(x·x)) in f32 (with x·x summed left to right,
-/// as glam's `Vec3::dot`), an allowed evaluation.
+/// The full analysis's midpoint of `normalize` in each lane ([`crate::ball::normalize`]):
+/// c · (1/√(c·c)) in f64, c·c summed left to right.
 #[inline(always)]
-fn unit<const N: usize>(v: [[f32; N]; 3]) -> [[f32; N]; 3] {
-    let inv: [f32; N] = std::array::from_fn(|i| {
+fn unit<const N: usize>(v: [[f64; N]; 3]) -> [[f64; N]; 3] {
+    let inv: [f64; N] = std::array::from_fn(|i| {
         1.0 / (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt()
     });
     v.map(|c| std::array::from_fn(|i| c[i] * inv[i]))
 }
 
-/// The exact dot product of two f32 vectors in each lane (products exact in f64, the two sums
-/// within 2⁻⁵² of Σ|aᵢbᵢ|) and Σ|aᵢbᵢ|.
+/// The full analysis's midpoint of `dot(a, b)` in each lane, (a₀b₀ + a₁b₁) + a₂b₂ in f64,
+/// and Σ|aᵢbᵢ|.
 #[inline(always)]
-fn dot64<const N: usize>(a: [[f32; N]; 3], b: [[f32; N]; 3]) -> ([f64; N], [f64; N]) {
-    let p: [[f64; N]; 3] =
-        std::array::from_fn(|c| std::array::from_fn(|i| f64::from(a[c][i]) * f64::from(b[c][i])));
+fn dot64<const N: usize>(a: [[f64; N]; 3], b: [[f64; N]; 3]) -> ([f64; N], [f64; N]) {
+    let p: [[f64; N]; 3] = std::array::from_fn(|c| std::array::from_fn(|i| a[c][i] * b[c][i]));
     (
         std::array::from_fn(|i| p[0][i] + p[1][i] + p[2][i]),
         std::array::from_fn(|i| p[0][i].abs() + p[1][i].abs() + p[2][i].abs()),
     )
 }
 
-/// The exact bilinear lookup of `ramp` at coordinate `u` (clamped at the edges) in each lane,
-/// per channel.
+/// A ramp's texels as unorm values in f64, one array per channel, padded so that a lookup's
+/// two texels need no clamping: entry k is texel clamp(k − 1, 0, width − 1), for k in
+/// 0 ..= width + 2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RampTable {
+    width: f64,
+    channels: [Vec<f64>; 3],
+}
+
+impl RampTable {
+    /// The table of `ramp`.
+    pub fn new(ramp: &Ramp) -> RampTable {
+        let w = ramp.width() as i64;
+        RampTable {
+            width: w as f64,
+            channels: std::array::from_fn(|c| {
+                (0..w + 3)
+                    .map(|k| f64::from(ramp.bytes(k - 1)[c]) / 255.0)
+                    .collect()
+            }),
+        }
+    }
+}
+
+/// The exact bilinear lookup of the ramp at coordinate `u` (clamped at the edges) in each lane,
+/// per channel, within a few f64 roundings.
 #[inline(always)]
-fn lookup<const N: usize>(ramp: &Ramp, u: [f64; N]) -> [[f64; N]; 3] {
-    let x: [f64; N] = u.map(|u| u * ramp.width() as f64 - 0.5);
+fn lookup<const N: usize>(ramp: &RampTable, u: [f64; N]) -> [[f64; N]; 3] {
+    let x: [f64; N] = u.map(|u| u * ramp.width - 0.5);
     let left = x.map(f64::floor);
     let w: [f64; N] = std::array::from_fn(|i| x[i] - left[i]);
-    let texels: [([u8; 4], [u8; 4]); N] = std::array::from_fn(|i| {
-        let j = left[i] as i64;
-        (ramp.bytes(j), ramp.bytes(j + 1))
-    });
+    // Texel left + 1 of the padded table, left clamped to [-1, width].
+    let j: [usize; N] = left.map(|l| (l.clamp(-1.0, ramp.width) + 1.0) as usize);
     std::array::from_fn(|c| {
-        std::array::from_fn(|i| {
-            let (a, b) = texels[i];
-            (f64::from(a[c]) * (1.0 - w[i]) + f64::from(b[c]) * w[i]) / 255.0
-        })
+        let t = &ramp.channels[c];
+        std::array::from_fn(|i| t[j[i]] * (1.0 - w[i]) + t[j[i] + 1] * w[i])
     })
 }
 
@@ -482,8 +516,12 @@ mod tests {
     #[test]
     fn lanes_are_the_one_sample_filter() {
         let key = key_of(91, 0);
-        let d = Ramp::new(vec![[0, 0, 0, 255], [90, 160, 255, 255], [255; 4]]);
-        let s = Ramp::new(vec![[0, 0, 0, 255], [255; 4]]);
+        let d = RampTable::new(&Ramp::new(vec![
+            [0, 0, 0, 255],
+            [90, 160, 255, 255],
+            [255; 4],
+        ]));
+        let s = RampTable::new(&Ramp::new(vec![[0, 0, 0, 255], [255; 4]]));
         let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
         for q in 0..200_000u32 {
             let cases: [_; 4] = std::array::from_fn(|k| shading_case_at(key, 4 * q + k as u32));

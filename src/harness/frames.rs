@@ -379,6 +379,8 @@ struct Judge<'a> {
     background: Allowed,
     /// Whether a pixel is first tried against the inner bounds of its nominal colour.
     filtered: bool,
+    /// The ramps as the inner test reads them.
+    tables: (filter::RampTable, filter::RampTable),
 }
 
 impl Judge<'_> {
@@ -466,8 +468,8 @@ impl Judge<'_> {
             nominal.normal_eye,
             self.shading.light().to_array(),
             &self.shading,
-            self.spec.diffuse,
-            self.spec.specular,
+            &self.tables.0,
+            &self.tables.1,
         );
         outputs.enumerate().all(|(c, k)| {
             let (x, r) = (inner.point[k], inner.radius[k]);
@@ -587,6 +589,10 @@ fn verify_frame_with(
         bits: precision.sub_texel_bits,
         background: allowed(Source::Background, [clear[0], clear[1], clear[2]]),
         filtered,
+        tables: (
+            filter::RampTable::new(spec.diffuse),
+            filter::RampTable::new(spec.specular),
+        ),
     };
     // Interleaved, so that each thread's contiguous chunk mixes the busy middle bands of the
     // frame with the empty ones at the top and bottom.

@@ -390,6 +390,9 @@ pub struct ShadingJudge<'a> {
     specular: &'a Ramp,
     diffuse_bounds: bounds::RampBounds,
     specular_bounds: bounds::RampBounds,
+    /// The ramps as the inner test reads them.
+    diffuse_table: filter::RampTable,
+    specular_table: filter::RampTable,
     observed: Observed,
     /// Whether the cheap inner test ([`crate::reference::filter`]) runs first.
     filtered: bool,
@@ -403,6 +406,8 @@ impl<'a> ShadingJudge<'a> {
             specular,
             diffuse_bounds: bounds::RampBounds::new(diffuse, sub_texel_bits),
             specular_bounds: bounds::RampBounds::new(specular, sub_texel_bits),
+            diffuse_table: filter::RampTable::new(diffuse),
+            specular_table: filter::RampTable::new(specular),
             observed: Observed::All,
             filtered: true,
         }
@@ -436,8 +441,8 @@ impl<'a> ShadingJudge<'a> {
             case.map(|c| xyz(c.normal_eye)),
             case.map(|c| xyz(c.shading.light_in_eye_space)),
             case.map(|c| &c.shading),
-            self.diffuse,
-            self.specular,
+            &self.diffuse_table,
+            &self.specular_table,
         );
         let values = |g: &ShadingResult| {
             [
@@ -936,6 +941,7 @@ mod tests {
             let mut with_radius = [0u64; 11];
             for (k, (d, s)) in pairs.iter().enumerate().map(|(j, p)| (first + j, p)) {
                 let (db, sb) = (bounds::RampBounds::new(d, 8), bounds::RampBounds::new(s, 8));
+                let (dt, st) = (filter::RampTable::new(d), filter::RampTable::new(s));
                 for i in 0..PER_PAIR {
                     let c = shading_case_at(key_of(77, k as u64), i);
                     let m = &c.shading;
@@ -946,7 +952,7 @@ mod tests {
                         xyz(m.light_in_eye_space),
                     );
                     let full = bounds::shading_sample(p, n, l, m, &db, &sb);
-                    let inner = filter::shading_inner(p, n, l, m, d, s);
+                    let inner = filter::shading_inner(p, n, l, m, &dt, &st);
                     let intervals = [
                         full.n_dot_l,
                         full.h_dot_n,
@@ -1004,6 +1010,7 @@ mod tests {
         for (k, (d, s)) in ramps.iter().enumerate() {
             let judge = ShadingJudge::new(d, s, 8);
             let full = judge.clone().unfiltered();
+            let (dt, st) = (filter::RampTable::new(d), filter::RampTable::new(s));
             let mut rng = Rng::new(k as u64);
             for i in 0..200_000u32 {
                 let c = shading_case_at(key_of(78, k as u64), i);
@@ -1015,8 +1022,8 @@ mod tests {
                     xyz(c.normal_eye),
                     xyz(m.light_in_eye_space),
                     m,
-                    d,
-                    s,
+                    &dt,
+                    &st,
                 );
                 let j = (i as usize) % 11;
                 // The full interval of output j, from the one-sample check of a NaN there.
