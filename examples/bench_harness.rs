@@ -98,10 +98,25 @@ fn main() {
                 }
                 best * 1e9 / N as f64
             };
+            // The same judges on one block of 4,096 samples again and again, in the cache as
+            // the stream's blocks are (its cases are made a block at a time).
+            let in_cache = |j: &ShadingJudge| {
+                let (c, r) = (&cases[..4096], &results[..4096]);
+                let mut best = f64::INFINITY;
+                for _ in 0..3 {
+                    let t0 = Instant::now();
+                    for _ in 0..256 {
+                        assert!(j.first_failure(c, r).is_none());
+                    }
+                    best = best.min(t0.elapsed().as_secs_f64());
+                }
+                best * 1e9 / (256.0 * 4096.0)
+            };
             let (a, b) = (time(&full), time(&filtered));
+            let (ca, cb) = (in_cache(&full), in_cache(&filtered));
             let share = filtered.inner_share(cases, results) as f64 / N as f64;
             println!(
-                "judge on one core, {what}: full analysis {a:.0} ns a sample, inner test first {b:.0} ns ({:.2} % accepted at once, {:.2} % fall through)",
+                "judge on one core, {what}: full analysis {a:.0} ns a sample ({ca:.0} ns in the cache), inner test first {b:.0} ns ({cb:.0} ns in the cache; {:.2} % accepted at once, {:.2} % fall through)",
                 share * 100.0,
                 (1.0 - share) * 100.0
             );

@@ -55,6 +55,23 @@ use crate::scene::Shading;
 /// both ramp coordinates, the Phong colour, the artsy colour).
 pub const OUTPUTS: usize = 11;
 
+/// `[f(0), …, f(N − 1)]`, always inlined: `std::array::from_fn` leaves its larger instances as
+/// calls, compiled without the vector features of the judge's AVX2 copy.
+#[inline(always)]
+fn each<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
+/// Three arrays of lanes, component `c` lane `i` being `f(c, i)`.
+#[inline(always)]
+fn each3<const N: usize>(f: impl Fn(usize, usize) -> f64) -> [[f64; N]; 3] {
+    [each(|i| f(0, i)), each(|i| f(1, i)), each(|i| f(2, i))]
+}
+
 /// Points and radii of the eleven outputs; a negative radius says the output has no inner
 /// bound here.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,9 +111,7 @@ impl<const N: usize> InnerLanes<N> {
     /// Whether each lane's `values[i]` lies within output `k`'s radius of its point.
     #[inline(always)]
     pub fn accepts(&self, k: usize, values: [f32; N]) -> [bool; N] {
-        std::array::from_fn(|i| {
-            (f64::from(values[i]) - self.point[k][i]).abs() <= self.radius[k][i]
-        })
+        each(|i| (f64::from(values[i]) - self.point[k][i]).abs() <= self.radius[k][i])
     }
 }
 
@@ -172,32 +187,31 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
         1.0,
         1.0,
     ];
-    let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; N] { std::array::from_fn(f) };
     // The exponent e and the mantissa m in [1, 2); then m in [√½, √2).
-    let bits = x.map(f64::to_bits);
-    let m = lanes(&|i| f64::from_bits((bits[i] & MANTISSA) | ONE));
-    let high = m.map(|m| m > std::f64::consts::SQRT_2);
-    let m = lanes(&|i| if high[i] { 0.5 * m[i] } else { m[i] });
+    let bits: [u64; N] = each(|i| x[i].to_bits());
+    let m: [f64; N] = each(|i| f64::from_bits((bits[i] & MANTISSA) | ONE));
+    let high: [bool; N] = each(|i| m[i] > std::f64::consts::SQRT_2);
+    let m: [f64; N] = each(|i| if high[i] { 0.5 * m[i] } else { m[i] });
     // The exponent as an f64, exactly: its 11 bits in the mantissa of 2⁵².
     const TWO_POW_52: f64 = (1u64 << 52) as f64;
-    let e = lanes(&|i| {
+    let e: [f64; N] = each(|i| {
         let biased = f64::from_bits(((bits[i] >> 52) & 0x7ff) | TWO_POW_52.to_bits()) - TWO_POW_52;
         biased - 1023.0 + if high[i] { 1.0 } else { 0.0 }
     });
-    let z = lanes(&|i| (m[i] - 1.0) / (m[i] + 1.0));
-    let z2 = lanes(&|i| z[i] * z[i]);
+    let z: [f64; N] = each(|i| (m[i] - 1.0) / (m[i] + 1.0));
+    let z2: [f64; N] = each(|i| z[i] * z[i]);
     let mut series = [1.0 / 15.0; N];
     for c in LOG2_SERIES {
         for i in 0..N {
             series[i] = series[i] * z2[i] + c;
         }
     }
-    let y = lanes(&|i| {
+    let y: [f64; N] = each(|i| {
         let log2 = e[i] + (2.0 / std::f64::consts::LN_2) * z[i] * series[i];
         (s[i] * log2).clamp(-1000.0, 1000.0)
     });
-    let k = y.map(f64::round_ties_even);
-    let g = lanes(&|i| (y[i] - k[i]) * std::f64::consts::LN_2);
+    let k: [f64; N] = each(|i| y[i].round_ties_even());
+    let g: [f64; N] = each(|i| (y[i] - k[i]) * std::f64::consts::LN_2);
     let mut p = [1.0 / 39_916_800.0; N];
     for c in EXP_SERIES {
         for i in 0..N {
@@ -207,8 +221,8 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     // 2^k as two factors, each a normal f64 for |k| ≤ 1000: 2^j from the bits of j + 1023
     // placed in the exponent, by adding 2⁵² to it as an f64 (exact) and shifting.
     let scale = |j: f64| f64::from_bits(((j + 1023.0 + TWO_POW_52).to_bits() & 0x7ff) << 52);
-    let half = lanes(&|i| (0.5 * k[i]).round_ties_even());
-    lanes(&|i| p[i] * scale(half[i]) * scale(k[i] - half[i]))
+    let half: [f64; N] = each(|i| (0.5 * k[i]).round_ties_even());
+    each(|i| p[i] * scale(half[i]) * scale(k[i] - half[i]))
 }
 
 /// A bound on [`pow_pos`]'s error relative to the exact x^s, for x in [2^e, 2^(e+1)):
@@ -257,22 +271,19 @@ pub fn shading_inner_lanes<const N: usize>(
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
 ) -> InnerLanes<N> {
-    use std::array::from_fn;
     let mut point = [[0.0; N]; OUTPUTS];
     let mut radius = [[-1.0; N]; OUTPUTS];
     // n·l and h·n: the full analysis's own midpoints (its unit vectors' midpoints are f64
     // evaluations, reproduced here operation for operation), with a radius below its own.
     let p = soa(position_eye);
     let n = unit(soa(normal_eye));
-    let l = unit(from_fn(|c| {
-        from_fn(|i| f64::from(light_eye[i][c]) - p[c][i])
-    }));
-    let v = unit(p.map(|x| x.map(|x| -x)));
-    let h = unit(from_fn(|c| from_fn(|i| l[c][i] + v[c][i])));
+    let l = unit(each3(|c, i| f64::from(light_eye[i][c]) - p[c][i]));
+    let v: [[f64; N]; 3] = unit(each3(|c, i| -p[c][i]));
+    let h = unit(each3(|c, i| l[c][i] + v[c][i]));
     let (nl, nl_abs) = dot64(n, l);
     let (hn, hn_abs) = dot64(h, n);
-    let r_nl: [f64; N] = from_fn(|i| cut(TERM_RADIUS * nl_abs[i], nl_abs[i]));
-    let r_hn: [f64; N] = from_fn(|i| cut(TERM_RADIUS * hn_abs[i], hn_abs[i]));
+    let r_nl: [f64; N] = each(|i| cut(TERM_RADIUS * nl_abs[i], nl_abs[i]));
+    let r_hn: [f64; N] = each(|i| cut(TERM_RADIUS * hn_abs[i], hn_abs[i]));
     (point[0], radius[0]) = (nl, r_nl);
     (point[1], radius[1]) = (hn, r_hn);
     // The specular intensity (and the specular ramp coordinate, the same function), for h·n
@@ -280,16 +291,16 @@ pub fn shading_inner_lanes<const N: usize>(
     // 2·s·a·ln2 of log2's allowance (a ≥ 2⁻²¹ on [0.5, 2]; below 0.5, a = 3 ULP of
     // |log2 x| ≥ 1 is at least 3·2⁻²⁴ · |log2 x|), so the set is an interval. Every lane is
     // computed; `has_spec` says where the rule applies.
-    let s: [f64; N] = from_fn(|i| f64::from(m[i].shininess));
+    let s: [f64; N] = each(|i| f64::from(m[i].shininess));
     // The anchor: x^s at the f32 nearest the exact h·n, itself in h·n's set; x's set about it
     // still has radius r.
-    let anchor: [f32; N] = hn.map(|x| x as f32);
-    let x = anchor.map(f64::from);
+    let anchor: [f32; N] = each(|i| hn[i] as f32);
+    let x: [f64; N] = each(|i| f64::from(anchor[i]));
     let value = pow_pos_lanes(x, s);
     // |log2 x| from below without a logarithm: x < 2^(e+1) for x's binary exponent e.
-    let exponent: [f64; N] = anchor.map(|x| f64::from(((x.to_bits() >> 23) & 0xff) as i32 - 127));
-    let log2_below = exponent.map(|e| (-e - 1.0).max(0.0));
-    let rel: [f64; N] = from_fn(|i| {
+    let exponent: [f64; N] = each(|i| f64::from(((anchor[i].to_bits() >> 23) & 0xff) as i32 - 127));
+    let log2_below: [f64; N] = each(|i| (-exponent[i] - 1.0).max(0.0));
+    let rel: [f64; N] = each(|i| {
         let (s, x) = (s[i], x[i]);
         let r = r_hn[i] - (x - hn[i]).abs();
         let a = if (0.5..=2.0).contains(&x) {
@@ -302,25 +313,25 @@ pub fn shading_inner_lanes<const N: usize>(
         (t - 0.5 * t * t) + eps * (1.0 - t) - pow_error(s, exponent[i])
     });
     let applies: [bool; N] =
-        from_fn(|i| hn[i] - r_hn[i] > SMALLEST_BASE && s[i].is_finite() && s[i] >= 1.0);
-    let relative: [bool; N] = from_fn(|i| value[i] > SMALLEST_POINT && rel[i] > 0.0);
+        each(|i| hn[i] - r_hn[i] > SMALLEST_BASE && s[i].is_finite() && s[i] >= 1.0);
+    let relative: [bool; N] = each(|i| value[i] > SMALLEST_POINT && rel[i] > 0.0);
     // x^s below 2⁻¹²⁷: the ball [0, 2⁻¹²⁷].
-    let flushed = value.map(|v| v < FLUSHED * (1.0 - 1e-6));
-    let has_spec: [bool; N] = from_fn(|i| applies[i] && (relative[i] || flushed[i]));
+    let flushed: [bool; N] = each(|i| value[i] < FLUSHED * (1.0 - 1e-6));
+    let has_spec: [bool; N] = each(|i| applies[i] && (relative[i] || flushed[i]));
     // Where h·n's whole set is at most 0 the analysis gives exactly 0.
-    let zero: [bool; N] = from_fn(|i| hn[i] + r_hn[i] <= 0.0);
+    let zero: [bool; N] = each(|i| hn[i] + r_hn[i] <= 0.0);
     // The specular outputs take the rule where it applies, else 0 where that holds.
-    let sv: [f64; N] = from_fn(|i| match (has_spec[i], relative[i]) {
+    let sv: [f64; N] = each(|i| match (has_spec[i], relative[i]) {
         (true, true) => value[i],
         (true, false) => 0.5 * FLUSHED,
         _ => 0.0,
     });
-    let sr: [f64; N] = from_fn(|i| match (has_spec[i], relative[i]) {
+    let sr: [f64; N] = each(|i| match (has_spec[i], relative[i]) {
         (true, true) => cut(value[i] * rel[i], value[i]),
         (true, false) => 0.5 * FLUSHED,
         _ => 0.0,
     });
-    let known: [bool; N] = from_fn(|i| has_spec[i] || zero[i]);
+    let known: [bool; N] = each(|i| has_spec[i] || zero[i]);
     for i in 0..N {
         if known[i] {
             (point[2][i], radius[2][i]) = (sv[i], sr[i]);
@@ -328,14 +339,14 @@ pub fn shading_inner_lanes<const N: usize>(
         }
     }
     // The colours take 0 first.
-    let sp: [f64; N] = from_fn(|i| if zero[i] { 0.0 } else { sv[i] });
-    let spr: [f64; N] = from_fn(|i| if zero[i] { 0.0 } else { sr[i] });
+    let sp: [f64; N] = each(|i| if zero[i] { 0.0 } else { sv[i] });
+    let spr: [f64; N] = each(|i| if zero[i] { 0.0 } else { sr[i] });
     // The diffuse ramp coordinate 0.5·n·l + 0.5: n·l's radius halved, plus its own γ₂ band at
     // the smallest magnitude n·l's set holds (a step of n·l moves it by half a step; the band
     // is wider).
-    let dc: [f64; N] = nl.map(|nl| 0.5 * nl + 0.5);
+    let dc: [f64; N] = each(|i| 0.5 * nl[i] + 0.5);
     point[3] = dc;
-    radius[3] = from_fn(|i| {
+    radius[3] = each(|i| {
         cut(
             0.5 * r_nl[i] + gamma(2.0) * (0.5 * (nl[i].abs() - r_nl[i]).max(0.0) + 0.5),
             1.0,
@@ -344,7 +355,7 @@ pub fn shading_inner_lanes<const N: usize>(
     // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative, and
     // takes every value of [0, n·l + r] where the set straddles 0.
     let (dp, dr): ([f64; N], [f64; N]) = (
-        from_fn(|i| {
+        each(|i| {
             if nl[i] - r_nl[i] > 0.0 {
                 nl[i]
             } else if nl[i] + r_nl[i] < 0.0 {
@@ -353,7 +364,7 @@ pub fn shading_inner_lanes<const N: usize>(
                 0.5 * (nl[i] + r_nl[i])
             }
         }),
-        from_fn(|i| {
+        each(|i| {
             if nl[i] - r_nl[i] > 0.0 {
                 r_nl[i]
             } else if nl[i] + r_nl[i] < 0.0 {
@@ -371,17 +382,16 @@ pub fn shading_inner_lanes<const N: usize>(
     // exact in f64). Each factor's set is an interval about its point; their radii add,
     // scaled, and the γ₄ band is taken at the smallest terms the factors allow.
     for c in 0..3 {
-        let ambient: [f64; N] = from_fn(|i| f64::from(m[i].ka[c]) * f64::from(m[i].ia[c]));
-        let kd: [f64; N] = from_fn(|i| f64::from(m[i].kd[c]) * f64::from(m[i].id[c]));
-        let ks: [f64; N] = from_fn(|i| f64::from(m[i].ks[c]) * f64::from(m[i].is[c]));
-        let ok: [bool; N] =
-            from_fn(|i| known[i] && kd[i] >= 0.0 && ks[i] >= 0.0 && ambient[i] >= 0.0);
+        let ambient: [f64; N] = each(|i| f64::from(m[i].ka[c]) * f64::from(m[i].ia[c]));
+        let kd: [f64; N] = each(|i| f64::from(m[i].kd[c]) * f64::from(m[i].id[c]));
+        let ks: [f64; N] = each(|i| f64::from(m[i].ks[c]) * f64::from(m[i].is[c]));
+        let ok: [bool; N] = each(|i| known[i] && kd[i] >= 0.0 && ks[i] >= 0.0 && ambient[i] >= 0.0);
         let colour = |d: [f64; N], rd: [f64; N], sv: [f64; N], rs: [f64; N]| {
-            let sum: [f64; N] = from_fn(|i| ambient[i] + kd[i] * d[i] + ks[i] * sv[i]);
-            let least: [f64; N] = from_fn(|i| {
+            let sum: [f64; N] = each(|i| ambient[i] + kd[i] * d[i] + ks[i] * sv[i]);
+            let least: [f64; N] = each(|i| {
                 ambient[i] + kd[i] * (d[i] - rd[i]).max(0.0) + ks[i] * (sv[i] - rs[i]).max(0.0)
             });
-            let r: [f64; N] = from_fn(|i| {
+            let r: [f64; N] = each(|i| {
                 let r = cut(
                     kd[i] * rd[i] + ks[i] * rs[i] + gamma(4.0) * least[i],
                     sum[i],
@@ -392,7 +402,7 @@ pub fn shading_inner_lanes<const N: usize>(
                     -1.0
                 }
             });
-            (from_fn(|i| if ok[i] { sum[i] } else { 0.0 }), r)
+            (each(|i| if ok[i] { sum[i] } else { 0.0 }), r)
         };
         (point[5 + c], radius[5 + c]) = colour(dp, dr, sp, spr);
         (point[8 + c], radius[8 + c]) = colour(dl[c], [unorm; N], sl[c], [unorm; N]);
@@ -403,27 +413,26 @@ pub fn shading_inner_lanes<const N: usize>(
 /// Three-component f32 vectors of `N` lanes as one f64 array of lanes per component (exact).
 #[inline(always)]
 fn soa<const N: usize>(v: [[f32; 3]; N]) -> [[f64; N]; 3] {
-    std::array::from_fn(|c| std::array::from_fn(|i| f64::from(v[i][c])))
+    each3(|c, i| f64::from(v[i][c]))
 }
 
 /// The full analysis's midpoint of `normalize` in each lane ([`crate::ball::normalize`]):
 /// c · (1/√(c·c)) in f64, c·c summed left to right.
 #[inline(always)]
 fn unit<const N: usize>(v: [[f64; N]; 3]) -> [[f64; N]; 3] {
-    let inv: [f64; N] = std::array::from_fn(|i| {
-        1.0 / (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt()
-    });
-    v.map(|c| std::array::from_fn(|i| c[i] * inv[i]))
+    let inv: [f64; N] =
+        each(|i| 1.0 / (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt());
+    each3(|c, i| v[c][i] * inv[i])
 }
 
 /// The full analysis's midpoint of `dot(a, b)` in each lane, (a₀b₀ + a₁b₁) + a₂b₂ in f64,
 /// and Σ|aᵢbᵢ|.
 #[inline(always)]
 fn dot64<const N: usize>(a: [[f64; N]; 3], b: [[f64; N]; 3]) -> ([f64; N], [f64; N]) {
-    let p: [[f64; N]; 3] = std::array::from_fn(|c| std::array::from_fn(|i| a[c][i] * b[c][i]));
+    let p: [[f64; N]; 3] = each3(|c, i| a[c][i] * b[c][i]);
     (
-        std::array::from_fn(|i| p[0][i] + p[1][i] + p[2][i]),
-        std::array::from_fn(|i| p[0][i].abs() + p[1][i].abs() + p[2][i].abs()),
+        each(|i| p[0][i] + p[1][i] + p[2][i]),
+        each(|i| p[0][i].abs() + p[1][i].abs() + p[2][i].abs()),
     )
 }
 
@@ -455,15 +464,13 @@ impl RampTable {
 /// per channel, within a few f64 roundings.
 #[inline(always)]
 fn lookup<const N: usize>(ramp: &RampTable, u: [f64; N]) -> [[f64; N]; 3] {
-    let x: [f64; N] = u.map(|u| u * ramp.width - 0.5);
-    let left = x.map(f64::floor);
-    let w: [f64; N] = std::array::from_fn(|i| x[i] - left[i]);
+    let x: [f64; N] = each(|i| u[i] * ramp.width - 0.5);
+    let left: [f64; N] = each(|i| x[i].floor());
+    let w: [f64; N] = each(|i| x[i] - left[i]);
     // Texel left + 1 of the padded table, left clamped to [-1, width].
-    let j: [usize; N] = left.map(|l| (l.clamp(-1.0, ramp.width) + 1.0) as usize);
-    std::array::from_fn(|c| {
-        let t = &ramp.channels[c];
-        std::array::from_fn(|i| t[j[i]] * (1.0 - w[i]) + t[j[i] + 1] * w[i])
-    })
+    let j: [usize; N] = each(|i| (left[i].clamp(-1.0, ramp.width) + 1.0) as usize);
+    let t = &ramp.channels;
+    each3(|c, i| t[c][j[i]] * (1.0 - w[i]) + t[c][j[i] + 1] * w[i])
 }
 
 #[cfg(test)]

@@ -444,25 +444,22 @@ impl<'a> ShadingJudge<'a> {
             &self.diffuse_table,
             &self.specular_table,
         );
-        let values = |g: &ShadingResult| {
-            [
-                g.n_dot_l,
-                g.h_dot_n,
-                g.specular,
-                g.diffuse_coord,
-                g.specular_coord,
-                g.phong[0],
-                g.phong[1],
-                g.phong[2],
-                g.artsy[0],
-                g.artsy[1],
-                g.artsy[2],
-            ]
+        let value = |g: &ShadingResult, k: usize| match k {
+            0 => g.n_dot_l,
+            1 => g.h_dot_n,
+            2 => g.specular,
+            3 => g.diffuse_coord,
+            4 => g.specular_coord,
+            5..=7 => g.phong[k - 5],
+            _ => g.artsy[k - 8],
         };
-        let values = gpu.map(values);
         let mut all = [true; N];
         for k in self.observed.outputs() {
-            let ok = inner.accepts(k, std::array::from_fn(|i| values[i][k]));
+            let mut values = [0.0; N];
+            for (v, g) in values.iter_mut().zip(gpu) {
+                *v = value(g, k);
+            }
+            let ok = inner.accepts(k, values);
             for i in 0..N {
                 all[i] &= ok[i];
             }
