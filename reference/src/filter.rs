@@ -150,11 +150,12 @@ fn cut(radius: f64, magnitude: f64) -> f64 {
 /// exact value relative to it. Other arguments give some finite or NaN value, never a trap.
 ///
 /// log2 x = e + log2 m with m in [√½, √2], and log2 m = (2/ln 2)·atanh z with
-/// z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its odd series to z¹⁵: the rest is below
-/// |z|¹⁷/(17(1 − z²)) < 6·10⁻¹⁵, 1.7·10⁻¹⁴ of log2 once scaled. exp2 y = 2ᵏ·e^(f ln 2) with
-/// k = y rounded to an integer, |f| ≤ ½, by Taylor's series to the 11th power: the rest is
-/// below 0.347¹²/12!·e^0.347 < 9·10⁻¹⁵ of the value. y = s·log2 x is clamped to ±1000, far
-/// outside the range the callers use.
+/// z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its odd series to z¹¹: the rest is below
+/// |z|¹³/(13(1 − z²)) < 8.9·10⁻¹², 2.6·10⁻¹¹ of log2 once scaled. exp2 y = 2ᵏ·e^(f ln 2)
+/// with k = y rounded to an integer, |f| ≤ ½, by Taylor's series to the 9th power: the rest
+/// is below 0.347¹⁰/10!·e^0.347 < 9.8·10⁻¹² of the value. Far more precision than the
+/// filter needs: its radii are at least 10⁻⁷ of the value. y = s·log2 x is clamped to ±1000,
+/// far outside the range the callers use.
 #[inline(always)]
 pub fn pow_pos(x: f64, s: f64) -> f64 {
     pow_pos_lanes([x], [s])[0]
@@ -165,18 +166,14 @@ pub fn pow_pos(x: f64, s: f64) -> f64 {
 pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     const MANTISSA: u64 = (1 << 52) - 1;
     const ONE: u64 = 1023 << 52;
-    const LOG2_SERIES: [f64; 7] = [
-        1.0 / 13.0,
-        1.0 / 11.0,
+    const LOG2_SERIES: [f64; 5] = [
         1.0 / 9.0,
         1.0 / 7.0,
         1.0 / 5.0,
         1.0 / 3.0,
         1.0,
     ];
-    const EXP_SERIES: [f64; 11] = [
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
+    const EXP_SERIES: [f64; 9] = [
         1.0 / 40_320.0,
         1.0 / 5_040.0,
         1.0 / 720.0,
@@ -200,7 +197,7 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     });
     let z: [f64; N] = each(|i| (m[i] - 1.0) / (m[i] + 1.0));
     let z2: [f64; N] = each(|i| z[i] * z[i]);
-    let mut series = [1.0 / 15.0; N];
+    let mut series = [1.0 / 11.0; N];
     for c in LOG2_SERIES {
         for i in 0..N {
             series[i] = series[i] * z2[i] + c;
@@ -212,7 +209,7 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     });
     let k: [f64; N] = each(|i| y[i].round_ties_even());
     let g: [f64; N] = each(|i| (y[i] - k[i]) * std::f64::consts::LN_2);
-    let mut p = [1.0 / 39_916_800.0; N];
+    let mut p = [1.0 / 362_880.0; N];
     for c in EXP_SERIES {
         for i in 0..N {
             p[i] = p[i] * g[i] + c;
@@ -226,14 +223,15 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
 }
 
 /// A bound on [`pow_pos`]'s error relative to the exact x^s, for x in [2^e, 2^(e+1)):
-/// 2⁻⁴⁰·(1 + s·(|e| + 2)). The error of y = s·log2 x is below s·(1.7·10⁻¹⁴ + 12 roundings of
-/// 2⁻⁵³ of |log2 x| ≤ |e| + 1) and moves the value by ln 2 of it; exp2's own part is below
-/// 2·10⁻¹⁴. The bound is over fifty times that (a test compares `pow_pos` with the library's
-/// `pow` on millions of arguments).
+/// 2⁻³³·(1 + s) + 2⁻⁴⁸·s·(|e| + 2). The error of y = s·log2 x is below s·(2.6·10⁻¹¹ +
+/// 12 roundings of 2⁻⁵³ of |log2 x| ≤ |e| + 1) and moves the value by ln 2 of it; exp2's
+/// own part is below 10⁻¹¹. The bound is over four times that (a test compares `pow_pos`
+/// with the library's `pow` on millions of arguments).
 #[inline(always)]
 pub fn pow_error(s: f64, e: f64) -> f64 {
-    const TWO_POW_MINUS_40: f64 = 1.0 / (1u64 << 40) as f64;
-    TWO_POW_MINUS_40 * (1.0 + s * (e.abs() + 2.0))
+    const TWO_POW_MINUS_33: f64 = 1.0 / (1u64 << 33) as f64;
+    const TWO_POW_MINUS_48: f64 = 1.0 / (1u64 << 48) as f64;
+    TWO_POW_MINUS_33 * (1.0 + s) + TWO_POW_MINUS_48 * s * (e.abs() + 2.0)
 }
 
 /// The inner bounds of one sample's outputs (preconditions as for the lighting terms):
@@ -485,7 +483,7 @@ mod tests {
         ((hi << 21) ^ lo) as f64 / (1u64 << 53) as f64
     }
 
-    /// `pow_pos` lies within a sixteenth of `pow_error` of the library's `pow` (itself within
+    /// `pow_pos` lies within a quarter of `pow_error` of the library's `pow` (itself within
     /// an ULP, 2⁻⁵² of the value) on 4,000,000 pairs: f32 bases log-uniform over [2⁻⁶¹, 1],
     /// a quarter of them within 2⁻¹⁰ of 1 and some just above 1, and shininess log-uniform
     /// over [1, 2¹⁶] where the result stays a normal f64.
@@ -511,7 +509,7 @@ mod tests {
             let error = (pow_pos(x, s) - exact).abs() / exact;
             let bound = pow_error(s, e);
             assert!(
-                error <= bound / 16.0,
+                error <= bound / 4.0,
                 "{x}^{s}: relative error {error:e}, bound {bound:e}"
             );
             worst = worst.max(error / bound);
