@@ -15,6 +15,7 @@ use std::time::Instant;
 
 use artrender::assets::models::builtin;
 use artrender::assets::ramps::{builtin_ramp, RampRole};
+use artrender::gpu::render::Renderer;
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::edges::{check_edges, check_edges_unfiltered, EdgeStats};
@@ -235,11 +236,16 @@ fn main() {
 type Check = fn(&Frame, &[EdgeVertex], &[OutlineResult]) -> EdgeStats;
 
 /// Edge-quad vertices verified per second on `blob`, end to end (`k_outline` run and read
-/// back, then judged), with the filtered and the unfiltered judge on the same results.
+/// back, then judged), with the filtered and the unfiltered judge on the same results; the
+/// kernel reads the vertices where the model's upload left them (as the edge check's views
+/// do), and, for comparison, from an upload of its own each view.
 fn bench_edges(kernels: &Kernels, rounds: usize) {
     let mesh = builtin("blob").unwrap();
     let edges = EdgeMesh::build(&mesh);
+    let renderer = Renderer::new(kernels.gpu(), &ShaderSources::builtin()).expect("pipelines");
+    let model = renderer.upload_model_with_edges(&mesh, &edges);
     let n = edges.vertices.len();
+    let mut uploaded = Vec::new();
     let mut scene = Scene::course_default();
     let (mut filtered, mut unfiltered) = (Vec::new(), Vec::new());
     let (mut full, mut judged) = (0, 0);
@@ -249,10 +255,14 @@ fn bench_edges(kernels: &Kernels, rounds: usize) {
             .orbit(round as f32 * 40.0, 20.0);
         let frame = scene.frame(4.0 / 3.0);
         let t0 = Instant::now();
-        let r = kernels
+        let each_view = kernels
             .run_outline(&frame, &edges.vertices)
             .expect("dispatch");
+        let upload = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let r = kernels.run_outline_model(&frame, &model).expect("dispatch");
         let gpu = t0.elapsed().as_secs_f64();
+        assert!(each_view == r, "the two ways to the kernel disagree");
         let time = |check: Check| {
             let t = Instant::now();
             let stats = check(&frame, &edges.vertices, &r);
@@ -274,16 +284,18 @@ fn bench_edges(kernels: &Kernels, rounds: usize) {
         (full, judged) = (full + stats.full_analysis, judged + n);
         filtered.push(n as f64 / (gpu + new) / 1e6);
         unfiltered.push(n as f64 / (gpu + old) / 1e6);
+        uploaded.push(n as f64 / (upload + new) / 1e6);
         println!(
-            "edges (blob): {n} vertices; GPU {gpu:.3} s; judged filtered {new:.3} s ({:.2} M vertices/s end to end, {} to the full analysis), unfiltered {old:.3} s ({:.2} M/s)",
+            "edges (blob): {n} vertices; GPU {gpu:.3} s ({upload:.3} s uploading them for the view); judged filtered {new:.3} s ({:.2} M vertices/s end to end, {} to the full analysis), unfiltered {old:.3} s ({:.2} M/s)",
             filtered[round],
             stats.full_analysis,
             unfiltered[round]
         );
     }
     println!(
-        "edges (blob): median of {rounds} rounds {:.2} M vertices/s filtered, {:.2} M/s unfiltered; {full} of {judged} vertices ({:.4} %) went to the full analysis",
+        "edges (blob): median of {rounds} rounds {:.2} M vertices/s filtered ({:.2} M/s uploading them each view), {:.2} M/s unfiltered; {full} of {judged} vertices ({:.4} %) went to the full analysis",
         median(&mut filtered),
+        median(&mut uploaded),
         median(&mut unfiltered),
         100.0 * full as f64 / judged as f64
     );

@@ -51,7 +51,7 @@ gpu_test!(device_lost_mid_run_is_an_error, super::device_lost_mid_run);
 
 /// A mesh larger than the device's largest buffer is drawn in parts: forced here with a
 /// 4 KiB part limit, the frames equal the unsplit ones, and the split model passes the outline
-/// vertex-stage check and the whole-frame check.
+/// vertex-stage check, the outline kernel's check on its parts, and the whole-frame check.
 fn split_meshes(gpu: &Gpu) {
     use artrender::harness::capture::Capture;
     use artrender::harness::edges::check_edges;
@@ -98,6 +98,15 @@ fn split_meshes(gpu: &Gpu) {
         stats.mismatches.first()
     );
     assert!(stats.silhouette > 0);
+
+    // The outline kernel reads the split model's vertex buffers part by part, in order: the
+    // same results as from an upload of the whole vertex list, all of them right.
+    let kernels = Kernels::new(gpu, &sources).expect("kernels");
+    let frame = scene.frame(320.0 / 240.0);
+    let on_device = kernels.run_outline_model(&frame, &b).unwrap();
+    assert!(on_device == kernels.run_outline(&frame, &edges.vertices).unwrap());
+    let stats = check_edges(&frame, &edges.vertices, &on_device);
+    assert!(stats.mismatches.is_empty() && stats.silhouette > 0);
 
     let spec = FrameSpec {
         mesh: &mesh,

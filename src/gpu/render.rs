@@ -250,8 +250,8 @@ impl Renderer {
                 usage,
             })
         };
-        let part = |vertices: &[u8], triangles: &[[u32; 3]]| DrawPart {
-            vertices: buffer("vertices", vertices, wgpu::BufferUsages::VERTEX),
+        let part = |vertices: &[u8], triangles: &[[u32; 3]], usage| DrawPart {
+            vertices: buffer("vertices", vertices, usage),
             indices: buffer(
                 "indices",
                 bytemuck::cast_slice(triangles),
@@ -261,7 +261,10 @@ impl Renderer {
         };
         let surface = surface_parts(mesh, self.max_part_bytes)
             .iter()
-            .map(|p| part(bytemuck::cast_slice(&p.vertices), &p.triangles))
+            .map(|p| {
+                let usage = wgpu::BufferUsages::VERTEX;
+                part(bytemuck::cast_slice(&p.vertices), &p.triangles, usage)
+            })
             .collect();
         let edge_parts = edge_quad_ranges(edges.edge_count(), self.max_part_bytes)
             .into_iter()
@@ -272,8 +275,10 @@ impl Renderer {
                     .iter()
                     .map(|t| t.map(|v| v - first as u32))
                     .collect();
+                // Storage too: the outline kernel reads the same vertices.
+                let usage = wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE;
                 EdgePart {
-                    draw: part(bytemuck::cast_slice(vertices), &triangles),
+                    draw: part(bytemuck::cast_slice(vertices), &triangles, usage),
                     first_vertex: first as u32,
                     vertex_count: vertices.len() as u32,
                 }

@@ -7,7 +7,9 @@ mod stream;
 
 use crate::error::Result;
 use crate::gpu::readback::{map_write, read_buffer_prefix};
-use crate::gpu::render::{compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture};
+use crate::gpu::render::{
+    compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, GpuModel,
+};
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
 use crate::reference::cases::{
@@ -17,6 +19,12 @@ use crate::reference::counter::Key;
 use crate::reference::edge_mesh::EdgeVertex;
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::Frame;
+
+/// A kernel's input: bytes to upload, or a range of a buffer already on the device.
+enum Input<'a> {
+    Bytes(&'a [u8]),
+    Bound(wgpu::BufferBinding<'a>),
+}
 
 /// Invocations per workgroup (`WORKGROUP` in kernels.wgsl).
 const WORKGROUP: u32 = 64;
@@ -345,6 +353,39 @@ impl Kernels {
         Ok(out)
     }
 
+    /// Runs `k_outline` for one frame on the edge-quad vertices of `model`, read where they
+    /// already lie on the device (the outline pass draws from the same buffers), so that the
+    /// many views of one model upload nothing but the frame.
+    pub fn run_outline_model(&self, frame: &Frame, model: &GpuModel) -> Result<Vec<OutlineResult>> {
+        // A multiple of 16 vertices (768 bytes) keeps every chunk's offset a multiple of the
+        // storage offset alignment, which WebGPU bounds by 256 bytes.
+        let batch = (max_batch(&self.gpu, size_of::<EdgeVertex>()) / 16 * 16).max(16);
+        let mut out = Vec::with_capacity(model.edge_vertex_count as usize);
+        for part in &model.edges {
+            let count = part.vertex_count as usize;
+            for at in (0..count).step_by(batch) {
+                let n = batch.min(count - at);
+                let input = wgpu::BufferBinding {
+                    buffer: &part.draw.vertices,
+                    offset: (at * size_of::<EdgeVertex>()) as u64,
+                    size: std::num::NonZeroU64::new((n * size_of::<EdgeVertex>()) as u64),
+                };
+                let bytes = self.dispatch_on(
+                    &self.outline,
+                    &self.outline_layout,
+                    Some(bytemuck::bytes_of(frame)),
+                    (3, Input::Bound(input)),
+                    4,
+                    n,
+                    size_of::<OutlineResult>(),
+                    None,
+                )?;
+                out.extend_from_slice(bytemuck::cast_slice(&bytes));
+            }
+        }
+        Ok(out)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn dispatch(
         &self,
@@ -357,22 +398,36 @@ impl Kernels {
         record: usize,
         group1: Option<&wgpu::BindGroup>,
     ) -> Result<Vec<u8>> {
+        self.dispatch_on(
+            pipeline,
+            layout,
+            uniform,
+            (input_binding, Input::Bytes(input)),
+            output_binding,
+            count,
+            record,
+            group1,
+        )
+    }
+
+    /// One run of `pipeline` on `count` inputs (uploaded through a staging buffer, or already
+    /// on the device), the sentinel-filled output of `record`-byte records at
+    /// `output_binding`, read back.
+    #[allow(clippy::too_many_arguments)]
+    fn dispatch_on(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        layout: &wgpu::BindGroupLayout,
+        uniform: Option<&[u8]>,
+        (input_binding, input): (u32, Input<'_>),
+        output_binding: u32,
+        count: usize,
+        record: usize,
+        group1: Option<&wgpu::BindGroup>,
+    ) -> Result<Vec<u8>> {
         self.gpu.check_alive()?;
         let device = &self.gpu.device;
         let size = (count * record) as u64;
-        let in_size = input.len() as u64;
-        // Pooled buffers: after the first batch nothing is allocated (allocation and page
-        // faults, not the kernel, dominated the time on software adapters).
-        let staging = self.pooled(
-            "staging",
-            in_size,
-            wgpu::BufferUsages::MAP_WRITE | wgpu::BufferUsages::COPY_SRC,
-        );
-        let cases = self.pooled(
-            "cases",
-            in_size,
-            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        );
         let output = self.pooled(
             "results",
             size,
@@ -386,15 +441,31 @@ impl Kernels {
             size,
             wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         );
-        map_write(&self.gpu, &staging, input)?;
-        fn binding(buffer: &wgpu::Buffer, bytes: u64) -> wgpu::BindingResource<'_> {
-            wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                buffer,
-                offset: 0,
-                size: std::num::NonZeroU64::new(bytes),
-            })
-        }
-        let input = &cases;
+        // Pooled buffers: after the first batch nothing is allocated (allocation and page
+        // faults, not the kernel, dominated the time on software adapters).
+        let staged = match input {
+            Input::Bytes(bytes) => {
+                let in_size = bytes.len() as u64;
+                let staging = self.pooled(
+                    "staging",
+                    in_size,
+                    wgpu::BufferUsages::MAP_WRITE | wgpu::BufferUsages::COPY_SRC,
+                );
+                let cases = self.pooled(
+                    "cases",
+                    in_size,
+                    wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                );
+                map_write(&self.gpu, &staging, bytes)?;
+                Some((staging, cases, in_size))
+            }
+            Input::Bound(_) => None,
+        };
+        let input = match (&staged, input) {
+            (Some((_, cases, in_size)), _) => sized(cases, *in_size),
+            (None, Input::Bound(binding)) => wgpu::BindingResource::Buffer(binding),
+            (None, Input::Bytes(_)) => unreachable!("bytes are always staged"),
+        };
         let uniform_buf = uniform.map(|u| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("frame"),
@@ -405,11 +476,11 @@ impl Kernels {
         let mut entries = vec![
             wgpu::BindGroupEntry {
                 binding: input_binding,
-                resource: binding(input, in_size),
+                resource: input,
             },
             wgpu::BindGroupEntry {
                 binding: output_binding,
-                resource: binding(&output, size),
+                resource: sized(&output, size),
             },
         ];
         if let Some(u) = &uniform_buf {
@@ -425,7 +496,9 @@ impl Kernels {
         });
         let (x, y) = workgroups(device, count);
         let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(&staging, 0, input, 0, in_size);
+        if let Some((staging, cases, in_size)) = &staged {
+            encoder.copy_buffer_to_buffer(staging, 0, cases, 0, *in_size);
+        }
         // Every result starts as the sentinel, so one the kernel never writes cannot pass.
         encoder.copy_buffer_to_buffer(&sentinel, 0, &output, 0, size);
         {

@@ -533,7 +533,7 @@ pub fn edge_property(
         let mut s = EdgeStats::default();
         if let Some(kernels) = kernels {
             let kernel = kernels
-                .run_outline(&frame, &edges.vertices)
+                .run_outline_model(&frame, gpu_model)
                 .map_err(|e| e.to_string())?;
             s = check_edges(&frame, &edges.vertices, &kernel);
             if let Some(m) = s.mismatches.first() {
