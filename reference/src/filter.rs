@@ -166,13 +166,7 @@ pub fn pow_pos(x: f64, s: f64) -> f64 {
 pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     const MANTISSA: u64 = (1 << 52) - 1;
     const ONE: u64 = 1023 << 52;
-    const LOG2_SERIES: [f64; 5] = [
-        1.0 / 9.0,
-        1.0 / 7.0,
-        1.0 / 5.0,
-        1.0 / 3.0,
-        1.0,
-    ];
+    const LOG2_SERIES: [f64; 5] = [1.0 / 9.0, 1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0, 1.0];
     const EXP_SERIES: [f64; 9] = [
         1.0 / 40_320.0,
         1.0 / 5_040.0,
