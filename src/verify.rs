@@ -64,8 +64,8 @@ pub const CASE_SCALES: [(&str, u32, usize); 4] = [
 /// itself (100 batches, 10 million samples, at the default scale).
 pub const SHADING_BATCH: usize = 100_000;
 
-/// The largest batch of the shading check on a student's fragment shaders, which take
-/// uploaded cases from proptest (batches of half of it to all of it).
+/// Samples a batch of the shading check holds on a student's fragment shaders, whose cases
+/// are made on the CPU and uploaded (100 batches, 2 million samples, at the default scale).
 pub const GLSL_SHADING_BATCH: usize = 20_000;
 
 /// The largest share of a frame's pixels that may be ambiguous (within the sub-pixel precision

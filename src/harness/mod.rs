@@ -6,7 +6,6 @@
 //! - [`shading`], [`edges`], [`fragments`]: case generation and the per-sample checks;
 //! - [`failures`]: failure records a person can act on.
 
-pub mod batch;
 pub mod capture;
 pub mod diagnose;
 pub mod edges;

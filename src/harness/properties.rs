@@ -17,13 +17,11 @@ use crate::gpu::render::{GpuModel, Renderer, Style};
 use crate::gpu::Gpu;
 use crate::harness::capture::Capture;
 use crate::harness::edges::{check_edges, check_edges_by_clip, EdgeStats};
-use crate::harness::failures::{self, interval};
+use crate::harness::failures;
 use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
 use crate::harness::shading::{
-    case_json, check_batch, check_observed, describe_case, make_case, number, quantity,
-    random_ramp, reference_result, vector, wgsl_function, Observed, ShadingMismatch,
-    UNIFORMS_PER_CASE,
+    make_case, number, random_ramp, vector, wgsl_function, Observed, UNIFORMS_PER_CASE,
 };
 use crate::harness::sub_texel_bits;
 use crate::reference::camera::Camera;
@@ -179,14 +177,16 @@ impl<'a> From<&'a GlslKernel> for ShadingRunner<'a> {
 }
 
 impl ShadingRunner<'_> {
-    fn gpu(&self) -> &Gpu {
+    /// The device the shader runs on.
+    pub(crate) fn gpu(&self) -> &Gpu {
         match self {
             ShadingRunner::Kernel(k) => k.gpu(),
             ShadingRunner::Glsl(k) => k.gpu(),
         }
     }
 
-    fn observed(&self) -> Observed {
+    /// The outputs the shader writes.
+    pub(crate) fn observed(&self) -> Observed {
         match self {
             ShadingRunner::Kernel(_) => Observed::All,
             ShadingRunner::Glsl(_) => Observed::Colours,
@@ -206,114 +206,28 @@ impl ShadingRunner<'_> {
         }
     }
 
-    /// Shades `cases` in one batch and returns the first failing one (index, mismatch).
-    fn first_failure(
-        &self,
-        cases: &[ShadingCase],
-        d: &Ramp,
-        s: &Ramp,
-        bits: u32,
-    ) -> crate::error::Result<Option<(usize, ShadingMismatch)>> {
-        let results = self.run_shading(cases, d, s)?;
-        Ok(check_batch(cases, &results, d, s, bits, self.observed()))
+    /// The file that computes an output: the WGSL function's, or the course's GLSL file.
+    pub(crate) fn file(&self, field: &str) -> &'static str {
+        match self {
+            ShadingRunner::Kernel(_) => wgsl_function(field),
+            ShadingRunner::Glsl(_) => glsl_file(field),
+        }
     }
 }
 
 /// Kernel property: every shading sample's every observed output lies in its interval.
 /// Returns the number of samples verified.
 ///
-/// artrender's kernel runs on the fast path ([`super::streamed`]): `cfg.cases` batches of
-/// `cfg.batch` cases the GPU makes itself, a failure shrunk afterwards. A student's fragment
-/// shaders take uploaded cases from proptest strategies, batches of half `cfg.batch` to all of
-/// it, shrunk by proptest.
+/// `cfg.cases` batches of `cfg.batch` counter cases ([`super::streamed`]): artrender's kernel
+/// makes them itself and streams; a student's fragment shaders get them uploaded. A failure is
+/// shrunk afterwards and recorded, and the seed reproduces it.
 pub fn shading_property<'a>(
     shader: impl Into<ShadingRunner<'a>>,
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
-    let kernels = shader.into();
-    if let ShadingRunner::Kernel(k) = kernels {
-        return super::streamed::streamed_shading_property(k, cfg);
-    }
-    let observed = kernels.observed();
-    let gpu = kernels.gpu();
-    let bits = sub_texel_bits(&gpu.info);
-    let strategy = (
-        crate::harness::batch::batch(uniforms(), cfg.batch.div_ceil(2).max(1)..=cfg.batch.max(1)),
-        any::<u8>(),
-        any::<u64>(),
-    );
-    let verified = std::cell::Cell::new(0u64);
-    let done = std::cell::Cell::new(0u32);
-    let result = runner(cfg).run(&strategy, |(batch, choice, seed)| {
-        let (d, s) = ramp_pair(choice, seed);
-        let cases: Vec<_> = batch.iter().map(make_case).collect();
-        let failure = kernels
-            .first_failure(&cases, &d, &s, bits)
-            .map_err(|e| TestCaseError::fail(e.to_string()))?;
-        if let Some((i, m)) = failure {
-            let file = match kernels {
-                ShadingRunner::Kernel(_) => wgsl_function(&m.field).to_string(),
-                ShadingRunner::Glsl(_) => glsl_file(&m.field).to_string(),
-            };
-            return Err(TestCaseError::fail(format!(
-                "{file}: {m}; at {}",
-                describe_case(&cases[i])
-            )));
-        }
-        verified.set(verified.get() + cases.len() as u64);
-        done.set(done.get() + 1);
-        cfg.tick(done.get());
-        Ok(())
-    });
-    match result {
-        Ok(()) => Ok(verified.get()),
-        Err(TestError::Fail(message, (batch, choice, seed))) => {
-            let (d, s) = ramp_pair(choice, seed);
-            let cases: Vec<_> = batch.iter().map(make_case).collect();
-            let results = kernels.run_shading(&cases, &d, &s).unwrap_or_default();
-            let failing = cases.iter().zip(&results).find_map(|(c, r)| {
-                check_observed(c, r, &d, &s, bits, observed)
-                    .err()
-                    .map(|m| (c, r, m))
-            });
-            let record = failing.and_then(|(case, r, m)| {
-                failures::write_record_in(
-                &cfg.failures,
-                    &cfg.name,
-                    &json!({
-                        "check": cfg.name,
-                        "adapter": failures::adapter(&gpu.info),
-                        "sub_texel_bits": bits,
-                        "file": match kernels {
-                            ShadingRunner::Kernel(_) => wgsl_function(&m.field),
-                            ShadingRunner::Glsl(_) => glsl_file(&m.field),
-                        },
-                        "quantity": quantity(&m.field),
-                        "case": case_json(case),
-                        "ramps": { "choice": choice % 4, "seed": seed, "diffuse_width": d.width(), "specular_width": s.width() },
-                        "field": m.field,
-                        "gpu": m.gpu,
-                        "reference": m.reference,
-                        "interval": interval(m.interval),
-                        "ulps_outside": if m.ulps.is_finite() { json!(m.ulps) } else { json!("NaN") },
-                        "unwritten": m.unwritten,
-                        "gpu_result": result_json(r),
-                        "reference_result": result_json(&reference_result(case, &d, &s)),
-                    }),
-                )
-                .ok()
-            });
-            Err(PropertyFailure {
-                message: message.to_string(),
-                record,
-                checked: verified.get(),
-            })
-        }
-        Err(TestError::Abort(message)) => Err(PropertyFailure {
-            message: message.to_string(),
-            record: None,
-            checked: verified.get(),
-        }),
+    match shader.into() {
+        ShadingRunner::Kernel(k) => super::streamed::streamed_shading_property(k, cfg),
+        runner => super::streamed::uploaded_shading_property(runner, cfg),
     }
 }
 

@@ -1,6 +1,8 @@
 //! The shading property on the fast path: batches of cases the GPU makes itself
 //! ([`crate::reference::counter`]) streamed through `k_shading_counter` and judged on every
 //! core; a failing case is shrunk afterwards, toward the course's scene, while it still fails.
+//! A student's fragment shaders take the same batches uploaded (their kernel draws them over a
+//! buffer of cases), judged and shrunk the same way.
 //!
 //! Batch b of a run with seed S is the stream `key_of(S, b)`: its cases, its ramps and the
 //! lowest failing case are functions of the seed alone, and the shrinker is deterministic, so
@@ -11,10 +13,10 @@ use serde_json::json;
 
 use super::failures::{self, interval};
 use super::kernels::Kernels;
-use super::properties::{ramp_pair, result_json, PropertyConfig, PropertyFailure};
+use super::properties::{ramp_pair, result_json, PropertyConfig, PropertyFailure, ShadingRunner};
 use super::shading::{
-    case_json, describe_case, quantity, reference_result, wgsl_function, ShadingJudge,
-    ShadingMismatch,
+    case_json, check_batch, describe_case, make_counter_cases, quantity, reference_result,
+    ShadingJudge, ShadingMismatch,
 };
 use super::sub_texel_bits;
 use crate::reference::cases::ShadingCase;
@@ -56,13 +58,57 @@ pub fn streamed_shading_property(
             })?;
         if let Some((index, case, mismatch)) = failure {
             return Err(record_failure(
-                kernels,
+                kernels.into(),
                 cfg,
                 Located {
                     seed,
                     batch: b,
                     index,
                     case,
+                    mismatch,
+                },
+                (&d, &s),
+                verified + index as u64,
+            ));
+        }
+        verified += cfg.batch as u64;
+        cfg.tick(b + 1);
+    }
+    Ok(verified)
+}
+
+/// [`streamed_shading_property`] for a shader that needs its cases uploaded (a student's
+/// fragment shaders): the same batches made on the CPU, shaded, and judged on every core.
+pub fn uploaded_shading_property(
+    runner: ShadingRunner<'_>,
+    cfg: &PropertyConfig,
+) -> Result<u64, PropertyFailure> {
+    let bits = sub_texel_bits(&runner.gpu().info);
+    let seed = cfg.seed.unwrap_or_else(rand_seed);
+    let mut cases = vec![bytemuck::Zeroable::zeroed(); cfg.batch];
+    let mut verified = 0u64;
+    for b in 0..cfg.cases {
+        let key = key_of(seed, u64::from(b));
+        let (d, s) = batch_ramps(key);
+        make_counter_cases(key, 0, &mut cases);
+        let results = runner
+            .run_shading(&cases, &d, &s)
+            .map_err(|e| PropertyFailure {
+                message: e.to_string(),
+                record: None,
+                checked: verified,
+            })?;
+        if let Some((index, mismatch)) =
+            check_batch(&cases, &results, &d, &s, bits, runner.observed())
+        {
+            return Err(record_failure(
+                runner,
+                cfg,
+                Located {
+                    seed,
+                    batch: b,
+                    index,
+                    case: cases[index],
                     mismatch,
                 },
                 (&d, &s),
@@ -94,18 +140,18 @@ struct Located {
 
 /// Shrinks the failing case, writes its record and says what failed, in words.
 fn record_failure(
-    kernels: &Kernels,
+    runner: ShadingRunner<'_>,
     cfg: &PropertyConfig,
     found: Located,
     (d, s): (&Ramp, &Ramp),
     checked: u64,
 ) -> PropertyFailure {
-    let gpu = kernels.gpu();
+    let gpu = runner.gpu();
     let bits = sub_texel_bits(&gpu.info);
-    let judge = ShadingJudge::new(d, s, bits);
+    let judge = ShadingJudge::new(d, s, bits).observing(runner.observed());
     let field = found.mismatch.field.clone();
     let still_fails = |cases: &[ShadingCase]| -> Vec<Option<ShadingMismatch>> {
-        match kernels.run_shading(cases, d, s) {
+        match runner.run_shading(cases, d, s) {
             Ok(results) => cases
                 .iter()
                 .zip(&results)
@@ -115,14 +161,14 @@ fn record_failure(
         }
     };
     let (minimal, steps) = shrink(found.case, &still_fails);
-    let result = kernels
+    let result = runner
         .run_shading(&[minimal], d, s)
         .ok()
         .and_then(|r| r.first().copied());
     let mismatch = result
         .and_then(|r| judge.check(&minimal, &r).err())
         .unwrap_or_else(|| found.mismatch.clone());
-    let file = wgsl_function(&mismatch.field);
+    let file = runner.file(&mismatch.field);
     let message = format!(
         "{file}: {mismatch}; at {} (case {} of batch {} of seed {}, shrunk toward the course's scene in {steps} steps)",
         describe_case(&minimal),
