@@ -284,7 +284,7 @@ pub fn shading_inner_lanes<const N: usize>(
     // |log2 x| ≥ 1 is at least 3·2⁻²⁴ · |log2 x|), so the set is an interval. Every lane is
     // computed; `has_spec` says where the rule applies.
     let s: [f64; N] = each(|i| f64::from(m[i].shininess));
-    // The anchor: x^s at the f32 nearest the exact h·n, itself in h·n's set; x's set about it
+    // The anchor: x^s at the f32 nearest h·n's point, itself in h·n's set; x's set about it
     // still has radius r.
     let anchor: [f32; N] = each(|i| hn[i] as f32);
     let x: [f64; N] = each(|i| f64::from(anchor[i]));
