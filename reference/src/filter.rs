@@ -346,26 +346,17 @@ pub fn shading_inner_lanes<const N: usize>(
     });
     // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative, and
     // takes every value of [0, n·l + r] where the set straddles 0.
-    let (dp, dr): ([f64; N], [f64; N]) = (
-        each(|i| {
-            if nl[i] - r_nl[i] > 0.0 {
-                nl[i]
-            } else if nl[i] + r_nl[i] < 0.0 {
-                0.0
-            } else {
-                0.5 * (nl[i] + r_nl[i])
-            }
-        }),
-        each(|i| {
-            if nl[i] - r_nl[i] > 0.0 {
-                r_nl[i]
-            } else if nl[i] + r_nl[i] < 0.0 {
-                0.0
-            } else {
-                0.5 * (nl[i] + r_nl[i])
-            }
-        }),
-    );
+    let diffuse: [(f64, f64); N] = each(|i| {
+        let (x, r) = (nl[i], r_nl[i]);
+        if x - r > 0.0 {
+            (x, r)
+        } else if x + r < 0.0 {
+            (0.0, 0.0)
+        } else {
+            (0.5 * (x + r), 0.5 * (x + r))
+        }
+    });
+    let (dp, dr): ([f64; N], [f64; N]) = (each(|i| diffuse[i].0), each(|i| diffuse[i].1));
     // Artsy: the lookups at the coordinates' points ± 1/255 each.
     let unorm = cut(1.0 / 255.0, 1.0);
     let dl = lookup(diffuse_ramp, dc);

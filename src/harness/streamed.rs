@@ -37,44 +37,15 @@ pub fn streamed_shading_property(
     kernels: &Kernels,
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
-    let gpu = kernels.gpu();
-    let bits = sub_texel_bits(&gpu.info);
-    let seed = cfg.seed.unwrap_or_else(rand_seed);
-    let mut verified = 0u64;
-    for b in 0..cfg.cases {
-        let key = key_of(seed, u64::from(b));
-        let (d, s) = batch_ramps(key);
-        let judge = ShadingJudge::new(&d, &s, bits);
-        let failure = kernels
-            .stream_counter(key, cfg.batch, &d, &s, |first, cases, results| {
-                judge
-                    .first_failure(cases, results)
-                    .map(|(i, m)| (first + i, cases[i], m))
-            })
-            .map_err(|e| PropertyFailure {
-                message: e.to_string(),
-                record: None,
-                checked: verified,
-            })?;
-        if let Some((index, case, mismatch)) = failure {
-            return Err(record_failure(
-                kernels.into(),
-                cfg,
-                Located {
-                    seed,
-                    batch: b,
-                    index,
-                    case,
-                    mismatch,
-                },
-                (&d, &s),
-                verified + index as u64,
-            ));
-        }
-        verified += cfg.batch as u64;
-        cfg.tick(b + 1);
-    }
-    Ok(verified)
+    let bits = sub_texel_bits(&kernels.gpu().info);
+    run_batches(kernels.into(), cfg, |key, d, s| {
+        let judge = ShadingJudge::new(d, s, bits);
+        kernels.stream_counter(key, cfg.batch, d, s, |first, cases, results| {
+            judge
+                .first_failure(cases, results)
+                .map(|(i, m)| (first + i, cases[i], m))
+        })
+    })
 }
 
 /// [`streamed_shading_property`] for a shader that needs its cases uploaded (a student's
@@ -84,23 +55,38 @@ pub fn uploaded_shading_property(
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
     let bits = sub_texel_bits(&runner.gpu().info);
-    let seed = cfg.seed.unwrap_or_else(rand_seed);
     let mut cases = vec![bytemuck::Zeroable::zeroed(); cfg.batch];
+    run_batches(runner, cfg, |key, d, s| {
+        make_counter_cases(key, 0, &mut cases);
+        let results = runner.run_shading(&cases, d, s)?;
+        Ok(check_batch(&cases, &results, d, s, bits, runner.observed())
+            .map(|(i, m)| (i, cases[i], m)))
+    })
+}
+
+/// The batches of a shading property: batch b of the seed has the key `key_of(seed, b)` and
+/// its ramps; `judge` shades and judges it and gives its lowest failing case (index, case,
+/// mismatch), which is shrunk with `runner` and recorded. Returns the samples verified.
+fn run_batches(
+    runner: ShadingRunner<'_>,
+    cfg: &PropertyConfig,
+    mut judge: impl FnMut(
+        Key,
+        &Ramp,
+        &Ramp,
+    ) -> crate::error::Result<Option<(usize, ShadingCase, ShadingMismatch)>>,
+) -> Result<u64, PropertyFailure> {
+    let seed = cfg.seed.unwrap_or_else(rand_seed);
     let mut verified = 0u64;
     for b in 0..cfg.cases {
         let key = key_of(seed, u64::from(b));
         let (d, s) = batch_ramps(key);
-        make_counter_cases(key, 0, &mut cases);
-        let results = runner
-            .run_shading(&cases, &d, &s)
-            .map_err(|e| PropertyFailure {
-                message: e.to_string(),
-                record: None,
-                checked: verified,
-            })?;
-        if let Some((index, mismatch)) =
-            check_batch(&cases, &results, &d, &s, bits, runner.observed())
-        {
+        let failure = judge(key, &d, &s).map_err(|e| PropertyFailure {
+            message: e.to_string(),
+            record: None,
+            checked: verified,
+        })?;
+        if let Some((index, case, mismatch)) = failure {
             return Err(record_failure(
                 runner,
                 cfg,
@@ -108,7 +94,7 @@ pub fn uploaded_shading_property(
                     seed,
                     batch: b,
                     index,
-                    case: cases[index],
+                    case,
                     mismatch,
                 },
                 (&d, &s),
