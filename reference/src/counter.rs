@@ -151,7 +151,9 @@ pub fn colour_pair(a: u32, b: u32, c: u32) -> [[f32; 4]; 2] {
 /// Words a case is made of.
 pub const WORDS: usize = 16;
 
-/// Case `index` of the stream `key`.
+/// Case `index` of the stream `key`. Inlined, so that the judge's AVX2 copy of the block
+/// maker compiles it for AVX2 too.
+#[inline]
 pub fn shading_case_at(key: Key, index: u32) -> ShadingCase {
     let base = case_base(key, index);
     case_from_words(std::array::from_fn(|j| draw(key, base, j as u32)))
