@@ -109,11 +109,12 @@ fn weld(mesh: &Mesh) -> Ends {
     let n = mesh.positions.len();
     let (slots, shift) = table_size(n);
     // Open addressing with linear probing; a slot holds a welded id, whose key is `keys[id]`.
-    let mut table = vec![NONE; slots];
+    let mut table = with_large_pages(slots);
+    table.resize(slots, NONE);
     let mut keys: Vec<[u32; 3]> = Vec::with_capacity(n);
     // Per welded id: the sum of the finite normals and the sum of their lengths, in the order
     // of the mesh vertices (the order matters to the last bit).
-    let mut sums: Vec<(DVec3, f64)> = Vec::with_capacity(n);
+    let mut sums: Vec<(DVec3, f64)> = with_large_pages(n);
     let mut id = Vec::with_capacity(n);
     for (i, p) in mesh.positions.iter().enumerate() {
         let key = weld_key(*p);
@@ -317,15 +318,17 @@ impl EdgeMesh {
         let ends = weld(mesh);
         // Every face normal first, in a loop of its own: the square roots and divisions of
         // neighbouring triangles then overlap instead of waiting on one another.
-        let faces: Vec<Option<Vec3>> = (0..mesh.triangles.len())
-            .map(|t| mesh.corners(t).and_then(|[a, b, c]| face_normal(a, b, c)))
-            .collect();
+        let mut faces: Vec<Option<Vec3>> = with_large_pages(mesh.triangles.len());
+        faces.extend(
+            (0..mesh.triangles.len())
+                .map(|t| mesh.corners(t).and_then(|[a, b, c]| face_normal(a, b, c))),
+        );
         let quads = pair(mesh, &ends, &faces);
         // The face normal of a quad's side; quads come only from faces that have one.
         let normal = |t: u32| faces[t as usize].unwrap_or_default();
 
         // Then the output, written once, in order, into vectors of the exact size.
-        let mut vertices = Vec::with_capacity(4 * quads.len());
+        let mut vertices = with_large_pages(4 * quads.len());
         let mut boundary_edges = 0;
         for q in &quads {
             let left = normal(q.left);
@@ -353,12 +356,11 @@ impl EdgeMesh {
             ]);
         }
         // (k0, k2, k3) and (k0, k3, k1) for each quad; a mapped range is written in place.
-        let triangles = (0..2 * quads.len() as u32)
-            .map(|k| {
-                let (k0, odd) = (4 * (k / 2), k % 2);
-                [k0, k0 + 2 + odd, k0 + 3 - 2 * odd]
-            })
-            .collect();
+        let mut triangles = with_large_pages(2 * quads.len());
+        triangles.extend((0..2 * quads.len() as u32).map(|k| {
+            let (k0, odd) = (4 * (k / 2), k % 2);
+            [k0, k0 + 2 + odd, k0 + 3 - 2 * odd]
+        }));
         EdgeMesh {
             vertices,
             triangles,
@@ -373,10 +375,33 @@ impl EdgeMesh {
     }
 }
 
+/// An empty vector with room for `len` items, whose memory the kernel is asked to back with
+/// large (2 MiB) pages where it can: writing hundreds of megabytes of fresh output then takes
+/// one page fault for every 2 MiB instead of every 4 KiB. Only a hint; the contents and the
+/// vector's behaviour are the same either way.
+fn with_large_pages<T>(len: usize) -> Vec<T> {
+    let v: Vec<T> = Vec::with_capacity(len);
+    #[cfg(target_os = "linux")]
+    {
+        const PAGE: usize = 4096;
+        let start = (v.as_ptr() as usize).next_multiple_of(PAGE);
+        let end = (v.as_ptr() as usize + len * std::mem::size_of::<T>()) / PAGE * PAGE;
+        if end >= start + (2 << 20) {
+            // SAFETY: [start, end) is page-aligned and inside the vector's own allocation,
+            // which nothing else uses; MADV_HUGEPAGE changes how the kernel backs those pages,
+            // never their contents, and its failure (an old kernel) changes nothing.
+            unsafe {
+                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    v
+}
+
 /// The quads of rules 2 to 4, in the order they are created, each with the faces on its sides.
 fn pair(mesh: &Mesh, ends: &Ends, faces: &[Option<Vec3>]) -> Vec<Quad> {
     // At most three quads a triangle; capacity never written costs no memory.
-    let mut quads: Vec<Quad> = Vec::with_capacity(3 * mesh.triangles.len());
+    let mut quads: Vec<Quad> = with_large_pages(3 * mesh.triangles.len());
     let mut open = OpenQuads::new();
     for (t, (tri, face)) in mesh.triangles.iter().zip(faces).enumerate() {
         if face.is_none() {
