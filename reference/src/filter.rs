@@ -295,7 +295,7 @@ pub fn shading_inner_lanes<const N: usize>(
     let rel: [f64; N] = each(|i| {
         let (s, x) = (s[i], x[i]);
         let r = r_hn[i] - (x - hn[i]).abs();
-        let a = if (0.5..=2.0).contains(&x) {
+        let a = if (x >= 0.5) & (x <= 2.0) {
             LOG2_ABS_ERROR
         } else {
             3.0 * F32_UNIT_ROUNDOFF * log2_below[i]
@@ -304,32 +304,43 @@ pub fn shading_inner_lanes<const N: usize>(
         let eps = (3.0 + 2.0 * s * log2_below[i]) * F32_UNIT_ROUNDOFF;
         (t - 0.5 * t * t) + eps * (1.0 - t) - pow_error(s, exponent[i])
     });
+    // (`&` and `|` rather than `&&` and `||` on the lanes' flags: no branches.)
     let applies: [bool; N] =
-        each(|i| hn[i] - r_hn[i] > SMALLEST_BASE && s[i].is_finite() && s[i] >= 1.0);
-    let relative: [bool; N] = each(|i| value[i] > SMALLEST_POINT && rel[i] > 0.0);
+        each(|i| (hn[i] - r_hn[i] > SMALLEST_BASE) & s[i].is_finite() & (s[i] >= 1.0));
+    let relative: [bool; N] = each(|i| (value[i] > SMALLEST_POINT) & (rel[i] > 0.0));
     // x^s below 2⁻¹²⁷: the ball [0, 2⁻¹²⁷].
     let flushed: [bool; N] = each(|i| value[i] < FLUSHED * (1.0 - 1e-6));
-    let has_spec: [bool; N] = each(|i| applies[i] && (relative[i] || flushed[i]));
+    let has_spec: [bool; N] = each(|i| applies[i] & (relative[i] | flushed[i]));
     // Where h·n's whole set is at most 0 the analysis gives exactly 0.
     let zero: [bool; N] = each(|i| hn[i] + r_hn[i] <= 0.0);
     // The specular outputs take the rule where it applies, else 0 where that holds.
-    let sv: [f64; N] = each(|i| match (has_spec[i], relative[i]) {
-        (true, true) => value[i],
-        (true, false) => 0.5 * FLUSHED,
-        _ => 0.0,
-    });
-    let sr: [f64; N] = each(|i| match (has_spec[i], relative[i]) {
-        (true, true) => cut(value[i] * rel[i], value[i]),
-        (true, false) => 0.5 * FLUSHED,
-        _ => 0.0,
-    });
-    let known: [bool; N] = each(|i| has_spec[i] || zero[i]);
-    for i in 0..N {
-        if known[i] {
-            (point[2][i], radius[2][i]) = (sv[i], sr[i]);
-            (point[4][i], radius[4][i]) = (sv[i], sr[i]);
+    let sv: [f64; N] = each(|i| {
+        let v = if relative[i] { value[i] } else { 0.5 * FLUSHED };
+        if has_spec[i] {
+            v
+        } else {
+            0.0
         }
-    }
+    });
+    let sr: [f64; N] = each(|i| {
+        let r = if relative[i] {
+            cut(value[i] * rel[i], value[i])
+        } else {
+            0.5 * FLUSHED
+        };
+        if has_spec[i] {
+            r
+        } else {
+            0.0
+        }
+    });
+    let known: [bool; N] = each(|i| has_spec[i] | zero[i]);
+    let (sv_known, sr_known) = (
+        each(|i| if known[i] { sv[i] } else { 0.0 }),
+        each(|i| if known[i] { sr[i] } else { -1.0 }),
+    );
+    (point[2], radius[2]) = (sv_known, sr_known);
+    (point[4], radius[4]) = (sv_known, sr_known);
     // The colours take 0 first.
     let sp: [f64; N] = each(|i| if zero[i] { 0.0 } else { sv[i] });
     let spr: [f64; N] = each(|i| if zero[i] { 0.0 } else { sr[i] });
@@ -346,17 +357,22 @@ pub fn shading_inner_lanes<const N: usize>(
     });
     // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative, and
     // takes every value of [0, n·l + r] where the set straddles 0.
-    let diffuse: [(f64, f64); N] = each(|i| {
-        let (x, r) = (nl[i], r_nl[i]);
-        if x - r > 0.0 {
-            (x, r)
-        } else if x + r < 0.0 {
-            (0.0, 0.0)
-        } else {
-            (0.5 * (x + r), 0.5 * (x + r))
-        }
-    });
-    let (dp, dr): ([f64; N], [f64; N]) = (each(|i| diffuse[i].0), each(|i| diffuse[i].1));
+    let (dp, dr): ([f64; N], [f64; N]) = {
+        let positive: [bool; N] = each(|i| nl[i] - r_nl[i] > 0.0);
+        let negative: [bool; N] = each(|i| nl[i] + r_nl[i] < 0.0);
+        let straddle: [f64; N] = each(|i| 0.5 * (nl[i] + r_nl[i]));
+        let pick = |set: [f64; N]| -> [f64; N] {
+            each(|i| {
+                let other = if negative[i] { 0.0 } else { straddle[i] };
+                if positive[i] {
+                    set[i]
+                } else {
+                    other
+                }
+            })
+        };
+        (pick(nl), pick(r_nl))
+    };
     // Artsy: the lookups at the coordinates' points ± 1/255 each.
     let unorm = cut(1.0 / 255.0, 1.0);
     let dl = lookup(diffuse_ramp, dc);
@@ -368,7 +384,8 @@ pub fn shading_inner_lanes<const N: usize>(
         let ambient: [f64; N] = each(|i| f64::from(m[i].ka[c]) * f64::from(m[i].ia[c]));
         let kd: [f64; N] = each(|i| f64::from(m[i].kd[c]) * f64::from(m[i].id[c]));
         let ks: [f64; N] = each(|i| f64::from(m[i].ks[c]) * f64::from(m[i].is[c]));
-        let ok: [bool; N] = each(|i| known[i] && kd[i] >= 0.0 && ks[i] >= 0.0 && ambient[i] >= 0.0);
+        let ok: [bool; N] =
+            each(|i| known[i] & (kd[i] >= 0.0) & (ks[i] >= 0.0) & (ambient[i] >= 0.0));
         let colour = |d: [f64; N], rd: [f64; N], sv: [f64; N], rs: [f64; N]| {
             let sum: [f64; N] = each(|i| ambient[i] + kd[i] * d[i] + ks[i] * sv[i]);
             let least: [f64; N] = each(|i| {
@@ -425,20 +442,20 @@ fn dot64<const N: usize>(a: [[f64; N]; 3], b: [[f64; N]; 3]) -> ([f64; N], [f64;
 #[derive(Clone, Debug, PartialEq)]
 pub struct RampTable {
     width: f64,
-    channels: [Vec<f64>; 3],
+    /// Entry k: the red, green and blue of padded texel k, and 0 (one 32-byte load a texel).
+    texels: Vec<[f64; 4]>,
 }
 
 impl RampTable {
     /// The table of `ramp`.
     pub fn new(ramp: &Ramp) -> RampTable {
         let w = ramp.width() as i64;
+        let unorm = |k: i64, c: usize| f64::from(ramp.bytes(k - 1)[c]) / 255.0;
         RampTable {
             width: w as f64,
-            channels: std::array::from_fn(|c| {
-                (0..w + 3)
-                    .map(|k| f64::from(ramp.bytes(k - 1)[c]) / 255.0)
-                    .collect()
-            }),
+            texels: (0..w + 3)
+                .map(|k| [unorm(k, 0), unorm(k, 1), unorm(k, 2), 0.0])
+                .collect(),
         }
     }
 }
@@ -450,10 +467,18 @@ fn lookup<const N: usize>(ramp: &RampTable, u: [f64; N]) -> [[f64; N]; 3] {
     let x: [f64; N] = each(|i| u[i] * ramp.width - 0.5);
     let left: [f64; N] = each(|i| x[i].floor());
     let w: [f64; N] = each(|i| x[i] - left[i]);
-    // Texel left + 1 of the padded table, left clamped to [-1, width].
-    let j: [usize; N] = each(|i| (left[i].clamp(-1.0, ramp.width) + 1.0) as usize);
-    let t = &ramp.channels;
-    each3(|c, i| t[c][j[i]] * (1.0 - w[i]) + t[c][j[i] + 1] * w[i])
+    // Texel left + 1 of the padded table, left clamped to [-1, width] (a NaN coordinate takes
+    // texel 0, with a NaN weight); the `min` tells the compiler the two texels are in range.
+    // (Through i32: x86-64 converts four f64s to i32s in one instruction, to u64s in many.)
+    let t = &ramp.texels[..];
+    assert!(
+        t.len() >= 2,
+        "a padded ramp table has at least three texels"
+    );
+    let j: [usize; N] =
+        each(|i| (((left[i].max(-1.0).min(ramp.width) + 1.0) as i32) as usize).min(t.len() - 2));
+    let texels: [([f64; 4], [f64; 4]); N] = each(|i| (t[j[i]], t[j[i] + 1]));
+    each3(|c, i| texels[i].0[c] * (1.0 - w[i]) + texels[i].1[c] * w[i])
 }
 
 #[cfg(test)]
