@@ -640,6 +640,39 @@ mod tests {
         }
     }
 
+    /// A mesh large enough that every large vector of the build asks for 2 MiB pages
+    /// ([`with_large_pages`]; 80,000 triangles, 23 MB of vertices): bit for bit the simple
+    /// build's output.
+    #[test]
+    fn large_meshes_match_the_simple_build() {
+        let n = 200u32;
+        let positions: Vec<Vec3> = (0..=n)
+            .flat_map(|j| {
+                (0..=n).map(move |i| {
+                    Vec3::new(i as f32, j as f32, ((i * 7 + j * 3) % 5) as f32 * 0.25)
+                })
+            })
+            .collect();
+        let at = |i: u32, j: u32| j * (n + 1) + i;
+        let triangles: Vec<[u32; 3]> = (0..n)
+            .flat_map(|j| {
+                (0..n).flat_map(move |i| {
+                    [
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1)],
+                        [at(i, j), at(i + 1, j + 1), at(i, j + 1)],
+                    ]
+                })
+            })
+            .collect();
+        let m = mesh(&positions, &triangles);
+        let (fast, simple) = (EdgeMesh::build(&m), simple::build(&m));
+        assert!(
+            std::mem::size_of_val(&fast.vertices[..]) > 4 << 20,
+            "large enough"
+        );
+        assert!(bits(&fast) == bits(&simple), "a 200 × 200 grid");
+    }
+
     /// A coordinate from a handful of values, so that positions repeat (and weld), triangles
     /// are often degenerate, and both zeros, NaN and infinity appear.
     fn coordinate() -> impl Strategy<Value = f32> + Clone {
