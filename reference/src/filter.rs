@@ -295,6 +295,9 @@ pub fn shading_inner_lanes<const N: usize>(
     let rel: [f64; N] = each(|i| {
         let (s, x) = (s[i], x[i]);
         let r = r_hn[i] - (x - hn[i]).abs();
+        // Both comparisons made and joined with `&`: `contains` joins them with `&&`, a
+        // branch that keeps the lanes apart.
+        #[allow(clippy::manual_range_contains)]
         let a = if (x >= 0.5) & (x <= 2.0) {
             LOG2_ABS_ERROR
         } else {
