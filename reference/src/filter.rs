@@ -337,13 +337,11 @@ pub fn shading_inner_lanes<const N: usize>(
             0.0
         }
     });
+    // The point is `sv` either way (0 where neither holds); the radius says whether it is known.
     let known: [bool; N] = each(|i| has_spec[i] | zero[i]);
-    let (sv_known, sr_known) = (
-        each(|i| if known[i] { sv[i] } else { 0.0 }),
-        each(|i| if known[i] { sr[i] } else { -1.0 }),
-    );
-    (point[2], radius[2]) = (sv_known, sr_known);
-    (point[4], radius[4]) = (sv_known, sr_known);
+    let sr_known: [f64; N] = each(|i| if known[i] { sr[i] } else { -1.0 });
+    (point[2], radius[2]) = (sv, sr_known);
+    (point[4], radius[4]) = (sv, sr_known);
     // The colours take 0 first.
     let sp: [f64; N] = each(|i| if zero[i] { 0.0 } else { sv[i] });
     let spr: [f64; N] = each(|i| if zero[i] { 0.0 } else { sr[i] });
@@ -474,10 +472,7 @@ fn lookup<const N: usize>(ramp: &RampTable, u: [f64; N]) -> [[f64; N]; 3] {
     // texel 0, with a NaN weight); the `min` tells the compiler the two texels are in range.
     // (Through i32: x86-64 converts four f64s to i32s in one instruction, to u64s in many.)
     let t = &ramp.texels[..];
-    assert!(
-        t.len() >= 2,
-        "a padded ramp table has at least three texels"
-    );
+    assert!(t.len() >= 3, "a padded ramp table has width + 3 texels");
     let j: [usize; N] =
         each(|i| (((left[i].max(-1.0).min(ramp.width) + 1.0) as i32) as usize).min(t.len() - 2));
     let texels: [([f64; 4], [f64; 4]); N] = each(|i| (t[j[i]], t[j[i] + 1]));
