@@ -53,9 +53,17 @@ pub enum EdgeError {
 
 impl std::fmt::Display for EdgeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        use crate::harness::shading::number;
+        use crate::harness::shading::numbers_apart;
         let axis = |a: usize| ["x", "y", "z", "w"][a.min(3)];
-        let range = |i: &Interval| format!("{} to {}", number(i.lo), number(i.hi));
+        let range = |i: &Interval| {
+            let [lo, hi] = numbers_apart([i.lo, i.hi]);
+            format!("{lo} to {hi}")
+        };
+        // A value beside the interval it misses, with the digits that tell them apart.
+        let beside = |gpu: f32, i: &Interval| {
+            let [gpu, lo, hi] = numbers_apart([f64::from(gpu), i.lo, i.hi]);
+            (gpu, format!("{lo} to {hi}"))
+        };
         match self {
             EdgeError::Unwritten => write!(f, "the vertex was never written"),
             EdgeError::Decision {
@@ -70,20 +78,22 @@ impl std::fmt::Display for EdgeError {
                 range(right_dot_e),
                 if *gpu { "off" } else { "on" }
             ),
-            EdgeError::Displaced { axis: a, gpu, interval } => write!(
-                f,
-                "the displaced position's {} is {}, where vertex + thickness·normal (or the vertex itself, off the silhouette) allows {}",
-                axis(*a),
-                number(f64::from(*gpu)),
-                range(interval)
-            ),
-            EdgeError::Clip { axis: a, gpu, interval } => write!(
-                f,
-                "the position of the edge vertex (gl_Position's {}) is {}, where projection · model-view · (the vertex, displaced on the silhouette) allows {}",
-                axis(*a),
-                number(f64::from(*gpu)),
-                range(interval)
-            ),
+            EdgeError::Displaced { axis: a, gpu, interval } => {
+                let (gpu, allowed) = beside(*gpu, interval);
+                write!(
+                    f,
+                    "the displaced position's {} is {gpu}, where vertex + thickness·normal (or the vertex itself, off the silhouette) allows {allowed}",
+                    axis(*a),
+                )
+            }
+            EdgeError::Clip { axis: a, gpu, interval } => {
+                let (gpu, allowed) = beside(*gpu, interval);
+                write!(
+                    f,
+                    "the position of the edge vertex (gl_Position's {}) is {gpu}, where projection · model-view · (the vertex, displaced on the silhouette) allows {allowed}",
+                    axis(*a),
+                )
+            }
         }
     }
 }

@@ -225,8 +225,32 @@ pub struct ShadingMismatch {
     pub unwritten: bool,
 }
 
-/// A number for people: four significant digits, in scientific notation where large or tiny.
+/// A number for people: four decimals, in scientific notation (four significant digits)
+/// where large or tiny.
 pub fn number(x: f64) -> String {
+    number_with(x, 0)
+}
+
+/// Numbers for people that are compared with each other (a GPU's value, the reference's, the
+/// ends of an interval): each as [`number`] writes it, unless two that differ would read the
+/// same; then all of them with as few more digits as tell every such pair apart (up to eight
+/// more, past what tells two f32s apart).
+pub fn numbers_apart<const N: usize>(values: [f64; N]) -> [String; N] {
+    const MOST: usize = 8;
+    let mut extra = 0;
+    loop {
+        let texts = values.map(|x| number_with(x, extra));
+        let clash =
+            (0..N).any(|i| (i + 1..N).any(|j| values[i] != values[j] && texts[i] == texts[j]));
+        if !clash || extra == MOST {
+            return texts;
+        }
+        extra += 1;
+    }
+}
+
+/// [`number`] with `extra` more digits.
+fn number_with(x: f64, extra: usize) -> String {
     if x.is_nan() {
         return "NaN".into();
     }
@@ -235,7 +259,7 @@ pub fn number(x: f64) -> String {
     }
     let a = x.abs();
     if x == 0.0 || (1e-4..1e6).contains(&a) {
-        let text = format!("{x:.4}");
+        let text = format!("{x:.*}", 4 + extra);
         let text = text.trim_end_matches('0').trim_end_matches('.');
         if text == "-0" {
             "0".into()
@@ -243,7 +267,7 @@ pub fn number(x: f64) -> String {
             text.into()
         }
     } else {
-        format!("{x:.3e}")
+        format!("{x:.*e}", 3 + extra)
     }
 }
 
@@ -303,13 +327,15 @@ impl std::fmt::Display for ShadingMismatch {
         } else {
             "NaN is never allowed".to_string()
         };
+        let [gpu, reference, lo, hi] = numbers_apart([
+            f64::from(self.gpu),
+            f64::from(self.reference),
+            self.interval.lo,
+            self.interval.hi,
+        ]);
         write!(
             f,
-            "{what}: the GPU gave {}, the reference {}; allowed {} to {} ({outside})",
-            number(f64::from(self.gpu)),
-            number(f64::from(self.reference)),
-            number(self.interval.lo),
-            number(self.interval.hi),
+            "{what}: the GPU gave {gpu}, the reference {reference}; allowed {lo} to {hi} ({outside})",
         )
     }
 }
@@ -764,6 +790,28 @@ pub fn check_batch(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Numbers compared in a message keep [`number`]'s four decimals while those tell them
+    /// apart, and get as few more digits as do where two that differ would read the same.
+    #[test]
+    fn compared_numbers_read_apart() {
+        assert_eq!(numbers_apart([0.25, 0.5, 0.5]), ["0.25", "0.5", "0.5"]);
+        // The reference and both ends of a narrow interval: 0.7132 three times at four decimals.
+        let reference = f64::from(0.713_234_6f32);
+        let (lo, hi) = (reference - 3e-8, reference + 3e-8);
+        let [gpu, r, l, h] = numbers_apart([0.4264, reference, lo, hi]);
+        assert_eq!((gpu.as_str(), r.as_str()), ("0.4264", "0.7132346"));
+        assert_eq!((l.as_str(), h.as_str()), ("0.71323457", "0.71323463"));
+        // Two neighbouring f32s in scientific notation.
+        let (a, b) = (1e-7f32, f32::from_bits(1e-7f32.to_bits() + 1));
+        let [a, b] = numbers_apart([f64::from(a), f64::from(b)]);
+        assert_ne!(a, b);
+        assert_eq!(a, "1.0000000e-7");
+        // Equal values never ask for more digits, and NaN compares unequal to itself but
+        // always reads "NaN".
+        assert_eq!(numbers_apart([1.0, 1.0]), ["1", "1"]);
+        assert_eq!(numbers_apart([f64::NAN, 2.0]), ["NaN", "2"]);
+    }
 
     #[test]
     fn cases_are_defined_by_construction() {
