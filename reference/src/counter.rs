@@ -151,12 +151,19 @@ pub fn colour_pair(a: u32, b: u32, c: u32) -> [[f32; 4]; 2] {
 /// Words a case is made of.
 pub const WORDS: usize = 16;
 
-/// Case `index` of the stream `key`. Inlined, so that the judge's AVX2 copy of the block
-/// maker compiles it for AVX2 too.
-#[inline]
+/// Case `index` of the stream `key`. Always inlined, so that the judge's AVX2 copy of the
+/// block maker compiles it for AVX2 too: with a plain `#[inline]` the compiler kept it out of
+/// line, compiled for baseline x86-64.
+#[inline(always)]
 pub fn shading_case_at(key: Key, index: u32) -> ShadingCase {
     let base = case_base(key, index);
-    case_from_words(std::array::from_fn(|j| draw(key, base, j as u32)))
+    // A loop, not `std::array::from_fn`, whose instances stay out of line (compiled for
+    // baseline x86-64).
+    let mut words = [0u32; WORDS];
+    for (j, w) in words.iter_mut().enumerate() {
+        *w = draw(key, base, j as u32);
+    }
+    case_from_words(words)
 }
 
 /// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each.
