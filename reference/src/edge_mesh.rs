@@ -640,9 +640,10 @@ mod tests {
         }
     }
 
-    /// A mesh large enough that every large vector of the build asks for 2 MiB pages
-    /// ([`with_large_pages`]; 80,000 triangles, 23 MB of vertices): bit for bit the simple
-    /// build's output.
+    /// A mesh large enough that the build's quads (3.8 MB), vertices (23 MB) and triangles
+    /// (2.9 MB) ask for 2 MiB pages ([`with_large_pages`]; 80,000 triangles; the weld table,
+    /// the normal sums and the face normals stay below 2 MiB): bit for bit the simple build's
+    /// output.
     #[test]
     fn large_meshes_match_the_simple_build() {
         let n = 200u32;

@@ -807,8 +807,7 @@ mod tests {
         let [a, b] = numbers_apart([f64::from(a), f64::from(b)]);
         assert_ne!(a, b);
         assert_eq!(a, "1.0000000e-7");
-        // Equal values never ask for more digits, and NaN compares unequal to itself but
-        // always reads "NaN".
+        // Equal values never ask for more digits, and NaN always reads "NaN".
         assert_eq!(numbers_apart([1.0, 1.0]), ["1", "1"]);
         assert_eq!(numbers_apart([f64::NAN, 2.0]), ["NaN", "2"]);
     }
