@@ -949,9 +949,25 @@ mod tests {
         assert_eq!(part[..], all[51_234..91_234]);
     }
 
-    /// The judge's AVX2 variant and its baseline one give the same verdicts at every bound:
-    /// each output in turn set to the f32 just outside its interval, and just inside, in one
-    /// lane of a quad.
+    /// The block maker, as the stream's judge calls it (its AVX2 copy where the CPU has one),
+    /// makes each case as `shading_case_at` does: blocks of lengths that are and are not
+    /// multiples of its eight lanes, with indices that wrap past 2³² − 1.
+    #[test]
+    fn block_maker_makes_the_single_cases() {
+        let key = counter::key_of(3, 4);
+        for (first, len) in [(0u32, 4096usize), (17, 255), (u32::MAX - 300, 1003), (5, 7)] {
+            let mut out = vec![ShadingCase::zeroed(); len];
+            make_counter_cases(key, first, &mut out);
+            for (i, c) in out.iter().enumerate() {
+                let index = first.wrapping_add(i as u32);
+                assert!(
+                    *c == counter::shading_case_at(key, index),
+                    "case {index} of a block of {len} from {first} differs"
+                );
+            }
+        }
+    }
+
     /// The ramp pairs the filter's soundness tests use: smooth, toon (flat bands with sharp
     /// edges), a colour ramp, random texels, and a one-texel ramp.
     fn filter_ramps() -> Vec<(Ramp, Ramp)> {
@@ -1105,6 +1121,9 @@ mod tests {
         eprintln!("{judged} results judged, {accepted} accepted by the inner test");
     }
 
+    /// The judge's AVX2 variant and its baseline one give the same verdicts at every bound:
+    /// each output in turn set to the f32 just outside its interval, and just inside, in one
+    /// lane of a quad.
     #[test]
     fn judge_variants_agree_at_the_bounds() {
         #[cfg(target_arch = "x86_64")]
