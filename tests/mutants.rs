@@ -43,7 +43,20 @@ fn expect_failure(result: Result<impl std::fmt::Debug, PropertyFailure>, needle:
 
 fn shading_mutant(gpu: &Gpu, name: &str, sources: ShaderSources, needle: &str) {
     let kernels = Kernels::new(gpu, &sources).expect("the mutant compiles");
-    expect_failure(shading_property(&kernels, &config(name, gpu)), needle);
+    let cfg = config(name, gpu);
+    let result = shading_property(&kernels, &cfg);
+    // The samples counted as checked are those up to the failing one, and it: at least one.
+    if let Err(f) = &result {
+        let record: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(f.record.as_ref().expect("a failure record"))
+                .expect("record readable"),
+        )
+        .expect("record is JSON");
+        let at = record["batch"].as_u64().expect("batch") * cfg.batch as u64
+            + record["index"].as_u64().expect("index");
+        assert_eq!(f.checked, at + 1, "samples checked before case {at} and it");
+    }
+    expect_failure(result, needle);
 }
 
 fn edge_mutant(gpu: &Gpu, name: &str, sources: ShaderSources, needle: &str) {

@@ -98,7 +98,9 @@ pub struct PropertyFailure {
     pub message: String,
     /// The JSON record of the minimal case.
     pub record: Option<PathBuf>,
-    /// How many samples (pixels, vertices) passed before the failing one.
+    /// How many samples (pixels, vertices) were judged: for a shading check, those before
+    /// the failing one and the failing one; for a check of views, those of the views that
+    /// passed (the views tried while shrinking among them).
     pub checked: u64,
 }
 

@@ -98,7 +98,8 @@ fn run_batches(
                     mismatch,
                 },
                 (&d, &s),
-                verified + index as u64,
+                // The samples before it, and the failing one: judged.
+                verified + index as u64 + 1,
             ));
         }
         verified += cfg.batch as u64;
