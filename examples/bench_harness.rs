@@ -18,7 +18,7 @@ use artrender::assets::ramps::{builtin_ramp, RampRole};
 use artrender::gpu::render::Renderer;
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
-use artrender::harness::edges::{check_edges, check_edges_unfiltered, EdgeStats};
+use artrender::harness::edges::{check_edge_run, check_edges, check_edges_unfiltered, EdgeStats};
 use artrender::harness::kernels::Kernels;
 use artrender::harness::shading::{
     check_batch, fill_random_cases, make_counter_cases, random_cases, Observed, ShadingJudge,
@@ -235,10 +235,11 @@ fn main() {
 /// `check_edges` or `check_edges_unfiltered`.
 type Check = fn(&Frame, &[EdgeVertex], &[OutlineResult]) -> EdgeStats;
 
-/// Edge-quad vertices verified per second on `blob`, end to end (`k_outline` run and read
-/// back, then judged), with the filtered and the unfiltered judge on the same results; the
-/// kernel reads the vertices where the model's upload left them (as the edge check's views
-/// do), and, for comparison, from an upload of its own each view.
+/// Edge-quad vertices verified per second on `blob`, end to end: as the edge check's views
+/// do (`k_outline` reading the vertices where the model's upload left them, each run judged
+/// where it lies in the mapped results), and, for comparison, read back into a vector first
+/// (with the filtered and the unfiltered judge on the same results, and with an upload of the
+/// vertices each view).
 fn bench_edges(kernels: &Kernels, rounds: usize) {
     let mesh = builtin("blob").unwrap();
     let edges = EdgeMesh::build(&mesh);
@@ -247,7 +248,7 @@ fn bench_edges(kernels: &Kernels, rounds: usize) {
     let n = edges.vertices.len();
     let mut uploaded = Vec::new();
     let mut scene = Scene::course_default();
-    let (mut filtered, mut unfiltered) = (Vec::new(), Vec::new());
+    let (mut filtered, mut unfiltered, mut in_place) = (Vec::new(), Vec::new(), Vec::new());
     let (mut full, mut judged) = (0, 0);
     for round in 0..rounds {
         scene.camera = Scene::course_default()
@@ -281,19 +282,33 @@ fn bench_edges(kernels: &Kernels, rounds: usize) {
                 ..old_stats
             }
         );
+        // As the edge check's views run: each run judged where it lies in the mapped buffer.
+        let t0 = Instant::now();
+        let mut in_place_stats = EdgeStats::default();
+        kernels
+            .run_outline_model_with(&frame, &model, |first, results| {
+                let run = first..first + results.len();
+                in_place_stats.merge(check_edge_run(&frame, &edges.vertices, run, results));
+            })
+            .expect("dispatch");
+        let fused = t0.elapsed().as_secs_f64();
+        assert_eq!(in_place_stats, stats, "judged in place, the same verdicts");
+        in_place.push(n as f64 / fused / 1e6);
         (full, judged) = (full + stats.full_analysis, judged + n);
         filtered.push(n as f64 / (gpu + new) / 1e6);
         unfiltered.push(n as f64 / (gpu + old) / 1e6);
         uploaded.push(n as f64 / (upload + new) / 1e6);
         println!(
-            "edges (blob): {n} vertices; GPU {gpu:.3} s ({upload:.3} s uploading them for the view); judged filtered {new:.3} s ({:.2} M vertices/s end to end, {} to the full analysis), unfiltered {old:.3} s ({:.2} M/s)",
+            "edges (blob): {n} vertices; judged in the mapped results as the edge check does: {fused:.3} s ({:.2} M vertices/s end to end); GPU {gpu:.3} s read back into a vector ({upload:.3} s uploading them for the view), then judged filtered {new:.3} s ({:.2} M vertices/s, {} to the full analysis), unfiltered {old:.3} s ({:.2} M/s)",
+            in_place[round],
             filtered[round],
             stats.full_analysis,
             unfiltered[round]
         );
     }
     println!(
-        "edges (blob): median of {rounds} rounds {:.2} M vertices/s filtered ({:.2} M/s uploading them each view), {:.2} M/s unfiltered; {full} of {judged} vertices ({:.4} %) went to the full analysis",
+        "edges (blob): median of {rounds} rounds {:.2} M vertices/s judged in place; read back first: {:.2} M/s filtered ({:.2} M/s uploading them each view), {:.2} M/s unfiltered; {full} of {judged} vertices ({:.4} %) went to the full analysis",
+        median(&mut in_place),
         median(&mut filtered),
         median(&mut uploaded),
         median(&mut unfiltered),

@@ -54,7 +54,7 @@ gpu_test!(device_lost_mid_run_is_an_error, super::device_lost_mid_run);
 /// vertex-stage check, the outline kernel's check on its parts, and the whole-frame check.
 fn split_meshes(gpu: &Gpu) {
     use artrender::harness::capture::Capture;
-    use artrender::harness::edges::check_edges;
+    use artrender::harness::edges::{check_edge_run, check_edges, EdgeStats};
     use artrender::harness::frames::{check_frame, FrameSpec};
     use artrender::reference::edge_mesh::EdgeMesh;
 
@@ -107,6 +107,35 @@ fn split_meshes(gpu: &Gpu) {
     assert!(on_device == kernels.run_outline(&frame, &edges.vertices).unwrap());
     let stats = check_edges(&frame, &edges.vertices, &on_device);
     assert!(stats.mismatches.is_empty() && stats.silhouette > 0);
+    // Judged part by part where the results lie, as the edge check does: the same counts; and
+    // a silhouette decision turned over in the third run is named by its vertex in the whole
+    // mesh.
+    let (mut in_place, mut runs, mut turned) = (EdgeStats::default(), 0, None);
+    kernels
+        .run_outline_model_with(&frame, &b, |first, results| {
+            let run = first..first + results.len();
+            in_place.merge(check_edge_run(
+                &frame,
+                &edges.vertices,
+                run.clone(),
+                results,
+            ));
+            if runs == 2 {
+                let mut wrong = results.to_vec();
+                let k = wrong.len() - 3;
+                wrong[k].silhouette ^= 1;
+                turned = Some((
+                    first + k,
+                    check_edge_run(&frame, &edges.vertices, run, &wrong),
+                ));
+            }
+            runs += 1;
+        })
+        .unwrap();
+    assert_eq!(in_place, stats);
+    assert!(runs > 100, "{runs} runs");
+    let (vertex, wrong) = turned.unwrap();
+    assert_eq!(wrong.mismatches.first().map(|m| m.vertex), Some(vertex));
 
     let spec = FrameSpec {
         mesh: &mesh,

@@ -272,6 +272,23 @@ pub fn check_edges(frame: &Frame, vertices: &[EdgeVertex], results: &[OutlineRes
     check_all(frame, vertices, results, None, true)
 }
 
+/// [`check_edges`] of the vertices `run` of an edge mesh's `vertices`, `results` holding the
+/// run's results in order (a vertex past their end is unwritten): the mismatches name
+/// vertices of the whole mesh.
+pub fn check_edge_run(
+    frame: &Frame,
+    vertices: &[EdgeVertex],
+    run: std::ops::Range<usize>,
+    results: &[OutlineResult],
+) -> EdgeStats {
+    let first = run.start;
+    let mut stats = check_edges(frame, &vertices[run], results);
+    for m in &mut stats.mismatches {
+        m.vertex += first;
+    }
+    stats
+}
+
 /// Checks every vertex of an edge mesh from the clip positions alone (see
 /// [`check_vertex_clip`]); the other fields of `results` are not read.
 pub fn check_edges_by_clip(

@@ -6,7 +6,7 @@ use wgpu::util::DeviceExt;
 mod stream;
 
 use crate::error::Result;
-use crate::gpu::readback::{map_write, read_buffer_prefix};
+use crate::gpu::readback::{map_read, map_write, read_buffer_prefix};
 use crate::gpu::render::{
     compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, GpuModel,
 };
@@ -237,17 +237,16 @@ impl Kernels {
         let batch = max_batch(&self.gpu, size_of::<ShadingCase>()).max(1);
         let mut out = Vec::with_capacity(cases.len());
         for chunk in cases.chunks(batch) {
-            let bytes = self.dispatch(
+            self.dispatch(
                 &self.shading,
                 &self.shading_layout,
                 None,
                 (1, bytemuck::cast_slice(chunk)),
                 2,
                 chunk.len(),
-                size_of::<ShadingResult>(),
                 Some(&ramps),
+                |r| out.extend_from_slice(r),
             )?;
-            out.extend_from_slice(bytemuck::cast_slice(&bytes));
         }
         Ok(out)
     }
@@ -338,17 +337,16 @@ impl Kernels {
         let batch = max_batch(&self.gpu, size_of::<EdgeVertex>()).max(1);
         let mut out = Vec::with_capacity(vertices.len());
         for chunk in vertices.chunks(batch) {
-            let bytes = self.dispatch(
+            self.dispatch(
                 &self.outline,
                 &self.outline_layout,
                 Some(bytemuck::bytes_of(frame)),
                 (3, bytemuck::cast_slice(chunk)),
                 4,
                 chunk.len(),
-                size_of::<OutlineResult>(),
                 None,
+                |r| out.extend_from_slice(r),
             )?;
-            out.extend_from_slice(bytemuck::cast_slice(&bytes));
         }
         Ok(out)
     }
@@ -357,10 +355,24 @@ impl Kernels {
     /// already lie on the device (the outline pass draws from the same buffers), so that the
     /// many views of one model upload nothing but the frame.
     pub fn run_outline_model(&self, frame: &Frame, model: &GpuModel) -> Result<Vec<OutlineResult>> {
+        let mut out = Vec::with_capacity(model.edge_vertex_count as usize);
+        self.run_outline_model_with(frame, model, |_, r| out.extend_from_slice(r))?;
+        Ok(out)
+    }
+
+    /// [`Kernels::run_outline_model`] handing each run's results to `judge` where they lie in
+    /// the mapped readback buffer, with the index of its first vertex in the edge mesh (parts
+    /// are cut between quads and runs at multiples of 16 vertices, so an edge's four vertices
+    /// come in one run): nothing is copied or allocated for them.
+    pub fn run_outline_model_with(
+        &self,
+        frame: &Frame,
+        model: &GpuModel,
+        mut judge: impl FnMut(usize, &[OutlineResult]),
+    ) -> Result<()> {
         // A multiple of 16 vertices (768 bytes) keeps every chunk's offset a multiple of the
         // storage offset alignment, which WebGPU bounds by 256 bytes.
         let batch = (max_batch(&self.gpu, size_of::<EdgeVertex>()) / 16 * 16).max(16);
-        let mut out = Vec::with_capacity(model.edge_vertex_count as usize);
         for part in &model.edges {
             let count = part.vertex_count as usize;
             for at in (0..count).step_by(batch) {
@@ -370,24 +382,23 @@ impl Kernels {
                     offset: (at * size_of::<EdgeVertex>()) as u64,
                     size: std::num::NonZeroU64::new((n * size_of::<EdgeVertex>()) as u64),
                 };
-                let bytes = self.dispatch_on(
+                self.dispatch_on(
                     &self.outline,
                     &self.outline_layout,
                     Some(bytemuck::bytes_of(frame)),
                     (3, Input::Bound(input)),
                     4,
                     n,
-                    size_of::<OutlineResult>(),
                     None,
+                    |r| judge(part.first_vertex as usize + at, r),
                 )?;
-                out.extend_from_slice(bytemuck::cast_slice(&bytes));
             }
         }
-        Ok(out)
+        Ok(())
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn dispatch(
+    fn dispatch<T: bytemuck::Pod, R>(
         &self,
         pipeline: &wgpu::ComputePipeline,
         layout: &wgpu::BindGroupLayout,
@@ -395,9 +406,9 @@ impl Kernels {
         (input_binding, input): (u32, &[u8]),
         output_binding: u32,
         count: usize,
-        record: usize,
         group1: Option<&wgpu::BindGroup>,
-    ) -> Result<Vec<u8>> {
+        read: impl FnOnce(&[T]) -> R,
+    ) -> Result<R> {
         self.dispatch_on(
             pipeline,
             layout,
@@ -405,16 +416,17 @@ impl Kernels {
             (input_binding, Input::Bytes(input)),
             output_binding,
             count,
-            record,
             group1,
+            read,
         )
     }
 
     /// One run of `pipeline` on `count` inputs (uploaded through a staging buffer, or already
-    /// on the device), the sentinel-filled output of `record`-byte records at
-    /// `output_binding`, read back.
+    /// on the device), the sentinel-filled output of `T` records at `output_binding`, handed
+    /// to `read` where they lie mapped (the output itself where storage may be mapped, else
+    /// a readback copy).
     #[allow(clippy::too_many_arguments)]
-    fn dispatch_on(
+    fn dispatch_on<T: bytemuck::Pod, R>(
         &self,
         pipeline: &wgpu::ComputePipeline,
         layout: &wgpu::BindGroupLayout,
@@ -422,25 +434,27 @@ impl Kernels {
         (input_binding, input): (u32, Input<'_>),
         output_binding: u32,
         count: usize,
-        record: usize,
         group1: Option<&wgpu::BindGroup>,
-    ) -> Result<Vec<u8>> {
+        read: impl FnOnce(&[T]) -> R,
+    ) -> Result<R> {
         self.gpu.check_alive()?;
         let device = &self.gpu.device;
-        let size = (count * record) as u64;
-        let output = self.pooled(
-            "results",
-            size,
-            wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::COPY_SRC
-                | wgpu::BufferUsages::COPY_DST,
-        );
+        let size = (count * size_of::<T>()) as u64;
+        use wgpu::BufferUsages as U;
+        // Where storage buffers may be mapped (a software adapter's are host memory), the
+        // kernel's output is read where it wrote it; else through a readback copy.
+        let direct = self.gpu.has(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS);
+        let output = if direct {
+            self.pooled(
+                "mapped results",
+                size,
+                U::STORAGE | U::COPY_DST | U::MAP_READ,
+            )
+        } else {
+            self.pooled("results", size, U::STORAGE | U::COPY_SRC | U::COPY_DST)
+        };
         let sentinel = self.sentinel(size)?;
-        let readback = self.pooled(
-            "readback",
-            size,
-            wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        );
+        let readback = (!direct).then(|| self.pooled("readback", size, U::MAP_READ | U::COPY_DST));
         // Pooled buffers: after the first batch nothing is allocated (allocation and page
         // faults, not the kernel, dominated the time on software adapters).
         let staged = match input {
@@ -510,9 +524,12 @@ impl Kernels {
             }
             pass.dispatch_workgroups(x.max(1), y, 1);
         }
-        encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
+        if let Some(readback) = &readback {
+            encoder.copy_buffer_to_buffer(&output, 0, readback, 0, size);
+        }
         self.gpu.queue.submit([encoder.finish()]);
-        read_buffer_prefix(&self.gpu, &readback, size)
+        let mapped = readback.as_ref().unwrap_or(&output);
+        map_read(&self.gpu, mapped, size, |bytes| with_records(bytes, read))
     }
 
     /// One run of a counter kernel on `batch.count` cases: the batch in a uniform at binding
@@ -618,5 +635,14 @@ impl Kernels {
             });
         pool.push(("sentinel", buffer.clone()));
         Ok(buffer)
+    }
+}
+
+/// `f` of the records in `bytes` (a whole number of them): where they lie when `bytes` is
+/// aligned for `T` (wgpu aligns mappings to 8 bytes), else from an aligned copy.
+fn with_records<T: bytemuck::Pod, R>(bytes: &[u8], f: impl FnOnce(&[T]) -> R) -> R {
+    match bytemuck::try_cast_slice(bytes) {
+        Ok(records) => f(records),
+        Err(_) => f(&bytemuck::pod_collect_to_vec(bytes)),
     }
 }
