@@ -18,7 +18,9 @@ use artrender::assets::ramps::{builtin_ramp, RampRole};
 use artrender::gpu::render::Renderer;
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
-use artrender::harness::edges::{check_edge_run, check_edges, check_edges_unfiltered, EdgeStats};
+use artrender::harness::edges::{
+    check_edges, check_edges_on_device, check_edges_unfiltered, EdgeStats,
+};
 use artrender::harness::kernels::Kernels;
 use artrender::harness::shading::{
     check_batch, fill_random_cases, make_counter_cases, random_cases, Observed, ShadingJudge,
@@ -284,13 +286,8 @@ fn bench_edges(kernels: &Kernels, rounds: usize) {
         );
         // As the edge check's views run: each run judged where it lies in the mapped buffer.
         let t0 = Instant::now();
-        let mut in_place_stats = EdgeStats::default();
-        kernels
-            .run_outline_model_with(&frame, &model, |first, results| {
-                let run = first..first + results.len();
-                in_place_stats.merge(check_edge_run(&frame, &edges.vertices, run, results));
-            })
-            .expect("dispatch");
+        let in_place_stats =
+            check_edges_on_device(kernels, &frame, &model, &edges.vertices).expect("dispatch");
         let fused = t0.elapsed().as_secs_f64();
         assert_eq!(in_place_stats, stats, "judged in place, the same verdicts");
         in_place.push(n as f64 / fused / 1e6);

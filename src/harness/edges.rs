@@ -289,6 +289,26 @@ pub fn check_edge_run(
     stats
 }
 
+/// Every edge-quad vertex of `model` through `k_outline` for `frame`, each run judged where its
+/// results lie mapped ([`check_edge_run`]); a vertex of `vertices` no run covers is unwritten.
+pub fn check_edges_on_device(
+    kernels: &crate::harness::kernels::Kernels,
+    frame: &Frame,
+    model: &crate::gpu::render::GpuModel,
+    vertices: &[EdgeVertex],
+) -> crate::error::Result<EdgeStats> {
+    let mut stats = EdgeStats::default();
+    let mut judged = 0;
+    kernels.run_outline_model_with(frame, model, |first, results| {
+        let end = (first + results.len()).min(vertices.len());
+        let run = first.min(end)..end;
+        judged = judged.max(run.end);
+        stats.merge(check_edge_run(frame, vertices, run, results));
+    })?;
+    stats.merge(check_edge_run(frame, vertices, judged..vertices.len(), &[]));
+    Ok(stats)
+}
+
 /// Checks every vertex of an edge mesh from the clip positions alone (see
 /// [`check_vertex_clip`]); the other fields of `results` are not read.
 pub fn check_edges_by_clip(

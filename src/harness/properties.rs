@@ -16,7 +16,7 @@ use crate::glsl::kernel::GlslKernel;
 use crate::gpu::render::{GpuModel, Renderer, Style};
 use crate::gpu::Gpu;
 use crate::harness::capture::Capture;
-use crate::harness::edges::{check_edge_run, check_edges, check_edges_by_clip, EdgeStats};
+use crate::harness::edges::{check_edges, check_edges_by_clip, check_edges_on_device, EdgeStats};
 use crate::harness::failures;
 use crate::harness::fragments::{check_frame, frame_images};
 use crate::harness::kernels::Kernels;
@@ -448,23 +448,8 @@ pub fn edge_property(
         }
         let mut s = EdgeStats::default();
         if let Some(kernels) = kernels {
-            // Each run judged where its results lie in the mapped buffer; vertices no run
-            // covered are unwritten.
-            let mut judged = 0;
-            kernels
-                .run_outline_model_with(&frame, gpu_model, |first, results| {
-                    let end = (first + results.len()).min(edges.vertices.len());
-                    let run = first.min(end)..end;
-                    judged = judged.max(run.end);
-                    s.merge(check_edge_run(&frame, &edges.vertices, run, results));
-                })
+            s = check_edges_on_device(kernels, &frame, gpu_model, &edges.vertices)
                 .map_err(|e| e.to_string())?;
-            s.merge(check_edge_run(
-                &frame,
-                &edges.vertices,
-                judged..edges.vertices.len(),
-                &[],
-            ));
             if let Some(m) = s.mismatches.first() {
                 return Err(format!(
                     "k_outline (silhouette.wgsl): edge-quad vertex {} of {} (edge {}): {}; at {}",
