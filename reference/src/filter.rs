@@ -150,12 +150,14 @@ fn cut(radius: f64, magnitude: f64) -> f64 {
 /// exact value relative to it. Other arguments give some finite or NaN value, never a trap.
 ///
 /// log2 x = e + log2 m with m in [√½, √2], and log2 m = (2/ln 2)·atanh z with
-/// z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its odd series to z¹¹: the rest is below
-/// |z|¹³/(13(1 − z²)) < 8.9·10⁻¹², 2.6·10⁻¹¹ of log2 once scaled. exp2 y = 2ᵏ·e^(f ln 2)
-/// with k = y rounded to an integer, |f| ≤ ½, by Taylor's series to the 9th power: the rest
-/// is below 0.347¹⁰/10!·e^0.347 < 9.8·10⁻¹² of the value. Far more precision than the
-/// filter needs: its radii are at least 10⁻⁷ of the value. y = s·log2 x is clamped to ±1000,
-/// far outside the range the callers use.
+/// z = (m − 1)/(m + 1), |z| ≤ 0.1716, by its odd series to z⁹: the rest is below
+/// |z|¹¹/(11(1 − z²)) < 3.6·10⁻¹⁰, 1.1·10⁻⁹ of log2 once scaled. exp2 y = 2ᵏ·e^(f ln 2)
+/// with k = y rounded to an integer, |f| ≤ ½, by Taylor's series to the 8th power: the rest
+/// is below 0.347⁹/9!·e^0.347 < 2.9·10⁻¹⁰ of the value. Both series are summed in Estrin's
+/// scheme (powers of the argument squared, pairs of terms summed at once), which shortens the
+/// chain of dependent operations from one a term to about two a doubling. Far more precision
+/// than the filter needs: its radii are at least 10⁻⁷ of the value. y = s·log2 x is clamped
+/// to ±1000, far outside the range the callers use.
 #[inline(always)]
 pub fn pow_pos(x: f64, s: f64) -> f64 {
     pow_pos_lanes([x], [s])[0]
@@ -166,18 +168,6 @@ pub fn pow_pos(x: f64, s: f64) -> f64 {
 pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
     const MANTISSA: u64 = (1 << 52) - 1;
     const ONE: u64 = 1023 << 52;
-    const LOG2_SERIES: [f64; 5] = [1.0 / 9.0, 1.0 / 7.0, 1.0 / 5.0, 1.0 / 3.0, 1.0];
-    const EXP_SERIES: [f64; 9] = [
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        1.0 / 2.0,
-        1.0,
-        1.0,
-    ];
     // The exponent e and the mantissa m in [1, 2); then m in [√½, √2).
     let bits: [u64; N] = each(|i| x[i].to_bits());
     let m: [f64; N] = each(|i| f64::from_bits((bits[i] & MANTISSA) | ONE));
@@ -190,25 +180,31 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
         biased - 1023.0 + if high[i] { 1.0 } else { 0.0 }
     });
     let z: [f64; N] = each(|i| (m[i] - 1.0) / (m[i] + 1.0));
-    let z2: [f64; N] = each(|i| z[i] * z[i]);
-    let mut series = [1.0 / 11.0; N];
-    for c in LOG2_SERIES {
-        for i in 0..N {
-            series[i] = series[i] * z2[i] + c;
-        }
-    }
+    // atanh z / z = 1 + w/3 + w²/5 + w³/7 + w⁴/9 with w = z², as
+    // (1 + w/3) + w²·((1/5 + w/7) + w²/9).
+    let w: [f64; N] = each(|i| z[i] * z[i]);
+    let w2: [f64; N] = each(|i| w[i] * w[i]);
+    let series: [f64; N] = each(|i| {
+        let low = 1.0 + w[i] * (1.0 / 3.0);
+        let high = (1.0 / 5.0 + w[i] * (1.0 / 7.0)) + w2[i] * (1.0 / 9.0);
+        low + w2[i] * high
+    });
     let y: [f64; N] = each(|i| {
         let log2 = e[i] + (2.0 / std::f64::consts::LN_2) * z[i] * series[i];
         (s[i] * log2).clamp(-1000.0, 1000.0)
     });
     let k: [f64; N] = each(|i| y[i].round_ties_even());
     let g: [f64; N] = each(|i| (y[i] - k[i]) * std::f64::consts::LN_2);
-    let mut p = [1.0 / 362_880.0; N];
-    for c in EXP_SERIES {
-        for i in 0..N {
-            p[i] = p[i] * g[i] + c;
-        }
-    }
+    // e^g = Σ gᵏ/k! to k = 8, as ((1 + g) + g²(1/2 + g/6)) + g⁴(((1/24 + g/120)
+    // + g²(1/720 + g/5040)) + g⁴/40320).
+    let p: [f64; N] = each(|i| {
+        let g = g[i];
+        let (g2, g4) = (g * g, (g * g) * (g * g));
+        let low = (1.0 + g) + g2 * (1.0 / 2.0 + g * (1.0 / 6.0));
+        let high = ((1.0 / 24.0 + g * (1.0 / 120.0)) + g2 * (1.0 / 720.0 + g * (1.0 / 5_040.0)))
+            + g4 * (1.0 / 40_320.0);
+        low + g4 * high
+    });
     // 2^k as two factors, each a normal f64 for |k| ≤ 1000: 2^j from the bits of j + 1023
     // placed in the exponent, by adding 2⁵² to it as an f64 (exact) and shifting.
     let scale = |j: f64| f64::from_bits(((j + 1023.0 + TWO_POW_52).to_bits() & 0x7ff) << 52);
@@ -217,15 +213,17 @@ pub fn pow_pos_lanes<const N: usize>(x: [f64; N], s: [f64; N]) -> [f64; N] {
 }
 
 /// A bound on [`pow_pos`]'s error relative to the exact x^s, for x in [2^e, 2^(e+1)):
-/// 2⁻³³·(1 + s) + 2⁻⁴⁸·s·(|e| + 2). The error of y = s·log2 x is below s·(2.6·10⁻¹¹ +
+/// 2⁻²⁸·(1 + s) + 2⁻⁴⁸·s·(|e| + 2). The error of y = s·log2 x is below s·(1.1·10⁻⁹ +
 /// 12 roundings of 2⁻⁵³ of |log2 x| ≤ |e| + 1) and moves the value by ln 2 of it; exp2's
-/// own part is below 10⁻¹¹. The bound is over four times that (a test compares `pow_pos`
-/// with the library's `pow` on millions of arguments).
+/// own part is below 3·10⁻¹⁰. The bound is over four times that (a test compares `pow_pos`
+/// with the library's `pow` on millions of arguments). The filter's specular radius before
+/// it is taken off is at least (1.8 + 2.4·s)·10⁻⁷ of the value (exp2's 3 ULP, and ln 2·s
+/// times log2's allowance), so it takes off under 2 % of that radius.
 #[inline(always)]
 pub fn pow_error(s: f64, e: f64) -> f64 {
-    const TWO_POW_MINUS_33: f64 = 1.0 / (1u64 << 33) as f64;
+    const TWO_POW_MINUS_28: f64 = 1.0 / (1u64 << 28) as f64;
     const TWO_POW_MINUS_48: f64 = 1.0 / (1u64 << 48) as f64;
-    TWO_POW_MINUS_33 * (1.0 + s) + TWO_POW_MINUS_48 * s * (e.abs() + 2.0)
+    TWO_POW_MINUS_28 * (1.0 + s) + TWO_POW_MINUS_48 * s * (e.abs() + 2.0)
 }
 
 /// The inner bounds of one sample's outputs (preconditions as for the lighting terms):
