@@ -237,10 +237,11 @@ pub fn shading_inner(
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
 ) -> Inner {
+    let four = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
     shading_inner_lanes(
-        [position_eye],
-        [normal_eye],
-        [light_eye],
+        [four(position_eye)],
+        [four(normal_eye)],
+        [four(light_eye)],
         [m],
         diffuse_ramp,
         specular_ramp,
@@ -254,9 +255,9 @@ pub fn shading_inner(
 /// for AVX2 too.
 #[inline(always)]
 pub fn shading_inner_lanes<const N: usize>(
-    position_eye: [[f32; 3]; N],
-    normal_eye: [[f32; 3]; N],
-    light_eye: [[f32; 3]; N],
+    position_eye: [[f32; 4]; N],
+    normal_eye: [[f32; 4]; N],
+    light_eye: [[f32; 4]; N],
     m: [&Shading; N],
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
@@ -267,7 +268,8 @@ pub fn shading_inner_lanes<const N: usize>(
     // evaluations, reproduced here operation for operation), with a radius below its own.
     let p = soa(position_eye);
     let n = unit(soa(normal_eye));
-    let l = unit(each3(|c, i| f64::from(light_eye[i][c]) - p[c][i]));
+    let light = soa(light_eye);
+    let l = unit(each3(|c, i| light[c][i] - p[c][i]));
     let v: [[f64; N]; 3] = unit(each3(|c, i| -p[c][i]));
     let h = unit(each3(|c, i| l[c][i] + v[c][i]));
     let (nl, nl_abs) = dot64(n, l);
@@ -379,10 +381,15 @@ pub fn shading_inner_lanes<const N: usize>(
     // The colours: Σ of three products with non-negative coefficients (ka·Ia, kd·Id, ks·Is are
     // exact in f64). Each factor's set is an interval about its point; their radii add,
     // scaled, and the γ₄ band is taken at the smallest terms the factors allow.
+    let product = |a: [[f32; 4]; N], b: [[f32; 4]; N]| -> [[f64; N]; 3] {
+        let (a, b) = (soa(a), soa(b));
+        each3(|c, i| a[c][i] * b[c][i])
+    };
+    let ambient3 = product(m.map(|m| m.ka), m.map(|m| m.ia));
+    let kd3 = product(m.map(|m| m.kd), m.map(|m| m.id));
+    let ks3 = product(m.map(|m| m.ks), m.map(|m| m.is));
     for c in 0..3 {
-        let ambient: [f64; N] = each(|i| f64::from(m[i].ka[c]) * f64::from(m[i].ia[c]));
-        let kd: [f64; N] = each(|i| f64::from(m[i].kd[c]) * f64::from(m[i].id[c]));
-        let ks: [f64; N] = each(|i| f64::from(m[i].ks[c]) * f64::from(m[i].is[c]));
+        let (ambient, kd, ks) = (ambient3[c], kd3[c], ks3[c]);
         let ok: [bool; N] =
             each(|i| known[i] & (kd[i] >= 0.0) & (ks[i] >= 0.0) & (ambient[i] >= 0.0));
         let colour = |d: [f64; N], rd: [f64; N], sv: [f64; N], rs: [f64; N]| {
@@ -409,10 +416,50 @@ pub fn shading_inner_lanes<const N: usize>(
     InnerLanes { point, radius }
 }
 
-/// Three-component f32 vectors of `N` lanes as one f64 array of lanes per component (exact).
+/// The first three components of `N` lanes' f32 vectors as one f64 array of lanes per
+/// component (exact).
 #[inline(always)]
-fn soa<const N: usize>(v: [[f32; 3]; N]) -> [[f64; N]; 3] {
-    each3(|c, i| f64::from(v[i][c]))
+fn soa<const N: usize>(v: [[f32; 4]; N]) -> [[f64; N]; 3] {
+    let t = columns(v);
+    each3(|c, i| f64::from(t[c][i]))
+}
+
+/// `N` four-component rows as four arrays of lanes: `rows[i][c]` at `[c][i]`. Four lanes on
+/// x86-64 go through SSE's 4 × 4 transposition (four loads, eight shuffles), where the
+/// compiler's own choice is a load and three inserts for every component.
+#[inline(always)]
+fn columns<const N: usize>(rows: [[f32; 4]; N]) -> [[f32; N]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    if N == 4 {
+        use std::arch::x86_64::{
+            _mm_loadu_ps, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps, _mm_unpackhi_ps,
+            _mm_unpacklo_ps,
+        };
+        let mut out = [[0.0f32; N]; 4];
+        // SAFETY: with N = 4 both arrays are 16 f32s, read and written in bounds; SSE is
+        // part of baseline x86-64.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let r = rows.as_ptr().cast::<f32>();
+            let (r0, r1) = (_mm_loadu_ps(r), _mm_loadu_ps(r.add(4)));
+            let (r2, r3) = (_mm_loadu_ps(r.add(8)), _mm_loadu_ps(r.add(12)));
+            let (t0, t1) = (_mm_unpacklo_ps(r0, r1), _mm_unpacklo_ps(r2, r3));
+            let (t2, t3) = (_mm_unpackhi_ps(r0, r1), _mm_unpackhi_ps(r2, r3));
+            let o = out.as_mut_ptr().cast::<f32>();
+            _mm_storeu_ps(o, _mm_movelh_ps(t0, t1));
+            _mm_storeu_ps(o.add(4), _mm_movehl_ps(t1, t0));
+            _mm_storeu_ps(o.add(8), _mm_movelh_ps(t2, t3));
+            _mm_storeu_ps(o.add(12), _mm_movehl_ps(t3, t2));
+        }
+        return out;
+    }
+    let mut out = [[0.0f32; N]; 4];
+    for (i, row) in rows.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            out[c][i] = *v;
+        }
+    }
+    out
 }
 
 /// The full analysis's midpoint of `normalize` in each lane ([`crate::ball::normalize`]):
@@ -537,9 +584,9 @@ mod tests {
         for q in 0..200_000u32 {
             let cases: [_; 4] = std::array::from_fn(|k| shading_case_at(key, 4 * q + k as u32));
             let lanes = shading_inner_lanes(
-                cases.map(|c| xyz(c.position_eye)),
-                cases.map(|c| xyz(c.normal_eye)),
-                cases.map(|c| xyz(c.shading.light_in_eye_space)),
+                cases.map(|c| c.position_eye),
+                cases.map(|c| c.normal_eye),
+                cases.map(|c| c.shading.light_in_eye_space),
                 [0, 1, 2, 3].map(|k| &cases[k].shading),
                 &d,
                 &s,

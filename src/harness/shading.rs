@@ -461,11 +461,10 @@ impl<'a> ShadingJudge<'a> {
         case: [&ShadingCase; N],
         gpu: [&ShadingResult; N],
     ) -> [bool; N] {
-        let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
         let inner = filter::shading_inner_lanes(
-            case.map(|c| xyz(c.position_eye)),
-            case.map(|c| xyz(c.normal_eye)),
-            case.map(|c| xyz(c.shading.light_in_eye_space)),
+            case.map(|c| c.position_eye),
+            case.map(|c| c.normal_eye),
+            case.map(|c| c.shading.light_in_eye_space),
             case.map(|c| &c.shading),
             &self.diffuse_table,
             &self.specular_table,
