@@ -3,9 +3,13 @@
 //! interval analysis's (without one) in every respect: verdict, error, ambiguity and
 //! decision. Runs on the CPU alone; no device.
 
-use artrender::harness::edges::{judge_vertex, EdgeFilter, EitherOrder};
+use artrender::harness::edges::{
+    check_edges, check_edges_by_clip, check_edges_by_clip_unfiltered, check_edges_unfiltered,
+    judge_vertex, EdgeFilter, EdgeStats, EitherOrder,
+};
 use artrender::reference::bounds::{self, OutlineBounds};
 use artrender::reference::cases::{OutlineResult, SENTINEL_WORD};
+use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::edge_mesh::EdgeVertex;
 use artrender::reference::interval::Interval;
 use artrender::reference::scene::{Frame, Scene};
@@ -277,4 +281,61 @@ fn the_filter_agrees_with_the_full_analysis_on_ten_million_samples() {
     assert!(n[0] >= 10_000_000, "{} samples", n[0]);
     // The adversarial cases must reach the full analysis's ambiguous band.
     assert!(n[3] > n[0] / 100, "{} ambiguous of {}", n[3], n[0]);
+}
+
+/// The whole-mesh checks, where the two vertices at each end of an edge share what the filter
+/// makes of that end ([`artrender::harness::edges::EdgeEnd`]), give the full analysis's
+/// verdicts: on a torus's edge mesh in the built order (neighbours sharing ends) and with each
+/// quad's vertices reordered so that no two neighbours share one, under random frames, each
+/// vertex with its honest result or one of its variants.
+#[test]
+fn shared_edge_ends_change_no_verdict() {
+    let mesh = EdgeMesh::build(&artrender::assets::models::builtin("torus").unwrap());
+    let mut rng = Rng(0x5eed_e4d5);
+    let mut variant = Vec::new();
+    for round in 0..8 {
+        let f = frame(&mut rng);
+        let mut vertices = mesh.vertices.clone();
+        if round % 2 == 1 {
+            for quad in vertices.chunks_exact_mut(4) {
+                quad.swap(1, 2);
+            }
+        }
+        let results: Vec<OutlineResult> = vertices
+            .iter()
+            .map(|v| {
+                variant.clear();
+                variants(&mut rng, &f, v, honest(&f, v), &mut variant);
+                // The honest result half the time, else one variant.
+                match rng.below(2 * variant.len() as u64) as usize {
+                    k if k < variant.len() => variant[k],
+                    _ => variant[0],
+                }
+            })
+            .collect();
+        let same = |fast: EdgeStats, full: EdgeStats, what: &str| {
+            assert!(
+                fast.full_analysis < full.full_analysis,
+                "{what}: the filter settled none"
+            );
+            let verdicts = |s: &EdgeStats| {
+                let mut s = s.clone();
+                s.full_analysis = 0;
+                // Errors may hold a NaN, which == never matches; Debug prints every value
+                // exactly.
+                format!("{s:?}")
+            };
+            assert_eq!(verdicts(&fast), verdicts(&full), "{what}, round {round}");
+        };
+        same(
+            check_edges(&f, &vertices, &results),
+            check_edges_unfiltered(&f, &vertices, &results),
+            "the whole results",
+        );
+        same(
+            check_edges_by_clip(&f, &vertices, &results),
+            check_edges_by_clip_unfiltered(&f, &vertices, &results),
+            "the clip positions alone",
+        );
+    }
 }

@@ -9,7 +9,7 @@
 
 mod filter;
 
-pub use filter::EdgeFilter;
+pub use filter::{EdgeEnd, EdgeFilter};
 
 use crate::reference::bounds::{self, OutlineBounds};
 use crate::reference::cases::{OutlineResult, SENTINEL_WORD};
@@ -393,15 +393,28 @@ pub fn judge_vertex(
     by_clip: Option<&EitherOrder>,
     filter: Option<&EdgeFilter>,
 ) -> (bool, bool, Result<(), EdgeError>, bool) {
-    if let Some(f) = filter {
+    let mut end = EdgeEnd::default();
+    judge_vertex_at(frame, v, r, by_clip, filter.map(|f| (f, &mut end)))
+}
+
+/// [`judge_vertex`], the filter with what it knows of the vertex's end of the edge
+/// ([`EdgeEnd`]).
+pub fn judge_vertex_at(
+    frame: &Frame,
+    v: &EdgeVertex,
+    r: &OutlineResult,
+    by_clip: Option<&EitherOrder>,
+    filter: Option<(&EdgeFilter, &mut EdgeEnd)>,
+) -> (bool, bool, Result<(), EdgeError>, bool) {
+    if let Some((f, end)) = filter {
         match by_clip {
             Some(_) => {
-                if let Some(d) = f.judges_clip(v, r.clip) {
+                if let Some(d) = f.judges_clip_at(v, r.clip, end) {
                     return (false, d == Some(true), Ok(()), false);
                 }
             }
             None => {
-                if f.accepts(v, r) {
+                if f.accepts_at(v, r, end) {
                     return (false, r.silhouette == 1, Ok(()), false);
                 }
             }
@@ -428,12 +441,15 @@ fn check_quads(
     filter: Option<&EdgeFilter>,
 ) -> EdgeStats {
     let mut stats = EdgeStats::default();
+    // The vertices of a quad come in pairs at the edge's two ends (k0, k1 and k2, k3), which
+    // share what the filter makes of their end.
+    let mut end = EdgeEnd::default();
     for (e, (quad, res)) in vertices.chunks(4).zip(results.chunks(4)).enumerate() {
         let mut any_sil = false;
         let mut any_amb = false;
         for (k, (v, r)) in quad.iter().zip(res).enumerate() {
             let (ambiguous, on_silhouette, checked, full) =
-                judge_vertex(frame, v, r, by_clip, filter);
+                judge_vertex_at(frame, v, r, by_clip, filter.map(|f| (f, &mut end)));
             stats.ambiguous += usize::from(ambiguous);
             any_amb |= ambiguous;
             stats.silhouette += usize::from(on_silhouette);

@@ -110,10 +110,53 @@ enum Within {
 
 /// The point evaluation of one candidate position (the vertex itself or displaced) up to
 /// clip space, with the radii.
+#[derive(Clone, Copy, Debug)]
 struct ClipPoint {
     value: [f64; 4],
     inner: [f64; 4],
     outer: [f64; 4],
+}
+
+/// What the filter knows of one end of an edge. An EdgeMesh gives both vertices at an end of
+/// an edge the same position and face normals (one stays on the edge, the other is
+/// displaced), so their silhouette decision, which follows from those alone, and the clip
+/// point of the position staying put, which follows from the position alone, are made once
+/// for both. Kept for the inputs' bits: a vertex with other inputs starts afresh.
+#[derive(Clone, Debug, Default)]
+pub struct EdgeEnd {
+    /// The bits of the position, the left and the right normal this holds for.
+    key: Option<[u32; 9]>,
+    decision: Option<bool>,
+    stay: Option<ClipPoint>,
+}
+
+impl EdgeEnd {
+    /// The decision for `v`, made afresh unless this end was `v`'s already.
+    fn decision(&mut self, filter: &EdgeFilter, v: &EdgeVertex) -> Option<bool> {
+        let mut key = [0; 9];
+        for (k, c) in [v.position, v.left_normal, v.right_normal]
+            .iter()
+            .flatten()
+            .enumerate()
+        {
+            key[k] = c.to_bits();
+        }
+        if self.key != Some(key) {
+            *self = EdgeEnd {
+                key: Some(key),
+                decision: filter.decision(v),
+                stay: None,
+            };
+        }
+        self.decision
+    }
+
+    /// The clip point of `v` staying put (call [`EdgeEnd::decision`] for `v` first).
+    fn stay(&mut self, filter: &EdgeFilter, v: &EdgeVertex) -> ClipPoint {
+        *self
+            .stay
+            .get_or_insert_with(|| filter.clip(v.position.map(f64::from), [0.0; 3], [0.0; 3]))
+    }
 }
 
 impl EdgeFilter {
@@ -241,12 +284,17 @@ impl EdgeFilter {
     /// displaced position exact off the silhouette or within its inner radius on it, and the
     /// clip position within its inner radius. `false`: the full analysis must judge.
     pub fn accepts(&self, v: &EdgeVertex, gpu: &OutlineResult) -> bool {
+        self.accepts_at(v, gpu, &mut EdgeEnd::default())
+    }
+
+    /// [`EdgeFilter::accepts`], with what `end` knows of the vertex's end of the edge.
+    pub fn accepts_at(&self, v: &EdgeVertex, gpu: &OutlineResult, end: &mut EdgeEnd) -> bool {
         let decided = match gpu.silhouette {
             0 => false,
             1 => true,
             _ => return false,
         };
-        if self.decision(v) != Some(decided) {
+        if end.decision(self, v) != Some(decided) {
             return false;
         }
         let point = if decided {
@@ -265,7 +313,7 @@ impl EdgeFilter {
             if (0..3).any(|k| f64::from(gpu.displaced[k]) != f64::from(v.position[k])) {
                 return false;
             }
-            self.clip(v.position.map(f64::from), [0.0; 3], [0.0; 3])
+            end.stay(self, v)
         };
         Self::within(&point, gpu.clip) == Within::Yes
     }
@@ -275,9 +323,18 @@ impl EdgeFilter {
     /// certainly outside the other's (or within both: `Some(None)`), and the silhouette
     /// decision is proved and agrees. `None`: the full analysis must judge.
     pub fn judges_clip(&self, v: &EdgeVertex, clip: [f32; 4]) -> Option<Option<bool>> {
-        let expected = self.decision(v)?;
-        let p = v.position.map(f64::from);
-        let stay = Self::within(&self.clip(p, [0.0; 3], [0.0; 3]), clip);
+        self.judges_clip_at(v, clip, &mut EdgeEnd::default())
+    }
+
+    /// [`EdgeFilter::judges_clip`], with what `end` knows of the vertex's end of the edge.
+    pub fn judges_clip_at(
+        &self,
+        v: &EdgeVertex,
+        clip: [f32; 4],
+        end: &mut EdgeEnd,
+    ) -> Option<Option<bool>> {
+        let expected = end.decision(self, v)?;
+        let stay = Self::within(&end.stay(self, v), clip);
         let d = self.displaced(v);
         let moved = self.clip(d.map(|c| c.0), d.map(|c| c.1), d.map(|c| c.2));
         let moved = Self::within(&moved, clip);
