@@ -250,7 +250,8 @@ pub fn shading_inner(
 }
 
 /// The inner bounds of `N` samples' outputs, lane `i` from the sample of index `i` of each
-/// argument. Each step runs for every lane in turn, without branches, so that the compiler
+/// argument (the points and the normal as the cases hold them, `vec4f`s whose w is not read).
+/// Each step runs for every lane in turn, without branches, so that the compiler
 /// packs the lanes into vector registers. Inlined, so that the judge's AVX2 copy compiles it
 /// for AVX2 too.
 #[inline(always)]

@@ -151,11 +151,16 @@ impl EdgeEnd {
         self.decision
     }
 
-    /// The clip point of `v` staying put (call [`EdgeEnd::decision`] for `v` first).
-    fn stay(&mut self, filter: &EdgeFilter, v: &EdgeVertex) -> ClipPoint {
-        *self
-            .stay
-            .get_or_insert_with(|| filter.clip(v.position.map(f64::from), [0.0; 3], [0.0; 3]))
+    /// The clip point of this end's position staying put (the position of the vertex last
+    /// given to [`EdgeEnd::decision`]).
+    fn stay(&mut self, filter: &EdgeFilter) -> ClipPoint {
+        let key = self
+            .key
+            .expect("an edge end's decision is made before its clip point");
+        *self.stay.get_or_insert_with(|| {
+            let p = [0, 1, 2].map(|k| f64::from(f32::from_bits(key[k])));
+            filter.clip(p, [0.0; 3], [0.0; 3])
+        })
     }
 }
 
@@ -313,7 +318,7 @@ impl EdgeFilter {
             if (0..3).any(|k| f64::from(gpu.displaced[k]) != f64::from(v.position[k])) {
                 return false;
             }
-            end.stay(self, v)
+            end.stay(self)
         };
         Self::within(&point, gpu.clip) == Within::Yes
     }
@@ -334,7 +339,7 @@ impl EdgeFilter {
         end: &mut EdgeEnd,
     ) -> Option<Option<bool>> {
         let expected = end.decision(self, v)?;
-        let stay = Self::within(&end.stay(self, v), clip);
+        let stay = Self::within(&end.stay(self), clip);
         let d = self.displaced(v);
         let moved = self.clip(d.map(|c| c.0), d.map(|c| c.1), d.map(|c| c.2));
         let moved = Self::within(&moved, clip);
