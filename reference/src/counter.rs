@@ -77,30 +77,83 @@ pub fn pow2(e: i32) -> f32 {
     f32::from_bits(((127 + e) as u32) << 23)
 }
 
-/// An integer vector, as the WGSL side's `vec3i`.
-pub type Int3 = [i32; 3];
+// Every function below works on `N` cases side by side, lane `l` of each array being case
+// `l`'s: one lane is the WGSL side's function of the same name, and eight lanes are what
+// [`shading_cases_at`] runs in vector registers. Each step is a loop over the lanes with no
+// branch (a choice is a select), which the compiler turns into vector instructions.
+
+/// `N` integer vectors: component `c` of lane `l` at `[c][l]` (a lane is the WGSL side's
+/// `vec3i`).
+pub type Int3<const N: usize> = [[i32; N]; 3];
+
+/// `f(l)` in each lane `l`.
+#[inline(always)]
+fn each<T: Copy + Default, const N: usize>(f: impl Fn(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = f(l);
+    }
+    out
+}
+
+/// `f(c, l)` in component `c` of each lane `l`.
+#[inline(always)]
+fn each3<T: Copy + Default, const N: usize>(f: impl Fn(usize, usize) -> T) -> [[T; N]; 3] {
+    [each(|l| f(0, l)), each(|l| f(1, l)), each(|l| f(2, l))]
+}
+
+/// The same vector in every lane.
+#[inline(always)]
+fn splat<const N: usize>(a: [i32; 3]) -> Int3<N> {
+    each3(|c, _| a[c])
+}
+
+/// The three low bytes of `w` as signed integers in [-128, 127] ([`signed_byte`] 0, 1, 2).
+#[inline(always)]
+pub fn signed_bytes<const N: usize>(w: &[u32; N]) -> Int3<N> {
+    each3(|c, l| signed_byte(w[l], c as u32))
+}
 
 /// The cross product of two integer vectors (exact where the callers use it: factors below
 /// 2¹⁵ and 2⁸).
 #[inline(always)]
-pub fn cross_i(a: Int3, b: Int3) -> Int3 {
+pub fn cross_i<const N: usize>(a: &Int3<N>, b: &Int3<N>) -> Int3<N> {
+    let part = |i: usize, j: usize, l: usize| a[i][l] * b[j][l] - a[j][l] * b[i][l];
     [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
+        each(|l| part(1, 2, l)),
+        each(|l| part(2, 0, l)),
+        each(|l| part(0, 1, l)),
     ]
 }
 
 /// The dot product of two integer vectors.
 #[inline(always)]
-pub fn dot_i(a: Int3, b: Int3) -> i32 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+pub fn dot_i<const N: usize>(a: &Int3<N>, b: &Int3<N>) -> [i32; N] {
+    each(|l| a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l])
 }
 
 /// The largest magnitude of the components.
 #[inline(always)]
-pub fn max_abs(a: Int3) -> i32 {
-    a[0].abs().max(a[1].abs()).max(a[2].abs())
+pub fn max_abs<const N: usize>(a: &Int3<N>) -> [i32; N] {
+    each(|l| a[0][l].abs().max(a[1][l].abs()).max(a[2][l].abs()))
+}
+
+/// The bits `x` ≥ 0 takes: 0 for 0, k for x in [2^(k-1), 2^k).
+#[inline(always)]
+pub fn bit_length<const N: usize>(x: &[i32; N]) -> [i32; N] {
+    each(|l| 32 - (x[l] as u32).leading_zeros() as i32)
+}
+
+/// `-a`.
+#[inline(always)]
+fn negated<const N: usize>(a: &Int3<N>) -> Int3<N> {
+    each3(|c, l| -a[c][l])
+}
+
+/// `a` in the lanes where `c` holds, `b` in the others.
+#[inline(always)]
+fn pick<const N: usize>(c: &[bool; N], a: &Int3<N>, b: &Int3<N>) -> Int3<N> {
+    each3(|i, l| if c[l] { a[i][l] } else { b[i][l] })
 }
 
 /// The light offset `d` (in whatever units), turned around where the light would sit almost
@@ -112,44 +165,42 @@ pub fn max_abs(a: Int3) -> i32 {
 /// |l̂ + v̂| ≥ sin θ. An offset pointing toward the eye's side (d·v ≥ 0) keeps |l̂ + v̂| ≥ √2.
 /// Every product stays below 2³¹ for |dᵢ| ≤ 131 and |vᵢ| ≤ 20480.
 #[inline(always)]
-pub fn away_from_eye(d: Int3, v: Int3) -> Int3 {
-    let c = cross_i(d, v);
-    if dot_i(d, v) < 0 && 16 * max_abs(c) < max_abs(d) * max_abs(v) {
-        [-d[0], -d[1], -d[2]]
-    } else {
-        d
-    }
+pub fn away_from_eye<const N: usize>(d: &Int3<N>, v: &Int3<N>) -> Int3<N> {
+    let (dv, across) = (dot_i(d, v), max_abs(&cross_i(d, v)));
+    let (md, mv) = (max_abs(d), max_abs(v));
+    let behind = each(|l| (dv[l] < 0) & (16 * across[l] < md[l] * mv[l]));
+    pick(&behind, &negated(d), d)
 }
 
 /// `a`, or `fallback` where `a` is the zero vector.
 #[inline(always)]
-pub fn non_zero(a: Int3, fallback: Int3) -> Int3 {
-    if a == [0, 0, 0] {
-        fallback
-    } else {
-        a
-    }
+pub fn non_zero<const N: usize>(a: &Int3<N>, fallback: &Int3<N>) -> Int3<N> {
+    pick(&each(|l| a[0][l] | a[1][l] | a[2][l] == 0), fallback, a)
 }
 
 /// The integer vector as f32s times 2ᵉ (exact: every component below 2²⁴ in magnitude).
 #[inline(always)]
-pub fn scaled(a: Int3, e: i32) -> [f32; 3] {
-    let s = pow2(e);
-    [a[0] as f32 * s, a[1] as f32 * s, a[2] as f32 * s]
+pub fn scaled<const N: usize>(a: &Int3<N>, e: &[i32; N]) -> [[f32; N]; 3] {
+    each3(|c, l| a[c][l] as f32 * pow2(e[l]))
 }
 
-/// Two colours (w = 1) from three words: six channels in [0, 1) on a grid of 2⁻¹⁶, the high
-/// and low halves of each word in turn (exact).
+/// The colour channel in the high (`high`) or low half of `w`: [0, 1) on a grid of 2⁻¹⁶
+/// (exact). ka, kd and the other four colours take the six halves of three words in turn
+/// (the WGSL side's `colour_pair`).
 #[inline(always)]
-pub fn colour_pair(a: u32, b: u32, c: u32) -> [[f32; 4]; 2] {
-    let s = pow2(-16);
-    let hi = |w: u32| (w >> 16) as f32 * s;
-    let lo = |w: u32| (w & 0xffff) as f32 * s;
-    [[hi(a), lo(a), hi(b), 1.0], [lo(b), hi(c), lo(c), 1.0]]
+fn channel<const N: usize>(w: &[u32; N], high: bool) -> [f32; N] {
+    each(|l| (if high { w[l] >> 16 } else { w[l] & 0xffff }) as f32 * pow2(-16))
 }
 
 /// Words a case is made of.
 pub const WORDS: usize = 16;
+
+/// The numbers of a case that vary: the point, the normal and the light (x, y, z each), ka,
+/// kd, ks, ia, id and is (r, g, b each), and the shininess.
+const NUMBERS: usize = 28;
+
+/// Cases [`shading_cases_at`] makes side by side.
+const LANES: usize = 8;
 
 /// Case `index` of the stream `key`. Always inlined, so that the judge's AVX2 copy of the
 /// block maker compiles it for AVX2 too: with a plain `#[inline]` the compiler kept it out of
@@ -157,40 +208,21 @@ pub const WORDS: usize = 16;
 #[inline(always)]
 pub fn shading_case_at(key: Key, index: u32) -> ShadingCase {
     let base = case_base(key, index);
-    // A loop, not `std::array::from_fn`, whose instances stay out of line (compiled for
-    // baseline x86-64).
-    let mut words = [0u32; WORDS];
-    for (j, w) in words.iter_mut().enumerate() {
-        *w = draw(key, base, j as u32);
-    }
-    case_from_words(words)
+    let words: [[u32; 1]; WORDS] = each_word(|j| [draw(key, base, j)]);
+    case_of_numbers(&numbers_of_words(&words), 0)
 }
 
-/// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each.
-///
-/// The words of eight cases at a time are made lane by lane, so that the compiler hashes the
-/// eight in vector registers (45 -> 37 ns a case compiled for AVX2); each case is then made
-/// from its own words.
+/// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each:
+/// eight at a time, side by side in vector registers (compiled for AVX2 and made into a block
+/// in the cache: 36 ns a case made one by one, 16 ns eight at a time, on the 2-core machine).
 #[inline(always)]
 pub fn shading_cases_at(key: Key, first: u32, out: &mut [ShadingCase]) {
-    const LANES: usize = 8;
     let mut chunks = out.chunks_exact_mut(LANES);
     let mut index = first;
     for chunk in &mut chunks {
-        let mut base = [0u32; LANES];
-        for (l, b) in base.iter_mut().enumerate() {
-            *b = case_base(key, index.wrapping_add(l as u32));
-        }
-        let mut words = [[0u32; WORDS]; LANES];
-        // Word by word across the lanes: the inner loop is the vector one.
-        for j in 0..WORDS {
-            for (w, &b) in words.iter_mut().zip(&base) {
-                w[j] = draw(key, b, j as u32);
-            }
-        }
-        for (c, w) in chunk.iter_mut().zip(words) {
-            *c = case_from_words(w);
-        }
+        let base: [u32; LANES] = each(|l| case_base(key, index.wrapping_add(l as u32)));
+        let words: [[u32; LANES]; WORDS] = each_word(|j| each(|l| draw(key, base[l], j)));
+        lay_out(&numbers_of_words(&words), chunk);
         index = index.wrapping_add(LANES as u32);
     }
     for (i, c) in chunks.into_remainder().iter_mut().enumerate() {
@@ -198,113 +230,151 @@ pub fn shading_cases_at(key: Key, first: u32, out: &mut [ShadingCase]) {
     }
 }
 
-/// The case made of these words (word j is [`draw`]`(key, base, j)`).
+/// `f(j)` for each word `j` of a case.
 #[inline(always)]
-fn case_from_words(words: [u32; WORDS]) -> ShadingCase {
-    let w = |j: u32| words[j as usize];
-    let kind = w(0) >> 30;
-    // The point, in units of 2⁻¹⁰: x, y in [-1536, 1536), z in (-20480, -1536].
-    let w1 = w(1);
-    let p = [
-        below(w1, 3072) as i32 - 1536,
-        below(w1 << 16, 3072) as i32 - 1536,
-        -(1536 + below(w(2), 18944) as i32),
-    ];
-    let v = [-p[0], -p[1], -p[2]];
-    let w3 = w(3);
-    let w4 = w(4);
-    let w5 = w(5);
-    let random_offset = non_zero(
-        [signed_byte(w3, 0), signed_byte(w3, 1), signed_byte(w3, 2)],
-        [0, 0, 1],
-    );
-    let (offset, normal) = match kind {
-        // Grazing: n = (d × r) + b·d with r up to 128 long, so n·d̂ is about b/|r|.
-        2 => {
-            let r = [signed_byte(w4, 0), signed_byte(w4, 1), signed_byte(w4, 2)];
-            let b = below(w5, 3) as i32 - 1;
-            let d = random_offset;
-            let c = cross_i(d, r);
-            (
-                d,
-                non_zero([c[0] + b * d[0], c[1] + b * d[1], c[2] + b * d[2]], d),
-            )
-        }
-        // Near the highlight: the light near the mirror image of the eye about n, so that
-        // h is near n (n turned toward the eye, else h would be near -n). The eye direction
-        // is cut to 11 bits, the mirror image to 7, then moved by up to 3 in each component.
-        3 => {
-            let n = non_zero(
-                [signed_byte(w4, 0), signed_byte(w4, 1), signed_byte(w4, 2)],
-                [0, 0, 1],
-            );
-            let vc = [v[0] >> 4, v[1] >> 4, v[2] >> 4];
-            let n = if dot_i(n, vc) < 0 {
-                [-n[0], -n[1], -n[2]]
-            } else {
-                n
+fn each_word<const N: usize>(f: impl Fn(u32) -> [u32; N]) -> [[u32; N]; WORDS] {
+    let mut out = [[0; N]; WORDS];
+    for (j, o) in out.iter_mut().enumerate() {
+        *o = f(j as u32);
+    }
+    out
+}
+
+/// The cases of eight lanes' numbers into `out`, as [`case_of_numbers`] of each lane: four
+/// lanes at a time, each vector of the four made by one 4 × 4 transposition
+/// ([`crate::filter::columns`]) of its components' lanes.
+#[inline(always)]
+fn lay_out(n: &[[f32; LANES]; NUMBERS], out: &mut [ShadingCase]) {
+    for (half, cases) in out.chunks_exact_mut(4).enumerate() {
+        let at = 4 * half;
+        let vector = |k: usize, w: f32| -> [[f32; 4]; 4] {
+            let part = |row: &[f32; LANES]| [row[at], row[at + 1], row[at + 2], row[at + 3]];
+            crate::filter::columns([part(&n[k]), part(&n[k + 1]), part(&n[k + 2]), [w; 4]])
+        };
+        let [p, nr, light] = [vector(0, 1.0), vector(3, 0.0), vector(6, 1.0)];
+        let [ka, kd, ks] = [vector(9, 1.0), vector(12, 1.0), vector(15, 1.0)];
+        let [ia, id, is] = [vector(18, 1.0), vector(21, 1.0), vector(24, 1.0)];
+        for (i, c) in cases.iter_mut().enumerate() {
+            *c = ShadingCase {
+                position_eye: p[i],
+                normal_eye: nr[i],
+                shading: Shading {
+                    light_in_eye_space: light[i],
+                    ka: ka[i],
+                    kd: kd[i],
+                    ks: ks[i],
+                    ia: ia[i],
+                    id: id[i],
+                    is: is[i],
+                    shininess: n[27][at + i],
+                    _pad: [0.0; 3],
+                },
             };
-            let nv = dot_i(n, vc);
-            let nn = dot_i(n, n);
-            let r = [
-                2 * nv * n[0] - nn * vc[0],
-                2 * nv * n[1] - nn * vc[1],
-                2 * nv * n[2] - nn * vc[2],
-            ];
-            let bits = 32 - (max_abs(r) as u32).leading_zeros() as i32;
-            let shift = (bits - 7).max(0);
-            let jitter = |k: u32| below(w5 << (8 * k), 7) as i32 - 3;
-            let d = [
-                (r[0] >> shift) + jitter(0),
-                (r[1] >> shift) + jitter(1),
-                (r[2] >> shift) + jitter(2),
-            ];
-            (non_zero(d, [0, 0, 1]), n)
         }
-        // Random: 11-bit components in [-1024, 1024).
-        _ => (
-            random_offset,
-            non_zero(
-                [
-                    (w4 & 0x7ff) as i32 - 1024,
-                    ((w4 >> 11) & 0x7ff) as i32 - 1024,
-                    ((w4 >> 21) & 0x7ff) as i32 - 1024,
-                ],
-                [0, 0, 1],
-            ),
-        ),
-    };
-    let offset = away_from_eye(offset, v);
-    // The light 2^(k-10) offsets away, k in [-2, 8]: 0.03 to 55 units.
-    let k = below(w3 << 8, 11) as i32 - 2;
-    let position = scaled(p, -10);
-    let o = scaled(offset, k - 10);
-    let light = [position[0] + o[0], position[1] + o[1], position[2] + o[2]];
-    // The normal's largest component in [2^(t-1), 2^t), t in [-1, 2].
-    let bits = 32 - (max_abs(normal) as u32).leading_zeros() as i32;
-    let t = below(w5 << 24, 4) as i32 - 1;
-    let normal = scaled(normal, t - bits);
-    let [ka, kd] = colour_pair(w(6), w(7), w(8));
-    let [ks, ia] = colour_pair(w(9), w(10), w(11));
-    let [id, is] = colour_pair(w(12), w(13), w(14));
-    let w15 = w(15);
-    let shininess =
-        f32::from_bits(((127 + below(w15, 10)) << 23) | ((w15 & 0xffff) << 7)).min(1000.0);
+    }
+}
+
+/// Lane `l`'s case of the numbers [`numbers_of_words`] gives.
+#[inline(always)]
+fn case_of_numbers<const N: usize>(n: &[[f32; N]; NUMBERS], l: usize) -> ShadingCase {
+    let v4 = |k: usize, w: f32| [n[k][l], n[k + 1][l], n[k + 2][l], w];
     ShadingCase {
-        position_eye: [position[0], position[1], position[2], 1.0],
-        normal_eye: [normal[0], normal[1], normal[2], 0.0],
+        position_eye: v4(0, 1.0),
+        normal_eye: v4(3, 0.0),
         shading: Shading {
-            light_in_eye_space: [light[0], light[1], light[2], 1.0],
-            ka,
-            kd,
-            ks,
-            ia,
-            id,
-            is,
-            shininess,
+            light_in_eye_space: v4(6, 1.0),
+            ka: v4(9, 1.0),
+            kd: v4(12, 1.0),
+            ks: v4(15, 1.0),
+            ia: v4(18, 1.0),
+            id: v4(21, 1.0),
+            is: v4(24, 1.0),
+            shininess: n[27][l],
             _pad: [0.0; 3],
         },
     }
+}
+
+/// The numbers ([`NUMBERS`]) of the cases whose words are `w`: word `j` of lane `l` at
+/// `w[j][l]`, being [`draw`]`(key, base, j)` of its case.
+///
+/// Every kind of case is worked out in every lane and each lane's own kind picked, so that
+/// the lanes run side by side with no branch.
+#[inline(always)]
+fn numbers_of_words<const N: usize>(w: &[[u32; N]; WORDS]) -> [[f32; N]; NUMBERS] {
+    let kind: [u32; N] = each(|l| w[0][l] >> 30);
+    // The point, in units of 2⁻¹⁰: x, y in [-1536, 1536), z in (-20480, -1536].
+    let p: Int3<N> = [
+        each(|l| below(w[1][l], 3072) as i32 - 1536),
+        each(|l| below(w[1][l] << 16, 3072) as i32 - 1536),
+        each(|l| -(1536 + below(w[2][l], 18944) as i32)),
+    ];
+    let v = negated(&p);
+    let z = splat([0, 0, 1]);
+    let random_offset = non_zero(&signed_bytes(&w[3]), &z);
+
+    // Grazing (kind 2): n = (d × r) + b·d with r up to 128 long, so n·d̂ is about b/|r|.
+    let grazing_normal = {
+        let b: [i32; N] = each(|l| below(w[5][l], 3) as i32 - 1);
+        let (d, c) = (
+            &random_offset,
+            cross_i(&random_offset, &signed_bytes(&w[4])),
+        );
+        non_zero(&each3(|i, l| c[i][l] + b[l] * d[i][l]), d)
+    };
+
+    // Near the highlight (kind 3): the light near the mirror image of the eye about n, so
+    // that h is near n (n turned toward the eye, else h would be near -n). The eye direction
+    // is cut to 11 bits, the mirror image to 7, then moved by up to 3 in each component.
+    let (highlight_offset, highlight_normal) = {
+        let n = non_zero(&signed_bytes(&w[4]), &z);
+        let vc = each3(|c, l| v[c][l] >> 4);
+        let away = dot_i(&n, &vc);
+        let n = pick(&each(|l| away[l] < 0), &negated(&n), &n);
+        let (nv, nn) = (dot_i(&n, &vc), dot_i(&n, &n));
+        let r: Int3<N> = each3(|c, l| 2 * nv[l] * n[c][l] - nn[l] * vc[c][l]);
+        let bits = bit_length(&max_abs(&r));
+        let d = each3(|c, l| {
+            let jitter = below(w[5][l] << (8 * c), 7) as i32 - 3;
+            (r[c][l] >> (bits[l] - 7).max(0)) + jitter
+        });
+        (non_zero(&d, &z), n)
+    };
+
+    // Random (kinds 0 and 1): 11-bit components in [-1024, 1024).
+    let random_normal = non_zero(
+        &each3(|c, l| ((w[4][l] >> [0, 11, 21][c]) & 0x7ff) as i32 - 1024),
+        &z,
+    );
+    let highlight = each(|l| kind[l] == 3);
+    let offset = pick(&highlight, &highlight_offset, &random_offset);
+    let normal = pick(
+        &highlight,
+        &highlight_normal,
+        &pick(&each(|l| kind[l] == 2), &grazing_normal, &random_normal),
+    );
+    let offset = away_from_eye(&offset, &v);
+    // The light 2^(k-10) offsets away, k in [-2, 8]: 0.03 to 55 units.
+    let position = scaled(&p, &[-10; N]);
+    let o = scaled(&offset, &each(|l| below(w[3][l] << 8, 11) as i32 - 12));
+    let light = each3(|c, l| position[c][l] + o[c][l]);
+    // The normal's largest component in [2^(t-1), 2^t), t in [-1, 2].
+    let bits = bit_length(&max_abs(&normal));
+    let t: [i32; N] = each(|l| below(w[5][l] << 24, 4) as i32 - 1);
+    let normal = scaled(&normal, &each(|l| t[l] - bits[l]));
+    let mut numbers = [[0.0; N]; NUMBERS];
+    numbers[..3].copy_from_slice(&position);
+    numbers[3..6].copy_from_slice(&normal);
+    numbers[6..9].copy_from_slice(&light);
+    for j in 6..15 {
+        numbers[9 + 2 * (j - 6)] = channel(&w[j], true);
+        numbers[10 + 2 * (j - 6)] = channel(&w[j], false);
+    }
+    numbers[27] = each(|l| {
+        let s = w[15][l];
+        f32::from_bits(((127 + below(s, 10)) << 23) | ((s & 0xffff) << 7)).min(1000.0)
+    });
+    numbers
 }
 
 #[cfg(test)]

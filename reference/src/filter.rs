@@ -429,7 +429,7 @@ fn soa<const N: usize>(v: [[f32; 4]; N]) -> [[f64; N]; 3] {
 /// x86-64 go through SSE's 4 × 4 transposition (four loads, eight shuffles), where the
 /// compiler's own choice is a load and three inserts for every component.
 #[inline(always)]
-fn columns<const N: usize>(rows: [[f32; 4]; N]) -> [[f32; N]; 4] {
+pub(crate) fn columns<const N: usize>(rows: [[f32; 4]; N]) -> [[f32; N]; 4] {
     #[cfg(target_arch = "x86_64")]
     if N == 4 {
         use std::arch::x86_64::{
