@@ -176,10 +176,10 @@ fn main() {
         let (t0, c0) = (Instant::now(), core_seconds());
         let judge = ShadingJudge::new(&d, &s, bits);
         let failure = kernels
-            .stream_counter(key_of(round, 0), N, &d, &s, |first, cases, results| {
+            .stream_counter(key_of(round, 0), N, &d, &s, |first, results| {
                 judge
-                    .first_failure(cases, results)
-                    .map(|(i, m)| (first + i, m))
+                    .first_failure_counter(key_of(round, 0), first as u32, results)
+                    .map(|(i, _, m)| (first + i, m))
             })
             .expect("dispatch");
         let total = t0.elapsed().as_secs_f64();

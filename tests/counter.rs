@@ -107,8 +107,8 @@ fn counter_kernel_shades_its_cases(gpu: &Gpu) {
     }
 }
 
-/// A counter stream judges every case exactly once, each the case the reference makes for its
-/// index, with the result the GPU computed for that very case; its verdict is the lowest.
+/// A counter stream hands its judge every case's result exactly once, each the result the GPU
+/// computes for the case the reference makes for its index; its verdict is the lowest.
 fn counter_stream_judges_each_case_once(gpu: &Gpu) {
     use std::sync::Mutex;
     let kernels = Kernels::new(gpu, &ShaderSources::builtin()).expect("kernels");
@@ -121,21 +121,20 @@ fn counter_stream_judges_each_case_once(gpu: &Gpu) {
     let expected = kernels.run_shading(&cases, &d, &s).expect("k_shading");
     let seen = Mutex::new(vec![0u8; count]);
     let verdict = kernels
-        .stream_counter(key, count, &d, &s, |first, cs, rs| {
-            assert_eq!(cs, &cases[first..first + cs.len()], "cases at {first}");
+        .stream_counter(key, count, &d, &s, |first, rs| {
             assert!(
                 bytemuck::cast_slice::<_, u8>(rs)
                     == bytemuck::cast_slice::<_, u8>(&expected[first..first + rs.len()]),
                 "results at {first}"
             );
             let mut seen = seen.lock().unwrap();
-            for n in &mut seen[first..first + cs.len()] {
+            for n in &mut seen[first..first + rs.len()] {
                 *n += 1;
             }
             // Two planted verdicts: the lower is returned.
             [200_000, 123_457]
                 .into_iter()
-                .find(|i| (first..first + cs.len()).contains(i))
+                .find(|i| (first..first + rs.len()).contains(i))
         })
         .expect("stream");
     assert_eq!(verdict, Some(123_457));
@@ -146,12 +145,6 @@ fn counter_stream_judges_each_case_once(gpu: &Gpu) {
         "every case below the verdict once"
     );
     assert!(seen.iter().all(|&n| n <= 1), "no case twice");
-    let all = kernels
-        .stream_counter(key, count, &d, &s, |_, cs, _| {
-            (cs.len() > 256).then_some(cs.len())
-        })
-        .expect("stream");
-    assert_eq!(all, None, "blocks of at most 256 cases reach the judge");
 }
 
 gpu_test!(gpu_and_reference_make_the_same_cases, super::cases_agree);

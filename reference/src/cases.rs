@@ -15,6 +15,106 @@ pub struct ShadingCase {
     pub shading: Shading,
 }
 
+/// `N` shading cases side by side, each number an array of lanes: component `c` of lane `l`'s
+/// vector at `[c][l]` (the w components, constant, are left out). The counter generator makes
+/// cases this way and the inner test reads them this way, so that neither lays them out for
+/// the other; [`ShadingColumns::case`] is one lane as a [`ShadingCase`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadingColumns<const N: usize> {
+    /// Eye-space positions.
+    pub position_eye: [[f32; N]; 3],
+    /// Interpolated eye-space normals.
+    pub normal_eye: [[f32; N]; 3],
+    /// Light positions in eye space.
+    pub light_in_eye_space: [[f32; N]; 3],
+    /// Ambient reflectances.
+    pub ka: [[f32; N]; 3],
+    /// Diffuse reflectances.
+    pub kd: [[f32; N]; 3],
+    /// Specular reflectances.
+    pub ks: [[f32; N]; 3],
+    /// Ambient light intensities.
+    pub ia: [[f32; N]; 3],
+    /// Diffuse light intensities.
+    pub id: [[f32; N]; 3],
+    /// Specular light intensities.
+    pub is: [[f32; N]; 3],
+    /// Shininesses.
+    pub shininess: [f32; N],
+}
+
+impl<const N: usize> ShadingColumns<N> {
+    /// The cases' numbers as columns (four lanes on x86-64 through SSE's 4 × 4 transposition,
+    /// [`crate::filter::columns`]).
+    #[inline(always)]
+    pub fn of_cases(cases: [&ShadingCase; N]) -> Self {
+        let xyz = |f: fn(&ShadingCase) -> [f32; 4]| {
+            let [x, y, z, _] = crate::filter::columns(cases.map(f));
+            [x, y, z]
+        };
+        let mut shininess = [0.0; N];
+        for (s, c) in shininess.iter_mut().zip(cases) {
+            *s = c.shading.shininess;
+        }
+        ShadingColumns {
+            position_eye: xyz(|c| c.position_eye),
+            normal_eye: xyz(|c| c.normal_eye),
+            light_in_eye_space: xyz(|c| c.shading.light_in_eye_space),
+            ka: xyz(|c| c.shading.ka),
+            kd: xyz(|c| c.shading.kd),
+            ks: xyz(|c| c.shading.ks),
+            ia: xyz(|c| c.shading.ia),
+            id: xyz(|c| c.shading.id),
+            is: xyz(|c| c.shading.is),
+            shininess,
+        }
+    }
+
+    /// Lane `l` as a case: positions and colours with w = 1, the normal with w = 0.
+    #[inline(always)]
+    pub fn case(&self, l: usize) -> ShadingCase {
+        let v4 = |v: &[[f32; N]; 3], w: f32| [v[0][l], v[1][l], v[2][l], w];
+        ShadingCase {
+            position_eye: v4(&self.position_eye, 1.0),
+            normal_eye: v4(&self.normal_eye, 0.0),
+            shading: Shading {
+                light_in_eye_space: v4(&self.light_in_eye_space, 1.0),
+                ka: v4(&self.ka, 1.0),
+                kd: v4(&self.kd, 1.0),
+                ks: v4(&self.ks, 1.0),
+                ia: v4(&self.ia, 1.0),
+                id: v4(&self.id, 1.0),
+                is: v4(&self.is, 1.0),
+                shininess: self.shininess[l],
+                _pad: [0.0; 3],
+            },
+        }
+    }
+
+    /// The `M` lanes from lane `first` on.
+    #[inline(always)]
+    pub fn lanes<const M: usize>(&self, first: usize) -> ShadingColumns<M> {
+        let part = |v: &[f32; N]| -> [f32; M] {
+            let mut out = [0.0; M];
+            out.copy_from_slice(&v[first..first + M]);
+            out
+        };
+        let xyz = |v: &[[f32; N]; 3]| [part(&v[0]), part(&v[1]), part(&v[2])];
+        ShadingColumns {
+            position_eye: xyz(&self.position_eye),
+            normal_eye: xyz(&self.normal_eye),
+            light_in_eye_space: xyz(&self.light_in_eye_space),
+            ka: xyz(&self.ka),
+            kd: xyz(&self.kd),
+            ks: xyz(&self.ks),
+            ia: xyz(&self.ia),
+            id: xyz(&self.id),
+            is: xyz(&self.is),
+            shininess: part(&self.shininess),
+        }
+    }
+}
+
 /// Every intermediate the shading functions produce for one sample. 64 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]

@@ -21,7 +21,7 @@
 //! specification leaves undefined are kept out: the normal and the light offset are never
 //! zero, and l + v is kept at least 1/48 away from zero (see [`away_from_eye`]).
 
-use crate::cases::ShadingCase;
+use crate::cases::{ShadingCase, ShadingColumns};
 use crate::scene::Shading;
 
 /// The key of a stream of cases: two words derived from a seed and a stream number.
@@ -195,12 +195,8 @@ fn channel<const N: usize>(w: &[u32; N], high: bool) -> [f32; N] {
 /// Words a case is made of.
 pub const WORDS: usize = 16;
 
-/// The numbers of a case that vary: the point, the normal and the light (x, y, z each), ka,
-/// kd, ks, ia, id and is (r, g, b each), and the shininess.
-const NUMBERS: usize = 28;
-
-/// Cases [`shading_cases_at`] makes side by side.
-const LANES: usize = 8;
+/// Cases [`shading_columns_at`] makes side by side.
+pub const LANES: usize = 8;
 
 /// Case `index` of the stream `key`. Always inlined, so that the judge's AVX2 copy of the
 /// block maker compiles it for AVX2 too: with a plain `#[inline]` the compiler kept it out of
@@ -209,20 +205,28 @@ const LANES: usize = 8;
 pub fn shading_case_at(key: Key, index: u32) -> ShadingCase {
     let base = case_base(key, index);
     let words: [[u32; 1]; WORDS] = each_word(|j| [draw(key, base, j)]);
-    case_of_numbers(&numbers_of_words(&words), 0)
+    columns_of_words(&words).case(0)
+}
+
+/// Cases `first .. first + LANES` of the stream `key` side by side, lane `l` being
+/// [`shading_case_at`]`(key, first + l)`: each step of making them runs for the eight lanes
+/// at once in vector registers (compiled for AVX2).
+#[inline(always)]
+pub fn shading_columns_at(key: Key, first: u32) -> ShadingColumns<LANES> {
+    let base: [u32; LANES] = each(|l| case_base(key, first.wrapping_add(l as u32)));
+    let words: [[u32; LANES]; WORDS] = each_word(|j| each(|l| draw(key, base[l], j)));
+    columns_of_words(&words)
 }
 
 /// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each:
-/// eight at a time, side by side in vector registers (compiled for AVX2 and made into a block
-/// in the cache: 36 ns a case made one by one, 16 ns eight at a time, on the 2-core machine).
+/// [`shading_columns_at`] laid out as cases (compiled for AVX2 and made into a block in the
+/// cache: 36 ns a case made one by one, 16 ns eight at a time, on the 2-core machine).
 #[inline(always)]
 pub fn shading_cases_at(key: Key, first: u32, out: &mut [ShadingCase]) {
     let mut chunks = out.chunks_exact_mut(LANES);
     let mut index = first;
     for chunk in &mut chunks {
-        let base: [u32; LANES] = each(|l| case_base(key, index.wrapping_add(l as u32)));
-        let words: [[u32; LANES]; WORDS] = each_word(|j| each(|l| draw(key, base[l], j)));
-        lay_out(&numbers_of_words(&words), chunk);
+        lay_out(&shading_columns_at(key, index), chunk);
         index = index.wrapping_add(LANES as u32);
     }
     for (i, c) in chunks.into_remainder().iter_mut().enumerate() {
@@ -240,24 +244,26 @@ fn each_word<const N: usize>(f: impl Fn(u32) -> [u32; N]) -> [[u32; N]; WORDS] {
     out
 }
 
-/// The cases of eight lanes' numbers into `out`, as [`case_of_numbers`] of each lane: four
-/// lanes at a time, each vector of the four made by one 4 × 4 transposition
-/// ([`crate::filter::columns`]) of its components' lanes.
+/// Eight lanes as cases into `out`, as [`ShadingColumns::case`] of each lane: four lanes at a
+/// time, each vector of the four made by one 4 × 4 transposition ([`crate::filter::columns`])
+/// of its components' lanes.
 #[inline(always)]
-fn lay_out(n: &[[f32; LANES]; NUMBERS], out: &mut [ShadingCase]) {
+fn lay_out(c: &ShadingColumns<LANES>, out: &mut [ShadingCase]) {
     for (half, cases) in out.chunks_exact_mut(4).enumerate() {
         let at = 4 * half;
-        let vector = |k: usize, w: f32| -> [[f32; 4]; 4] {
+        let vector = |v: &[[f32; LANES]; 3], w: f32| -> [[f32; 4]; 4] {
             let part = |row: &[f32; LANES]| [row[at], row[at + 1], row[at + 2], row[at + 3]];
-            crate::filter::columns([part(&n[k]), part(&n[k + 1]), part(&n[k + 2]), [w; 4]])
+            crate::filter::columns([part(&v[0]), part(&v[1]), part(&v[2]), [w; 4]])
         };
-        let [p, nr, light] = [vector(0, 1.0), vector(3, 0.0), vector(6, 1.0)];
-        let [ka, kd, ks] = [vector(9, 1.0), vector(12, 1.0), vector(15, 1.0)];
-        let [ia, id, is] = [vector(18, 1.0), vector(21, 1.0), vector(24, 1.0)];
-        for (i, c) in cases.iter_mut().enumerate() {
-            *c = ShadingCase {
+        let p = vector(&c.position_eye, 1.0);
+        let n = vector(&c.normal_eye, 0.0);
+        let light = vector(&c.light_in_eye_space, 1.0);
+        let [ka, kd, ks] = [&c.ka, &c.kd, &c.ks].map(|v| vector(v, 1.0));
+        let [ia, id, is] = [&c.ia, &c.id, &c.is].map(|v| vector(v, 1.0));
+        for (i, case) in cases.iter_mut().enumerate() {
+            *case = ShadingCase {
                 position_eye: p[i],
-                normal_eye: nr[i],
+                normal_eye: n[i],
                 shading: Shading {
                     light_in_eye_space: light[i],
                     ka: ka[i],
@@ -266,7 +272,7 @@ fn lay_out(n: &[[f32; LANES]; NUMBERS], out: &mut [ShadingCase]) {
                     ia: ia[i],
                     id: id[i],
                     is: is[i],
-                    shininess: n[27][at + i],
+                    shininess: c.shininess[at + i],
                     _pad: [0.0; 3],
                 },
             };
@@ -274,34 +280,13 @@ fn lay_out(n: &[[f32; LANES]; NUMBERS], out: &mut [ShadingCase]) {
     }
 }
 
-/// Lane `l`'s case of the numbers [`numbers_of_words`] gives.
-#[inline(always)]
-fn case_of_numbers<const N: usize>(n: &[[f32; N]; NUMBERS], l: usize) -> ShadingCase {
-    let v4 = |k: usize, w: f32| [n[k][l], n[k + 1][l], n[k + 2][l], w];
-    ShadingCase {
-        position_eye: v4(0, 1.0),
-        normal_eye: v4(3, 0.0),
-        shading: Shading {
-            light_in_eye_space: v4(6, 1.0),
-            ka: v4(9, 1.0),
-            kd: v4(12, 1.0),
-            ks: v4(15, 1.0),
-            ia: v4(18, 1.0),
-            id: v4(21, 1.0),
-            is: v4(24, 1.0),
-            shininess: n[27][l],
-            _pad: [0.0; 3],
-        },
-    }
-}
-
-/// The numbers ([`NUMBERS`]) of the cases whose words are `w`: word `j` of lane `l` at
-/// `w[j][l]`, being [`draw`]`(key, base, j)` of its case.
+/// The cases whose words are `w`: word `j` of lane `l` at `w[j][l]`, being
+/// [`draw`]`(key, base, j)` of its case.
 ///
 /// Every kind of case is worked out in every lane and each lane's own kind picked, so that
 /// the lanes run side by side with no branch.
 #[inline(always)]
-fn numbers_of_words<const N: usize>(w: &[[u32; N]; WORDS]) -> [[f32; N]; NUMBERS] {
+fn columns_of_words<const N: usize>(w: &[[u32; N]; WORDS]) -> ShadingColumns<N> {
     let kind: [u32; N] = each(|l| w[0][l] >> 30);
     // The point, in units of 2⁻¹⁰: x, y in [-1536, 1536), z in (-20480, -1536].
     let p: Int3<N> = [
@@ -362,19 +347,24 @@ fn numbers_of_words<const N: usize>(w: &[[u32; N]; WORDS]) -> [[f32; N]; NUMBERS
     let bits = bit_length(&max_abs(&normal));
     let t: [i32; N] = each(|l| below(w[5][l] << 24, 4) as i32 - 1);
     let normal = scaled(&normal, &each(|l| t[l] - bits[l]));
-    let mut numbers = [[0.0; N]; NUMBERS];
-    numbers[..3].copy_from_slice(&position);
-    numbers[3..6].copy_from_slice(&normal);
-    numbers[6..9].copy_from_slice(&light);
-    for j in 6..15 {
-        numbers[9 + 2 * (j - 6)] = channel(&w[j], true);
-        numbers[10 + 2 * (j - 6)] = channel(&w[j], false);
+    // The colours: ka, kd, ks, ia, id and is take the halves of words 6 to 14 in turn.
+    let half = |k: usize| channel(&w[6 + k / 2], k.is_multiple_of(2));
+    let colour = |k: usize| [half(3 * k), half(3 * k + 1), half(3 * k + 2)];
+    ShadingColumns {
+        position_eye: position,
+        normal_eye: normal,
+        light_in_eye_space: light,
+        ka: colour(0),
+        kd: colour(1),
+        ks: colour(2),
+        ia: colour(3),
+        id: colour(4),
+        is: colour(5),
+        shininess: each(|l| {
+            let s = w[15][l];
+            f32::from_bits(((127 + below(s, 10)) << 23) | ((s & 0xffff) << 7)).min(1000.0)
+        }),
     }
-    numbers[27] = each(|l| {
-        let s = w[15][l];
-        f32::from_bits(((127 + below(s, 10)) << 23) | ((s & 0xffff) << 7)).min(1000.0)
-    });
-    numbers
 }
 
 #[cfg(test)]

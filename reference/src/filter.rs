@@ -47,6 +47,7 @@
 //! for all of them in turn, branch-free, so that the judge's four-lane copy fills vector
 //! registers; every lane is bit for bit [`shading_inner`] of its sample (a test checks that).
 
+use crate::cases::{ShadingCase, ShadingColumns};
 use crate::interval::{F32_UNIT_ROUNDOFF, LOG2_ABS_ERROR};
 use crate::ramp::Ramp;
 use crate::scene::Shading;
@@ -237,29 +238,29 @@ pub fn shading_inner(
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
 ) -> Inner {
-    let four = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
+    let four = |v: [f32; 3], w: f32| [v[0], v[1], v[2], w];
+    let case = ShadingCase {
+        position_eye: four(position_eye, 1.0),
+        normal_eye: four(normal_eye, 0.0),
+        shading: Shading {
+            light_in_eye_space: four(light_eye, 1.0),
+            ..*m
+        },
+    };
     shading_inner_lanes(
-        [four(position_eye)],
-        [four(normal_eye)],
-        [four(light_eye)],
-        [m],
+        &ShadingColumns::of_cases([&case]),
         diffuse_ramp,
         specular_ramp,
     )
     .lane(0)
 }
 
-/// The inner bounds of `N` samples' outputs, lane `i` from the sample of index `i` of each
-/// argument (the points and the normal as the cases hold them, `vec4f`s whose w is not read).
-/// Each step runs for every lane in turn, without branches, so that the compiler
-/// packs the lanes into vector registers. Inlined, so that the judge's AVX2 copy compiles it
-/// for AVX2 too.
+/// The inner bounds of `N` samples' outputs, lane `i` from lane `i` of `input`. Each step
+/// runs for every lane in turn, without branches, so that the compiler packs the lanes into
+/// vector registers. Inlined, so that the judge's AVX2 copy compiles it for AVX2 too.
 #[inline(always)]
 pub fn shading_inner_lanes<const N: usize>(
-    position_eye: [[f32; 4]; N],
-    normal_eye: [[f32; 4]; N],
-    light_eye: [[f32; 4]; N],
-    m: [&Shading; N],
+    input: &ShadingColumns<N>,
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
 ) -> InnerLanes<N> {
@@ -267,9 +268,9 @@ pub fn shading_inner_lanes<const N: usize>(
     let mut radius = [[-1.0; N]; OUTPUTS];
     // n·l and h·n: the full analysis's own midpoints (its unit vectors' midpoints are f64
     // evaluations, reproduced here operation for operation), with a radius below its own.
-    let p = soa(position_eye);
-    let n = unit(soa(normal_eye));
-    let light = soa(light_eye);
+    let p = widen(&input.position_eye);
+    let n = unit(widen(&input.normal_eye));
+    let light = widen(&input.light_in_eye_space);
     let l = unit(each3(|c, i| light[c][i] - p[c][i]));
     let v: [[f64; N]; 3] = unit(each3(|c, i| -p[c][i]));
     let h = unit(each3(|c, i| l[c][i] + v[c][i]));
@@ -284,7 +285,7 @@ pub fn shading_inner_lanes<const N: usize>(
     // 2·s·a·ln2 of log2's allowance (a ≥ 2⁻²¹ on [0.5, 2]; below 0.5, a = 3 ULP of
     // |log2 x| ≥ 1 is at least 3·2⁻²⁴ · |log2 x|), so the set is an interval. Every lane is
     // computed; `has_spec` says where the rule applies.
-    let s: [f64; N] = each(|i| f64::from(m[i].shininess));
+    let s: [f64; N] = each(|i| f64::from(input.shininess[i]));
     // The anchor: x^s at the f32 nearest h·n's point, itself in h·n's set; x's set about it
     // still has radius r.
     let anchor: [f32; N] = each(|i| hn[i] as f32);
@@ -382,13 +383,13 @@ pub fn shading_inner_lanes<const N: usize>(
     // The colours: Σ of three products with non-negative coefficients (ka·Ia, kd·Id, ks·Is are
     // exact in f64). Each factor's set is an interval about its point; their radii add,
     // scaled, and the γ₄ band is taken at the smallest terms the factors allow.
-    let product = |a: [[f32; 4]; N], b: [[f32; 4]; N]| -> [[f64; N]; 3] {
-        let (a, b) = (soa(a), soa(b));
+    let product = |a: &[[f32; N]; 3], b: &[[f32; N]; 3]| -> [[f64; N]; 3] {
+        let (a, b) = (widen(a), widen(b));
         each3(|c, i| a[c][i] * b[c][i])
     };
-    let ambient3 = product(m.map(|m| m.ka), m.map(|m| m.ia));
-    let kd3 = product(m.map(|m| m.kd), m.map(|m| m.id));
-    let ks3 = product(m.map(|m| m.ks), m.map(|m| m.is));
+    let ambient3 = product(&input.ka, &input.ia);
+    let kd3 = product(&input.kd, &input.id);
+    let ks3 = product(&input.ks, &input.is);
     for c in 0..3 {
         let (ambient, kd, ks) = (ambient3[c], kd3[c], ks3[c]);
         let ok: [bool; N] =
@@ -417,12 +418,10 @@ pub fn shading_inner_lanes<const N: usize>(
     InnerLanes { point, radius }
 }
 
-/// The first three components of `N` lanes' f32 vectors as one f64 array of lanes per
-/// component (exact).
+/// The lanes of each component in f64 (exact).
 #[inline(always)]
-fn soa<const N: usize>(v: [[f32; 4]; N]) -> [[f64; N]; 3] {
-    let t = columns(v);
-    each3(|c, i| f64::from(t[c][i]))
+fn widen<const N: usize>(v: &[[f32; N]; 3]) -> [[f64; N]; 3] {
+    each3(|c, i| f64::from(v[c][i]))
 }
 
 /// `N` four-component rows as four arrays of lanes: `rows[i][c]` at `[c][i]`. Four lanes on
@@ -585,10 +584,7 @@ mod tests {
         for q in 0..200_000u32 {
             let cases: [_; 4] = std::array::from_fn(|k| shading_case_at(key, 4 * q + k as u32));
             let lanes = shading_inner_lanes(
-                cases.map(|c| c.position_eye),
-                cases.map(|c| c.normal_eye),
-                cases.map(|c| c.shading.light_in_eye_space),
-                [0, 1, 2, 3].map(|k| &cases[k].shading),
+                &ShadingColumns::of_cases([0, 1, 2, 3].map(|k| &cases[k])),
                 &d,
                 &s,
             );

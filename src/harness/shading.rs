@@ -12,7 +12,7 @@ use glam::Vec3;
 
 use crate::reference::blinn_phong as bp;
 use crate::reference::bounds;
-use crate::reference::cases::{ShadingCase, ShadingResult};
+use crate::reference::cases::{ShadingCase, ShadingColumns, ShadingResult};
 use crate::reference::counter::{self, Key};
 use crate::reference::filter;
 use crate::reference::interval::{ulps_outside, Interval};
@@ -450,7 +450,7 @@ impl<'a> ShadingJudge<'a> {
     /// ([`crate::reference::filter`]): then the full analysis accepts it too.
     #[inline(always)]
     pub fn inner_accepts(&self, case: &ShadingCase, gpu: &ShadingResult) -> bool {
-        self.inner_accepts_lanes([case], [gpu])[0]
+        self.inner_accepts_lanes(&ShadingColumns::of_cases([case]), [gpu])[0]
     }
 
     /// [`ShadingJudge::inner_accepts`] of `N` samples at once, lane by lane
@@ -458,17 +458,10 @@ impl<'a> ShadingJudge<'a> {
     #[inline(always)]
     fn inner_accepts_lanes<const N: usize>(
         &self,
-        case: [&ShadingCase; N],
+        cases: &ShadingColumns<N>,
         gpu: [&ShadingResult; N],
     ) -> [bool; N] {
-        let inner = filter::shading_inner_lanes(
-            case.map(|c| c.position_eye),
-            case.map(|c| c.normal_eye),
-            case.map(|c| c.shading.light_in_eye_space),
-            case.map(|c| &c.shading),
-            &self.diffuse_table,
-            &self.specular_table,
-        );
+        let inner = filter::shading_inner_lanes(cases, &self.diffuse_table, &self.specular_table);
         let value = |g: &ShadingResult, k: usize| match k {
             0 => g.n_dot_l,
             1 => g.h_dot_n,
@@ -638,44 +631,119 @@ impl ShadingJudge<'_> {
         // The inner test four samples at a time; the samples it does not accept, four at a
         // time for the full analysis. They are taken in order and each group is judged before
         // any later sample, so the first failure found is the lowest.
-        let mut pending = [0usize; LANES];
-        let mut waiting = 0;
+        let mut pending = Pending::new();
         for first in (0..len).step_by(LANES) {
             let n = (len - first).min(LANES);
             // A short last group repeats its last sample in the lanes past the end.
             let at: [usize; LANES] = std::array::from_fn(|k| first + k.min(n - 1));
             let accepted = if self.filtered {
-                self.inner_accepts_lanes(at.map(|i| &cases[i]), at.map(|i| &results[i]))
+                self.inner_accepts_lanes(
+                    &ShadingColumns::of_cases(at.map(|i| &cases[i])),
+                    at.map(|i| &results[i]),
+                )
             } else {
                 [false; LANES]
             };
             for (&i, _) in at[..n].iter().zip(accepted).filter(|(_, a)| !a) {
-                pending[waiting] = i;
-                waiting += 1;
-                if waiting == LANES {
-                    if let Some(f) = self.quad_failure(cases, results, pending) {
-                        return Some(f);
-                    }
-                    waiting = 0;
+                if let Some(f) = pending.push(self, i, cases[i], results) {
+                    return Some(f);
                 }
             }
         }
-        pending[..waiting]
-            .iter()
-            .find_map(|&i| self.check(&cases[i], &results[i]).err().map(|m| (i, m)))
+        pending.finish(self, results)
     }
 
-    /// The full analysis of four samples (indices ascending), sharing the lighting terms'
-    /// arithmetic ([`crate::reference::ball4`]): the lowest failing one with its mismatch.
+    /// [`ShadingJudge::first_failure`] of the cases `first ..` of the counter stream `key`,
+    /// `results[i]` being case `first + i`'s: the judge makes the cases itself, eight at a
+    /// time side by side ([`counter::shading_columns_at`]), and the inner test reads them
+    /// there, so that a case is laid out only where the full analysis needs it. Returns the
+    /// lowest failing index with its case and mismatch.
+    ///
+    /// On an x86-64 CPU with AVX2 it runs compiled for it, as [`ShadingJudge::first_failure`]
+    /// does, the cases' making included.
+    pub fn first_failure_counter(
+        &self,
+        key: Key,
+        first: u32,
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingCase, ShadingMismatch)> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above; that is the only requirement of a
+            // function whose target features are AVX2.
+            return unsafe { self.counter_failure_avx2(key, first, results) };
+        }
+        self.counter_failure_in(key, first, results)
+    }
+
+    /// [`ShadingJudge::first_failure_counter`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn counter_failure_avx2(
+        &self,
+        key: Key,
+        first: u32,
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingCase, ShadingMismatch)> {
+        self.counter_failure_in(key, first, results)
+    }
+
+    #[inline(always)]
+    fn counter_failure_in(
+        &self,
+        key: Key,
+        first: u32,
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingCase, ShadingMismatch)> {
+        use crate::reference::ball4::LANES;
+        let case_at = |i: usize| counter::shading_case_at(key, first.wrapping_add(i as u32));
+        let found = |(i, m): (usize, ShadingMismatch)| (i, case_at(i), m);
+        let mut pending = Pending::new();
+        let whole = results.len() - results.len() % counter::LANES;
+        for group in (0..whole).step_by(counter::LANES) {
+            let made = counter::shading_columns_at(key, first.wrapping_add(group as u32));
+            for part in (0..counter::LANES).step_by(LANES) {
+                let at = group + part;
+                let cases = made.lanes::<LANES>(part);
+                let gpu: [&ShadingResult; LANES] = std::array::from_fn(|k| &results[at + k]);
+                let accepted = if self.filtered {
+                    self.inner_accepts_lanes(&cases, gpu)
+                } else {
+                    [false; LANES]
+                };
+                if accepted == [true; LANES] {
+                    continue;
+                }
+                for (k, _) in accepted.iter().enumerate().filter(|(_, a)| !**a) {
+                    if let Some(f) = pending.push(self, at + k, cases.case(k), results) {
+                        return Some(found(f));
+                    }
+                }
+            }
+        }
+        // The last few, made one by one.
+        for (i, gpu) in results.iter().enumerate().skip(whole) {
+            let case = case_at(i);
+            if !(self.filtered && self.inner_accepts(&case, gpu)) {
+                if let Some(f) = pending.push(self, i, case, results) {
+                    return Some(found(f));
+                }
+            }
+        }
+        pending.finish(self, results).map(found)
+    }
+
+    /// The full analysis of four samples (indices `at` ascending), sharing the lighting
+    /// terms' arithmetic ([`crate::reference::ball4`]): the lowest failing one with its
+    /// mismatch.
     #[inline(always)]
     fn quad_failure(
         &self,
-        cases: &[ShadingCase],
+        c: &[ShadingCase; crate::reference::ball4::LANES],
         results: &[ShadingResult],
         at: [usize; crate::reference::ball4::LANES],
     ) -> Option<(usize, ShadingMismatch)> {
         use crate::reference::ball4::{self, LANES};
-        let c = at.map(|i| &cases[i]);
         let lanes = |v: [[f32; 4]; LANES]| [0, 1, 2].map(|i| [v[0][i], v[1][i], v[2][i], v[3][i]]);
         let (n_dot_l, h_dot_n, ok) = ball4::lighting_terms(
             lanes(c.map(|c| c.position_eye)),
@@ -683,7 +751,7 @@ impl ShadingJudge<'_> {
             lanes(c.map(|c| c.shading.light_in_eye_space)),
         );
         for k in 0..LANES {
-            let (case, gpu) = (c[k], &results[at[k]]);
+            let (case, gpu) = (&c[k], &results[at[k]]);
             let passed = ok[k]
                 && self.passes(
                     gpu,
@@ -725,6 +793,58 @@ impl ShadingJudge<'_> {
                 & b.artsy[1].contains(gpu.artsy[1])
                 & b.artsy[2].contains(gpu.artsy[2]));
         intermediates & phong & artsy
+    }
+}
+
+/// Samples the inner test did not accept, gathered four at a time for the full analysis
+/// ([`ShadingJudge::quad_failure`]), each with its index into the results.
+struct Pending {
+    at: [usize; crate::reference::ball4::LANES],
+    cases: [ShadingCase; crate::reference::ball4::LANES],
+    len: usize,
+}
+
+impl Pending {
+    fn new() -> Self {
+        Pending {
+            at: [0; crate::reference::ball4::LANES],
+            cases: [ShadingCase::zeroed(); crate::reference::ball4::LANES],
+            len: 0,
+        }
+    }
+
+    /// Adds sample `i`; with four gathered, their full analysis: the lowest failing index
+    /// with its mismatch.
+    #[inline(always)]
+    fn push(
+        &mut self,
+        judge: &ShadingJudge<'_>,
+        i: usize,
+        case: ShadingCase,
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        (self.at[self.len], self.cases[self.len]) = (i, case);
+        self.len += 1;
+        if self.len < self.at.len() {
+            return None;
+        }
+        self.len = 0;
+        judge.quad_failure(&self.cases, results, self.at)
+    }
+
+    /// The full analysis of the samples still gathered, one by one.
+    fn finish(
+        &self,
+        judge: &ShadingJudge<'_>,
+        results: &[ShadingResult],
+    ) -> Option<(usize, ShadingMismatch)> {
+        (0..self.len).find_map(|k| {
+            let i = self.at[k];
+            judge
+                .check(&self.cases[k], &results[i])
+                .err()
+                .map(|m| (i, m))
+        })
     }
 }
 
@@ -1118,6 +1238,66 @@ mod tests {
             }
         }
         eprintln!("{judged} results judged, {accepted} accepted by the inner test");
+    }
+
+    /// The judge of a counter stream, which makes its cases itself eight at a time, gives the
+    /// verdict the judge of the same cases made and laid out gives, filter on and off: failures
+    /// planted (a NaN, or the f32 just above an interval) in either half of a group of eight,
+    /// among the last few cases of a block, and in a group the full analysis takes four at a
+    /// time; blocks of lengths that are and are not multiples of eight, with indices that
+    /// wrap past 2³² − 1.
+    #[test]
+    fn counter_judge_is_the_judge_of_the_made_cases() {
+        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
+        let (d, s) = (random_ramp(5, 64), random_ramp(6, 16));
+        let key = counter::key_of(12, 3);
+        let set = |r: &ShadingResult, word: usize, x: f32| {
+            let mut words: [f32; 16] = bytemuck::cast(*r);
+            words[word] = x;
+            bytemuck::cast::<[f32; 16], ShadingResult>(words)
+        };
+        let mut planted = 0;
+        for (first, len) in [(0u32, 4096usize), (17, 255), (u32::MAX - 300, 1003), (5, 7)] {
+            let mut cases = vec![ShadingCase::zeroed(); len];
+            make_counter_cases(key, first, &mut cases);
+            let clean: Vec<ShadingResult> =
+                cases.iter().map(|c| reference_result(c, &d, &s)).collect();
+            let judge = ShadingJudge::new(&d, &s, 8);
+            let full = judge.clone().unfiltered();
+            let plants = [None, Some(0), Some(5), Some(len / 2 + 3), Some(len - 1)];
+            for (t, at) in plants.into_iter().enumerate() {
+                let mut results = clean.clone();
+                if let Some(i) = at {
+                    let word = WORDS[(t + i) % WORDS.len()];
+                    let Err(m) = full.check(&cases[i], &set(&results[i], word, f32::NAN)) else {
+                        panic!("NaN passed");
+                    };
+                    let above = (m.interval.hi as f32).next_up();
+                    let x = if t % 2 == 0 { f32::NAN } else { above };
+                    results[i] = set(&results[i], word, x);
+                    // A second failure after the first must not be the one reported.
+                    let later = (i + 9).min(len - 1);
+                    results[later] = set(&results[later], 0, f32::NAN);
+                    planted += 1;
+                }
+                for j in [&judge, &full] {
+                    let made = j
+                        .first_failure(&cases, &results)
+                        .map(|(i, m)| (i, cases[i], m.field));
+                    let counted = j
+                        .first_failure_counter(key, first, &results)
+                        .map(|(i, c, m)| (i, c, m.field));
+                    assert_eq!(
+                        counted, made,
+                        "block of {len} from {first}, plant at {at:?}"
+                    );
+                    if at.is_some() {
+                        assert_eq!(made.map(|(i, _, _)| i), at, "the planted failure is found");
+                    }
+                }
+            }
+        }
+        assert_eq!(planted, 16);
     }
 
     /// The judge's AVX2 variant and its baseline one give the same verdicts at every bound:

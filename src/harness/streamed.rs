@@ -40,10 +40,10 @@ pub fn streamed_shading_property(
     let bits = sub_texel_bits(&kernels.gpu().info);
     run_batches(kernels.into(), cfg, |key, d, s| {
         let judge = ShadingJudge::new(d, s, bits);
-        kernels.stream_counter(key, cfg.batch, d, s, |first, cases, results| {
+        kernels.stream_counter(key, cfg.batch, d, s, |first, results| {
             judge
-                .first_failure(cases, results)
-                .map(|(i, m)| (first + i, cases[i], m))
+                .first_failure_counter(key, first as u32, results)
+                .map(|(i, case, m)| (first + i, case, m))
         })
     })
 }

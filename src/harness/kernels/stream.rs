@@ -33,7 +33,7 @@ enum Source<'a> {
     /// Made on the CPU by `fill(first, cases)` and uploaded (`k_shading`).
     Upload(&'a (dyn Fn(usize, &mut [ShadingCase]) + Sync)),
     /// Made by the GPU itself from the key and each case's index (`k_shading_counter`), and
-    /// by the CPU again, a block at a time, to judge them: only the results travel.
+    /// by the judge again on the CPU: only the results travel.
     Counter(Key),
 }
 
@@ -41,7 +41,7 @@ enum Source<'a> {
 /// copied into the cases buffer and the results read from the results buffer, otherwise they
 /// go up through `staging` and the results come back through `readback`. (wgpu maps memory
 /// for writing write-only, so the cases cannot be made in place.) A counter stream writes only
-/// `batch`, and makes its cases again on the stack, a block at a time, to judge them.
+/// `batch`; its judge makes the cases again.
 #[derive(Debug)]
 pub(super) struct StreamSlot {
     batch: wgpu::Buffer,
@@ -125,18 +125,22 @@ impl Kernels {
 
     /// [`Kernels::stream_shading`] of the cases `0 .. count` of the stream `key`, which the
     /// GPU makes itself (`k_shading_counter`): nothing is uploaded but each chunk's first
-    /// index. `judge(first, cases, results)` sees the same cases, made on the CPU by
-    /// [`shading_case_at`], a block of a few hundred at a time while they are in the cache;
-    /// its verdict for the lowest block it gives one for is returned.
+    /// index. `judge(first, results)` sees a chunk's results where they lie, those of cases
+    /// `first .. first + results.len()`, and makes the cases itself
+    /// ([`crate::harness::shading::ShadingJudge::first_failure_counter`] does, in registers);
+    /// its verdict for the lowest chunk it gives one for is returned.
     pub fn stream_counter<T: Send>(
         &self,
         key: Key,
         count: usize,
         diffuse: &Ramp,
         specular: &Ramp,
-        judge: impl Fn(usize, &[ShadingCase], &[ShadingResult]) -> Option<T> + Sync,
+        judge: impl Fn(usize, &[ShadingResult]) -> Option<T> + Sync,
     ) -> Result<Option<T>> {
         assert!(count <= 1 << 32, "a stream has 2^32 cases");
+        // A counter stream's judge is handed no cases: it makes its own.
+        let judge =
+            |first: usize, _: &[ShadingCase], results: &[ShadingResult]| judge(first, results);
         self.stream(count, diffuse, specular, Source::Counter(key), judge)
     }
 
@@ -443,16 +447,7 @@ where
             };
             match self.source {
                 Source::Upload(_) => (self.judge)(first, &slot.host, r),
-                Source::Counter(key) => {
-                    // Made again here, a block at a time while it is in the cache.
-                    let mut block = [bytemuck::Zeroable::zeroed(); FILL_BLOCK];
-                    r.chunks(FILL_BLOCK).enumerate().find_map(|(b, results)| {
-                        let at = first + b * FILL_BLOCK;
-                        let cases = &mut block[..results.len()];
-                        crate::harness::shading::make_counter_cases(key, at as u32, cases);
-                        (self.judge)(at, cases, results)
-                    })
-                }
+                Source::Counter(_) => (self.judge)(first, &[], r),
             }
         };
         results.unmap();
