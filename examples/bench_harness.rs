@@ -26,7 +26,7 @@ use artrender::harness::shading::{
     check_batch, fill_random_cases, make_counter_cases, random_cases, Observed, ShadingJudge,
 };
 use artrender::harness::sub_texel_bits;
-use artrender::reference::cases::OutlineResult;
+use artrender::reference::cases::{OutlineResult, ShadingResult};
 use artrender::reference::counter::{key_of, shading_case_at};
 use artrender::reference::edge_mesh::EdgeMesh;
 use artrender::reference::edge_mesh::EdgeVertex;
@@ -124,6 +124,47 @@ fn main() {
                 (1.0 - share) * 100.0
             );
         }
+    }
+    if only("judge") {
+        // The counter stream's judge, which makes its cases itself, the making included in its
+        // time; against making blocks of 256 of the same cases (as the stream did before) and
+        // judging each. Both on all 2^20 samples, and on the first 4,096 again and again.
+        let key = key_of(9, 0);
+        let counter: Vec<_> = (0..N as u32).map(|i| shading_case_at(key, i)).collect();
+        let results = kernels.run_shading(&counter, &d, &s).expect("dispatch");
+        let judge = ShadingJudge::new(&d, &s, bits);
+        let best = |samples: usize, run: &dyn Fn()| {
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t0 = Instant::now();
+                run();
+                best = best.min(t0.elapsed().as_secs_f64());
+            }
+            best * 1e9 / samples as f64
+        };
+        let fused = |r: &[ShadingResult]| assert!(judge.first_failure_counter(key, 0, r).is_none());
+        let made = |r: &[ShadingResult]| {
+            let mut block = [bytemuck::Zeroable::zeroed(); 256];
+            for (b, r) in r.chunks(256).enumerate() {
+                let cases = &mut block[..r.len()];
+                make_counter_cases(key, (b * 256) as u32, cases);
+                assert!(judge.first_failure(cases, r).is_none());
+            }
+        };
+        let cached = &results[..4096];
+        let again = |f: &dyn Fn(&[ShadingResult])| {
+            for _ in 0..256 {
+                f(cached)
+            }
+        };
+        let (a, b) = (best(N, &|| fused(&results)), best(N, &|| made(&results)));
+        let (ca, cb) = (
+            best(256 * 4096, &|| again(&fused)),
+            best(256 * 4096, &|| again(&made)),
+        );
+        println!(
+            "judge on one core, counter cases it makes itself: {a:.0} ns a sample, the making included ({ca:.0} ns in the cache); cases made 256 at a time, then judged: {b:.0} ns ({cb:.0} ns in the cache)"
+        );
     }
     let mut rates = Vec::new();
     for round in (0..rounds).filter(|_| only("streamed")) {
