@@ -47,7 +47,7 @@
 //! for all of them in turn, branch-free, so that the judge's four-lane copy fills vector
 //! registers; every lane is bit for bit [`shading_inner`] of its sample (a test checks that).
 
-use crate::cases::{ShadingCase, ShadingColumns};
+use crate::cases::ShadingColumns;
 use crate::interval::{F32_UNIT_ROUNDOFF, LOG2_ABS_ERROR};
 use crate::ramp::Ramp;
 use crate::scene::Shading;
@@ -238,21 +238,20 @@ pub fn shading_inner(
     diffuse_ramp: &RampTable,
     specular_ramp: &RampTable,
 ) -> Inner {
-    let four = |v: [f32; 3], w: f32| [v[0], v[1], v[2], w];
-    let case = ShadingCase {
-        position_eye: four(position_eye, 1.0),
-        normal_eye: four(normal_eye, 0.0),
-        shading: Shading {
-            light_in_eye_space: four(light_eye, 1.0),
-            ..*m
-        },
+    let one = |v: &[f32]| [[v[0]], [v[1]], [v[2]]];
+    let input = ShadingColumns {
+        position_eye: one(&position_eye),
+        normal_eye: one(&normal_eye),
+        light_in_eye_space: one(&light_eye),
+        ka: one(&m.ka),
+        kd: one(&m.kd),
+        ks: one(&m.ks),
+        ia: one(&m.ia),
+        id: one(&m.id),
+        is: one(&m.is),
+        shininess: [m.shininess],
     };
-    shading_inner_lanes(
-        &ShadingColumns::of_cases([&case]),
-        diffuse_ramp,
-        specular_ramp,
-    )
-    .lane(0)
+    shading_inner_lanes(&input, diffuse_ramp, specular_ramp).lane(0)
 }
 
 /// The inner bounds of `N` samples' outputs, lane `i` from lane `i` of `input`. Each step
