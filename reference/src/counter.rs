@@ -219,8 +219,8 @@ pub fn shading_columns_at(key: Key, first: u32) -> ShadingColumns<LANES> {
 }
 
 /// Cases `first ..` of the stream `key` into `out`, the same as [`shading_case_at`] of each:
-/// [`shading_columns_at`] laid out as cases (compiled for AVX2 and made into a block in the
-/// cache: 36 ns a case made one by one, 16 ns eight at a time, on the 2-core machine).
+/// [`shading_columns_at`] laid out as cases (compiled for AVX2, into a block in the cache on
+/// the 2-core machine: 16 ns a case, where a case made from its words with branches took 36).
 #[inline(always)]
 pub fn shading_cases_at(key: Key, first: u32, out: &mut [ShadingCase]) {
     let mut chunks = out.chunks_exact_mut(LANES);
