@@ -45,7 +45,7 @@ pub struct ShadingColumns<const N: usize> {
 
 impl<const N: usize> ShadingColumns<N> {
     /// The cases' numbers as columns (four lanes on x86-64 through SSE's 4 × 4 transposition,
-    /// [`crate::filter::columns`]).
+    /// `filter::columns`).
     #[inline(always)]
     pub fn of_cases(cases: [&ShadingCase; N]) -> Self {
         let xyz = |f: fn(&ShadingCase) -> [f32; 4]| {

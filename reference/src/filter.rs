@@ -108,12 +108,6 @@ impl<const N: usize> InnerLanes<N> {
             radius: std::array::from_fn(|k| self.radius[k][i]),
         }
     }
-
-    /// Whether each lane's `values[i]` lies within output `k`'s radius of its point.
-    #[inline(always)]
-    pub fn accepts(&self, k: usize, values: [f32; N]) -> [bool; N] {
-        each(|i| (f64::from(values[i]) - self.point[k][i]).abs() <= self.radius[k][i])
-    }
 }
 
 /// The radius of n·l and h·n about the analysis's midpoint, per unit of Σ|aᵢbᵢ| over the
@@ -265,6 +259,23 @@ pub fn shading_inner_lanes<const N: usize>(
 ) -> InnerLanes<N> {
     let mut point = [[0.0; N]; OUTPUTS];
     let mut radius = [[-1.0; N]; OUTPUTS];
+    shading_inner_each(input, diffuse_ramp, specular_ramp, |k, p, r| {
+        (point[k], radius[k]) = (p, r);
+    });
+    InnerLanes { point, radius }
+}
+
+/// [`shading_inner_lanes`], each output's points and radii handed to `out(k, point, radius)`
+/// as soon as they are made, once for each output `k`: the judge compares the GPU's values
+/// there and then, which keeps fewer of them in memory (3–4 ns a sample less than comparing
+/// the eleven outputs after all are made, on the 2-core machine).
+#[inline(always)]
+pub fn shading_inner_each<const N: usize>(
+    input: &ShadingColumns<N>,
+    diffuse_ramp: &RampTable,
+    specular_ramp: &RampTable,
+    mut out: impl FnMut(usize, [f64; N], [f64; N]),
+) {
     // n·l and h·n: the full analysis's own midpoints (its unit vectors' midpoints are f64
     // evaluations, reproduced here operation for operation), with a radius below its own.
     let p = widen(&input.position_eye);
@@ -277,8 +288,8 @@ pub fn shading_inner_lanes<const N: usize>(
     let (hn, hn_abs) = dot64(h, n);
     let r_nl: [f64; N] = each(|i| cut(TERM_RADIUS * nl_abs[i], nl_abs[i]));
     let r_hn: [f64; N] = each(|i| cut(TERM_RADIUS * hn_abs[i], hn_abs[i]));
-    (point[0], radius[0]) = (nl, r_nl);
-    (point[1], radius[1]) = (hn, r_hn);
+    out(0, nl, r_nl);
+    out(1, hn, r_hn);
     // The specular intensity (and the specular ramp coordinate, the same function), for h·n
     // clearly positive. An f32 step of x moves x^s by about s·2⁻²³ of it, less than the band
     // 2·s·a·ln2 of log2's allowance (a ≥ 2⁻²¹ on [0.5, 2]; below 0.5, a = 3 ULP of
@@ -341,8 +352,8 @@ pub fn shading_inner_lanes<const N: usize>(
     // The point is `sv` either way (0 where neither holds); the radius says whether it is known.
     let known: [bool; N] = each(|i| has_spec[i] | zero[i]);
     let sr_known: [f64; N] = each(|i| if known[i] { sr[i] } else { -1.0 });
-    (point[2], radius[2]) = (sv, sr_known);
-    (point[4], radius[4]) = (sv, sr_known);
+    out(2, sv, sr_known);
+    out(4, sv, sr_known);
     // The colours take 0 first.
     let sp: [f64; N] = each(|i| if zero[i] { 0.0 } else { sv[i] });
     let spr: [f64; N] = each(|i| if zero[i] { 0.0 } else { sr[i] });
@@ -350,13 +361,13 @@ pub fn shading_inner_lanes<const N: usize>(
     // the smallest magnitude n·l's set holds (a step of n·l moves it by half a step; the band
     // is wider).
     let dc: [f64; N] = each(|i| 0.5 * nl[i] + 0.5);
-    point[3] = dc;
-    radius[3] = each(|i| {
+    let r_dc = each(|i| {
         cut(
             0.5 * r_nl[i] + gamma(2.0) * (0.5 * (nl[i].abs() - r_nl[i]).max(0.0) + 0.5),
             1.0,
         )
     });
+    out(3, dc, r_dc);
     // Phong: max(n·l, 0) is n·l where its whole set is positive, 0 where it is negative, and
     // takes every value of [0, n·l + r] where the set straddles 0.
     let (dp, dr): ([f64; N], [f64; N]) = {
@@ -411,10 +422,11 @@ pub fn shading_inner_lanes<const N: usize>(
             });
             (each(|i| if ok[i] { sum[i] } else { 0.0 }), r)
         };
-        (point[5 + c], radius[5 + c]) = colour(dp, dr, sp, spr);
-        (point[8 + c], radius[8 + c]) = colour(dl[c], [unorm; N], sl[c], [unorm; N]);
+        let (p, r) = colour(dp, dr, sp, spr);
+        out(5 + c, p, r);
+        let (p, r) = colour(dl[c], [unorm; N], sl[c], [unorm; N]);
+        out(8 + c, p, r);
     }
-    InnerLanes { point, radius }
 }
 
 /// The lanes of each component in f64 (exact).

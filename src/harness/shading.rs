@@ -454,14 +454,13 @@ impl<'a> ShadingJudge<'a> {
     }
 
     /// [`ShadingJudge::inner_accepts`] of `N` samples at once, lane by lane
-    /// ([`filter::shading_inner_lanes`]).
+    /// ([`filter::shading_inner_each`]): each output compared as soon as it is made.
     #[inline(always)]
     fn inner_accepts_lanes<const N: usize>(
         &self,
         cases: &ShadingColumns<N>,
         gpu: [&ShadingResult; N],
     ) -> [bool; N] {
-        let inner = filter::shading_inner_lanes(cases, &self.diffuse_table, &self.specular_table);
         let value = |g: &ShadingResult, k: usize| match k {
             0 => g.n_dot_l,
             1 => g.h_dot_n,
@@ -471,17 +470,21 @@ impl<'a> ShadingJudge<'a> {
             5..=7 => g.phong[k - 5],
             _ => g.artsy[k - 8],
         };
+        let observed = self.observed.outputs();
         let mut all = [true; N];
-        for k in self.observed.outputs() {
-            let mut values = [0.0; N];
-            for (v, g) in values.iter_mut().zip(gpu) {
-                *v = value(g, k);
-            }
-            let ok = inner.accepts(k, values);
-            for i in 0..N {
-                all[i] &= ok[i];
-            }
-        }
+        filter::shading_inner_each(
+            cases,
+            &self.diffuse_table,
+            &self.specular_table,
+            |k, point, radius| {
+                if observed.contains(&k) {
+                    for i in 0..N {
+                        let d = (f64::from(value(gpu[i], k)) - point[i]).abs();
+                        all[i] &= d <= radius[i];
+                    }
+                }
+            },
+        );
         all
     }
 
