@@ -216,10 +216,11 @@ fn main() {
         // the judge makes it again on the CPU; only results travel.
         let (t0, c0) = (Instant::now(), core_seconds());
         let judge = ShadingJudge::new(&d, &s, bits);
+        let key = key_of(round, 0);
         let failure = kernels
-            .stream_counter(key_of(round, 0), N, &d, &s, |first, results| {
+            .stream_counter(key, N, &d, &s, |first, results| {
                 judge
-                    .first_failure_counter(key_of(round, 0), first as u32, results)
+                    .first_failure_counter(key, first as u32, results)
                     .map(|(i, _, m)| (first + i, m))
             })
             .expect("dispatch");

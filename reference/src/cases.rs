@@ -45,11 +45,11 @@ pub struct ShadingColumns<const N: usize> {
 
 impl<const N: usize> ShadingColumns<N> {
     /// The cases' numbers as columns (four lanes on x86-64 through SSE's 4 × 4 transposition,
-    /// `filter::columns`).
+    /// `lanes::columns`).
     #[inline(always)]
     pub fn of_cases(cases: [&ShadingCase; N]) -> Self {
         let xyz = |f: fn(&ShadingCase) -> [f32; 4]| {
-            let [x, y, z, _] = crate::filter::columns(cases.map(f));
+            let [x, y, z, _] = crate::lanes::columns(cases.map(f));
             [x, y, z]
         };
         let mut shininess = [0.0; N];

@@ -22,6 +22,7 @@
 //! zero, and l + v is kept at least 1/48 away from zero (see [`away_from_eye`]).
 
 use crate::cases::{ShadingCase, ShadingColumns};
+use crate::lanes::{columns, each, each3};
 use crate::scene::Shading;
 
 /// The key of a stream of cases: two words derived from a seed and a stream number.
@@ -85,22 +86,6 @@ pub fn pow2(e: i32) -> f32 {
 /// `N` integer vectors: component `c` of lane `l` at `[c][l]` (a lane is the WGSL side's
 /// `vec3i`).
 pub type Int3<const N: usize> = [[i32; N]; 3];
-
-/// `f(l)` in each lane `l`.
-#[inline(always)]
-fn each<T: Copy + Default, const N: usize>(f: impl Fn(usize) -> T) -> [T; N] {
-    let mut out = [T::default(); N];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = f(l);
-    }
-    out
-}
-
-/// `f(c, l)` in component `c` of each lane `l`.
-#[inline(always)]
-fn each3<T: Copy + Default, const N: usize>(f: impl Fn(usize, usize) -> T) -> [[T; N]; 3] {
-    [each(|l| f(0, l)), each(|l| f(1, l)), each(|l| f(2, l))]
-}
 
 /// The same vector in every lane.
 #[inline(always)]
@@ -245,7 +230,7 @@ fn each_word<const N: usize>(f: impl Fn(u32) -> [u32; N]) -> [[u32; N]; WORDS] {
 }
 
 /// Eight lanes as cases into `out`, as [`ShadingColumns::case`] of each lane: four lanes at a
-/// time, each vector of the four made by one 4 × 4 transposition ([`crate::filter::columns`])
+/// time, each vector of the four made by one 4 × 4 transposition ([`columns`])
 /// of its components' lanes.
 #[inline(always)]
 fn lay_out(c: &ShadingColumns<LANES>, out: &mut [ShadingCase]) {
@@ -253,7 +238,7 @@ fn lay_out(c: &ShadingColumns<LANES>, out: &mut [ShadingCase]) {
         let at = 4 * half;
         let vector = |v: &[[f32; LANES]; 3], w: f32| -> [[f32; 4]; 4] {
             let part = |row: &[f32; LANES]| [row[at], row[at + 1], row[at + 2], row[at + 3]];
-            crate::filter::columns([part(&v[0]), part(&v[1]), part(&v[2]), [w; 4]])
+            columns([part(&v[0]), part(&v[1]), part(&v[2]), [w; 4]])
         };
         let p = vector(&c.position_eye, 1.0);
         let n = vector(&c.normal_eye, 0.0);

@@ -24,6 +24,7 @@ pub mod counter;
 pub mod edge_mesh;
 pub mod filter;
 pub mod interval;
+mod lanes;
 pub mod mesh;
 pub mod ramp;
 pub mod raster;

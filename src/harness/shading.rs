@@ -714,9 +714,6 @@ impl ShadingJudge<'_> {
                 } else {
                     [false; LANES]
                 };
-                if accepted == [true; LANES] {
-                    continue;
-                }
                 for (k, _) in accepted.iter().enumerate().filter(|(_, a)| !**a) {
                     if let Some(f) = pending.push(self, at + k, cases.case(k), results) {
                         return Some(found(f));
