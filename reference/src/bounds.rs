@@ -142,8 +142,10 @@ fn pow_narrow(x: Interval, s: f32) -> Interval {
     ))
 }
 
-/// [`specular_intensity`] with [`pow_narrow`]: the same interval where the base is wide, an
-/// interval holding it (wider by second-order terms of the width) where it is narrow.
+/// [`specular_intensity`] with `pow` bounded from tangents where the base is narrow (one f64
+/// `log2` and one `exp2` where [`Interval::pow`] takes two of each): the same interval where
+/// the base is wide, an interval holding it (wider by second-order terms of the width) where
+/// it is narrow.
 #[inline]
 pub fn specular_intensity_narrow(h_dot_n: Interval, s: f32) -> Interval {
     specular_with(h_dot_n, s, pow_narrow)

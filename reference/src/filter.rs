@@ -376,7 +376,9 @@ pub fn shading_inner_each<const N: usize>(
     let sl = lookup(specular_ramp, sp);
     // The colours: Σ of three products with non-negative coefficients (ka·Ia, kd·Id, ks·Is are
     // exact in f64). Each factor's set is an interval about its point; their radii add,
-    // scaled, and the γ₄ band is taken at the smallest terms the factors allow.
+    // scaled, and the γ₄ band is taken at the sum less that spread: at most the least sum
+    // the factors allow (every term's factor at the low end of its set), so the band, and the
+    // radius, are at most those at the least sum.
     let product = |a: &[[f32; N]; 3], b: &[[f32; N]; 3]| -> [[f64; N]; 3] {
         let (a, b) = (widen(a), widen(b));
         each3(|c, i| a[c][i] * b[c][i])
@@ -390,14 +392,9 @@ pub fn shading_inner_each<const N: usize>(
             each(|i| known[i] & (kd[i] >= 0.0) & (ks[i] >= 0.0) & (ambient[i] >= 0.0));
         let colour = |d: [f64; N], rd: [f64; N], sv: [f64; N], rs: [f64; N]| {
             let sum: [f64; N] = each(|i| ambient[i] + kd[i] * d[i] + ks[i] * sv[i]);
-            let least: [f64; N] = each(|i| {
-                ambient[i] + kd[i] * (d[i] - rd[i]).max(0.0) + ks[i] * (sv[i] - rs[i]).max(0.0)
-            });
             let r: [f64; N] = each(|i| {
-                let r = cut(
-                    kd[i] * rd[i] + ks[i] * rs[i] + gamma(4.0) * least[i],
-                    sum[i],
-                );
+                let spread = kd[i] * rd[i] + ks[i] * rs[i];
+                let r = cut(spread + gamma(4.0) * (sum[i] - spread), sum[i]);
                 if ok[i] {
                     r
                 } else {

@@ -470,18 +470,19 @@ impl<'a> ShadingJudge<'a> {
             5..=7 => g.phong[k - 5],
             _ => g.artsy[k - 8],
         };
+        // Every output compared, an unobserved one then passed: a branch on `observed` here
+        // would split the lanes' straight-line code and spill its registers at each output.
         let observed = self.observed.outputs();
+        let unobserved: [bool; filter::OUTPUTS] = std::array::from_fn(|k| !observed.contains(&k));
         let mut all = [true; N];
         filter::shading_inner_each(
             cases,
             &self.diffuse_table,
             &self.specular_table,
             |k, point, radius| {
-                if observed.contains(&k) {
-                    for i in 0..N {
-                        let d = (f64::from(value(gpu[i], k)) - point[i]).abs();
-                        all[i] &= d <= radius[i];
-                    }
+                for i in 0..N {
+                    let d = (f64::from(value(gpu[i], k)) - point[i]).abs();
+                    all[i] &= (d <= radius[i]) | unobserved[k];
                 }
             },
         );
