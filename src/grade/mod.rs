@@ -55,8 +55,8 @@ pub struct GradeArgs {
     /// Seconds a submission may take before it is stopped and marked "timed out".
     #[arg(long, default_value_t = 120, value_parser = clap::value_parser!(u64).range(1..=86_400))]
     pub timeout: u64,
-    /// A rubric as a TOML file ([[item]] with name, points, file, requires) [default: the
-    /// course's].
+    /// A rubric as a TOML file (one `[[item]]` table an item: name, points, file, requires)
+    /// [default: the course's].
     #[arg(long, value_name = "FILE")]
     pub rubric: Option<PathBuf>,
     /// Grade every submission again, changed or not.

@@ -383,7 +383,7 @@ fn check_all(
     stats
 }
 
-/// One vertex judged as [`check_quads`] does: whether the decision is ambiguous, whether the
+/// One vertex judged as the edge check judges each of a run's vertices: whether the decision is ambiguous, whether the
 /// GPU (or, from the clip position, the stage) put it on the silhouette, the verdict, and
 /// whether the full analysis was needed.
 pub fn judge_vertex(

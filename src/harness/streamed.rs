@@ -24,7 +24,8 @@ use crate::reference::counter::{key_of, mix32, Key};
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::Scene;
 
-/// The ramps of the batch with this key: a pair of [`ramp_pair`], chosen by the key.
+/// The ramps of the batch with this key: one of the pairs a shading batch may use (the
+/// built-in toon and standard pairs, a colour ramp, random ramps), chosen by the key.
 pub fn batch_ramps(key: Key) -> (Ramp, Ramp) {
     let choice = mix32(key[0] ^ 0x2545_f491) as u8;
     ramp_pair(choice, (u64::from(key[0]) << 32) | u64::from(key[1]))
