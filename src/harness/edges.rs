@@ -383,9 +383,9 @@ fn check_all(
     stats
 }
 
-/// One vertex judged as the edge check judges each of a run's vertices: whether the decision is ambiguous, whether the
-/// GPU (or, from the clip position, the stage) put it on the silhouette, the verdict, and
-/// whether the full analysis was needed.
+/// One vertex judged as the edge check judges each of a run's vertices: whether the decision
+/// is ambiguous, whether the GPU (or, from the clip position, the stage) put it on the
+/// silhouette, the verdict, and whether the full analysis was needed.
 pub fn judge_vertex(
     frame: &Frame,
     v: &EdgeVertex,
