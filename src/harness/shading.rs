@@ -422,6 +422,18 @@ pub struct ShadingJudge<'a> {
     observed: Observed,
     /// Whether the cheap inner test ([`crate::reference::filter`]) runs first.
     filtered: bool,
+    /// How many samples the judging loops have sent to the full analysis.
+    sent: SentCount,
+}
+
+/// A count shared by the threads that judge with one judge; a clone counts from zero.
+#[derive(Debug, Default)]
+struct SentCount(std::sync::atomic::AtomicU64);
+
+impl Clone for SentCount {
+    fn clone(&self) -> Self {
+        SentCount::default()
+    }
 }
 
 impl<'a> ShadingJudge<'a> {
@@ -436,7 +448,15 @@ impl<'a> ShadingJudge<'a> {
             specular_table: filter::RampTable::new(specular),
             observed: Observed::All,
             filtered: true,
+            sent: SentCount::default(),
         }
+    }
+
+    /// How many samples this judge's [`ShadingJudge::first_failure`] and
+    /// [`ShadingJudge::first_failure_counter`] have sent to the full analysis so far: those
+    /// the inner test did not accept (every sample, unfiltered), over all calls and threads.
+    pub fn sent_to_full_analysis(&self) -> u64 {
+        self.sent.0.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// This judge without the inner test first: every sample gets the full analysis (to
@@ -824,6 +844,10 @@ impl Pending {
         case: ShadingCase,
         results: &[ShadingResult],
     ) -> Option<(usize, ShadingMismatch)> {
+        judge
+            .sent
+            .0
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         (self.at[self.len], self.cases[self.len]) = (i, case);
         self.len += 1;
         if self.len < self.at.len() {
@@ -1239,6 +1263,66 @@ mod tests {
             }
         }
         eprintln!("{judged} results judged, {accepted} accepted by the inner test");
+    }
+
+    /// The judging loops (four lanes, the AVX2 and baseline copies, and the counter stream's
+    /// eight) send to the full analysis exactly the samples the one-sample inner test does not
+    /// accept, no more: a loop whose inner test rejected everything would give the same
+    /// verdicts, only four times slower, and no verdict test would notice. A third of the
+    /// samples have one output moved to the upper end of its interval (allowed, and mostly
+    /// beyond the inner radius); 4,103 samples, not a multiple of four or eight.
+    #[test]
+    fn the_loops_send_only_what_the_inner_test_does_not_accept() {
+        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
+        let (d, s) = (random_ramp(7, 64), random_ramp(8, 16));
+        let key = counter::key_of(21, 0);
+        let len = 4_103;
+        let mut cases = vec![ShadingCase::zeroed(); len];
+        make_counter_cases(key, 0, &mut cases);
+        let full = ShadingJudge::new(&d, &s, 8).unfiltered();
+        let set = |r: &ShadingResult, word: usize, x: f32| {
+            let mut words: [f32; 16] = bytemuck::cast(*r);
+            words[word] = x;
+            bytemuck::cast::<[f32; 16], ShadingResult>(words)
+        };
+        let mut results: Vec<ShadingResult> =
+            cases.iter().map(|c| reference_result(c, &d, &s)).collect();
+        for i in (0..len).step_by(3) {
+            let word = WORDS[(i / 3) % WORDS.len()];
+            let Err(m) = full.check(&cases[i], &set(&results[i], word, f32::NAN)) else {
+                panic!("NaN passed");
+            };
+            let mut hi = m.interval.hi as f32;
+            if f64::from(hi) > m.interval.hi {
+                hi = hi.next_down();
+            }
+            results[i] = set(&results[i], word, hi);
+        }
+        let one = ShadingJudge::new(&d, &s, 8);
+        let expected = cases
+            .iter()
+            .zip(&results)
+            .filter(|(c, r)| !one.inner_accepts(c, r))
+            .count() as u64;
+        assert!(
+            expected > len as u64 / 6,
+            "only {expected} of {len} beyond the inner radius"
+        );
+        // Whether loop k finds every sample allowed.
+        let passes = |judge: &ShadingJudge, k: usize| match k {
+            0 => judge.first_failure(&cases, &results).is_none(),
+            1 => judge.first_failure_baseline(&cases, &results).is_none(),
+            _ => judge.first_failure_counter(key, 0, &results).is_none(),
+        };
+        let names = ["uploaded cases", "the baseline copy", "counter cases"];
+        for (k, name) in names.into_iter().enumerate() {
+            let judge = ShadingJudge::new(&d, &s, 8);
+            assert!(passes(&judge, k), "{name}: every sample is allowed");
+            assert_eq!(judge.sent_to_full_analysis(), expected, "{name}");
+            let unfiltered = judge.clone().unfiltered();
+            assert!(passes(&unfiltered, k), "{name}, unfiltered");
+            assert_eq!(unfiltered.sent_to_full_analysis(), len as u64, "{name}");
+        }
     }
 
     /// The judge of a counter stream, which makes its cases itself eight at a time, gives the
