@@ -1112,6 +1112,16 @@ mod tests {
         }
     }
 
+    /// The word of each output in a `ShadingResult`, in the order `check` reports them.
+    const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
+
+    /// `r` with word `word` set to `x`.
+    fn set(r: &ShadingResult, word: usize, x: f32) -> ShadingResult {
+        let mut words: [f32; 16] = bytemuck::cast(*r);
+        words[word] = x;
+        bytemuck::cast(words)
+    }
+
     /// The ramp pairs the filter's soundness tests use: smooth, toon (flat bands with sharp
     /// edges), a colour ramp, random texels, and a one-texel ramp.
     fn filter_ramps() -> Vec<(Ramp, Ramp)> {
@@ -1203,13 +1213,7 @@ mod tests {
     #[test]
     fn the_filter_changes_no_verdict() {
         use crate::reference::counter::{key_of, shading_case_at};
-        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
         let ramps = filter_ramps();
-        let set = |r: &ShadingResult, word: usize, x: f32| {
-            let mut words: [f32; 16] = bytemuck::cast(*r);
-            words[word] = x;
-            bytemuck::cast::<[f32; 16], ShadingResult>(words)
-        };
         let (mut accepted, mut judged) = (0u64, 0u64);
         for (k, (d, s)) in ramps.iter().enumerate() {
             let judge = ShadingJudge::new(d, s, 8);
@@ -1273,18 +1277,12 @@ mod tests {
     /// beyond the inner radius); 4,103 samples, not a multiple of four or eight.
     #[test]
     fn the_loops_send_only_what_the_inner_test_does_not_accept() {
-        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
         let (d, s) = (random_ramp(7, 64), random_ramp(8, 16));
         let key = counter::key_of(21, 0);
         let len = 4_103;
         let mut cases = vec![ShadingCase::zeroed(); len];
         make_counter_cases(key, 0, &mut cases);
         let full = ShadingJudge::new(&d, &s, 8).unfiltered();
-        let set = |r: &ShadingResult, word: usize, x: f32| {
-            let mut words: [f32; 16] = bytemuck::cast(*r);
-            words[word] = x;
-            bytemuck::cast::<[f32; 16], ShadingResult>(words)
-        };
         let mut results: Vec<ShadingResult> =
             cases.iter().map(|c| reference_result(c, &d, &s)).collect();
         for i in (0..len).step_by(3) {
@@ -1333,14 +1331,8 @@ mod tests {
     /// wrap past 2³² − 1.
     #[test]
     fn counter_judge_is_the_judge_of_the_made_cases() {
-        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
         let (d, s) = (random_ramp(5, 64), random_ramp(6, 16));
         let key = counter::key_of(12, 3);
-        let set = |r: &ShadingResult, word: usize, x: f32| {
-            let mut words: [f32; 16] = bytemuck::cast(*r);
-            words[word] = x;
-            bytemuck::cast::<[f32; 16], ShadingResult>(words)
-        };
         let mut planted = 0;
         for (first, len) in [(0u32, 4096usize), (17, 255), (u32::MAX - 300, 1003), (5, 7)] {
             let mut cases = vec![ShadingCase::zeroed(); len];
@@ -1394,19 +1386,12 @@ mod tests {
         if !std::arch::is_x86_feature_detected!("avx2") {
             eprintln!("note: no AVX2 here; the judge runs its baseline variant only");
         }
-        // Word of each output in a ShadingResult, in the order `check` reports them.
-        const WORDS: [usize; 11] = [0, 1, 2, 3, 4, 8, 9, 10, 12, 13, 14];
         let d = random_ramp(3, 256);
         let s = random_ramp(4, 8);
         let judge = ShadingJudge::new(&d, &s, 8);
         let cases = random_cases(11, 8_000);
         let reference: Vec<ShadingResult> =
             cases.iter().map(|c| reference_result(c, &d, &s)).collect();
-        let set = |r: &ShadingResult, word: usize, x: f32| {
-            let mut words: [f32; 16] = bytemuck::cast(*r);
-            words[word] = x;
-            bytemuck::cast::<[f32; 16], ShadingResult>(words)
-        };
         let mut outside = 0;
         for (q, quad) in cases.chunks_exact(4).enumerate() {
             let (k, j) = (q % 4, q % WORDS.len());
