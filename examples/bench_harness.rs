@@ -117,7 +117,10 @@ fn main() {
             };
             let (a, b) = (time(&full), time(&filtered));
             let (ca, cb) = (in_cache(&full), in_cache(&filtered));
-            let share = filtered.inner_share(cases, results) as f64 / N as f64;
+            // The share the judging loop itself sends on (a clone counts from zero).
+            let probe = filtered.clone();
+            assert!(probe.first_failure(cases, results).is_none());
+            let share = 1.0 - probe.sent_to_full_analysis() as f64 / N as f64;
             println!(
                 "judge on one core, {what}: full analysis {a:.0} ns a sample ({ca:.0} ns in the cache), inner test first {b:.0} ns ({cb:.0} ns in the cache; {:.2} % accepted at once, {:.2} % fall through)",
                 share * 100.0,

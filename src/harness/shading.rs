@@ -522,16 +522,6 @@ impl<'a> ShadingJudge<'a> {
         self.check(case, gpu).err()
     }
 
-    /// How many of these samples the inner test accepts at once (the rest would go to the
-    /// full analysis).
-    pub fn inner_share(&self, cases: &[ShadingCase], results: &[ShadingResult]) -> usize {
-        cases
-            .iter()
-            .zip(results)
-            .filter(|(c, r)| self.inner_accepts(c, r))
-            .count()
-    }
-
     /// This judge, checking only the outputs `observed`.
     pub fn observing(mut self, observed: Observed) -> Self {
         self.observed = observed;
