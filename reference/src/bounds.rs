@@ -257,6 +257,33 @@ pub fn artsy(m: &Shading, diffuse: [Interval; 3], specular: [Interval; 3]) -> [I
     })
 }
 
+/// A colour channel as the course's framebuffer keeps it: the colour target is RGBA8 unorm, and
+/// the conversion to unorm saturates, so a channel above 1 is stored as 1 and one below 0 as 0.
+/// A NaN stays NaN (the conversion would store 0, but a NaN is never a right colour).
+///
+/// A shader that clamps its colour (`clamp(c, 0.0, 1.0)`, `min(c, vec3(1.0))`) draws what one
+/// that does not draws; the judges compare both sides as stored, so it is judged the same.
+pub fn stored(x: f32) -> f32 {
+    // `f32::clamp` passes a NaN through.
+    x.clamp(0.0, 1.0)
+}
+
+/// The bound of a colour channel as stored: both ends taken through [`stored`]'s saturation.
+/// Inside [0, 1] the bound is unchanged, so its precision there is the reference's own.
+pub fn stored_bound(i: Interval) -> Interval {
+    Interval {
+        lo: i.lo.clamp(0.0, 1.0),
+        hi: i.hi.clamp(0.0, 1.0),
+    }
+}
+
+/// Whether the GPU's colour channel `x` is consistent with the bound `i` as the framebuffer
+/// keeps both ([`stored`], [`stored_bound`]).
+#[inline]
+pub fn stored_holds(i: Interval, x: f32) -> bool {
+    stored_bound(i).contains(stored(x))
+}
+
 /// A ramp prepared for many [`sample_ramp`] lookups with one sub-texel precision: the texels
 /// as the f64 values `sample_ramp` reads, so a lookup converts and divides nothing, and the runs
 /// of equal texels (the flat bands of a toon ramp), so a lookup that can only reach texels of one

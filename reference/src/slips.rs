@@ -247,6 +247,12 @@ pub fn holds(i: Interval, x: f32) -> bool {
     (i.lo == f64::NEG_INFINITY && i.hi == f64::INFINITY) || i.contains(x)
 }
 
+/// [`holds`] for a colour channel, both sides as the course's framebuffer keeps them
+/// ([`bounds::stored_holds`]): a shader that clamps its colour is judged as one that does not.
+pub fn colour_holds(i: Interval, x: f32) -> bool {
+    is_any(i) || bounds::stored_holds(i, x)
+}
+
 /// The bounds of both colours of one shading sample, and of each colour's three terms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Colours {

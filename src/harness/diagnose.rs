@@ -22,7 +22,7 @@ use crate::reference::edge_mesh::EdgeVertex;
 use crate::reference::interval::Interval;
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::{Frame, Scene};
-use crate::reference::slips::{self, holds, Colours, Slip};
+use crate::reference::slips::{self, colour_holds, holds, Colours, Slip};
 
 /// What the diagnosis found for one file of the student's.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -194,7 +194,7 @@ fn consistent(b: &Bounded, gpu: &[[f32; 3]], output: Output) -> bool {
     b.colours
         .iter()
         .zip(gpu)
-        .all(|(c, g)| (0..3).all(|k| holds(output.of(c)[k], g[k])))
+        .all(|(c, g)| (0..3).all(|k| colour_holds(output.of(c)[k], g[k])))
 }
 
 /// The slip sets (single slips first, pairs where none alone) that explain `gpu`.
@@ -357,6 +357,20 @@ fn group_lines(cases: &[(Group, ShadingCase)], ok: &[bool], groups: &[Group]) ->
         .collect()
 }
 
+/// The first alpha among `alphas` that the framebuffer does not keep as 1 (a fragment shader
+/// writes `vec4(c, 1.0)`), if any.
+fn wrong_alpha(mut alphas: impl Iterator<Item = f32>) -> Option<f32> {
+    alphas.find(|a| crate::reference::bounds::stored(*a) != 1.0)
+}
+
+/// What a wrong alpha means, in the course's words.
+fn alpha_sentence(alpha: f32) -> String {
+    format!(
+        "the colour's alpha (its fourth channel) is {} where it must be 1: the course's framebuffer stores it, so write color = vec4(c, 1.0)",
+        crate::harness::shading::number(f64::from(alpha))
+    )
+}
+
 /// The places where mistakes show: where the light grazes, at the highlight's centre, and with
 /// the course's own material.
 const PLACES: [Group; 3] = [Group::Grazing, Group::Highlight, Group::CourseScene];
@@ -377,23 +391,25 @@ pub fn diagnose_shading(
     let correct = bounded(&cases, &d, &s, bits, &[]);
     let mut out = Vec::new();
     for (output, file) in [(Output::Phong, files[0]), (Output::Artsy, files[1])] {
+        let rgba = |r: &crate::reference::cases::ShadingResult| match output {
+            Output::Phong => r.phong,
+            Output::Artsy => r.artsy,
+        };
         let gpu: Vec<[f32; 3]> = results
             .iter()
             .map(|r| {
-                let c = match output {
-                    Output::Phong => r.phong,
-                    Output::Artsy => r.artsy,
-                };
+                let c = rgba(r);
                 [c[0], c[1], c[2]]
             })
             .collect();
+        let alpha = wrong_alpha(results.iter().map(|r| rgba(r)[3]));
         let ok: Vec<bool> = correct
             .colours
             .iter()
             .zip(&gpu)
-            .map(|(c, g)| (0..3).all(|k| holds(output.of(c)[k], g[k])))
+            .map(|(c, g)| (0..3).all(|k| colour_holds(output.of(c)[k], g[k])))
             .collect();
-        if ok.iter().all(|g| *g) {
+        if ok.iter().all(|g| *g) && alpha.is_none() {
             out.push(FileDiagnosis {
                 file: file.to_string(),
                 verdict: "pass",
@@ -406,6 +422,21 @@ pub fn diagnose_shading(
             continue;
         }
         // The starter writes one colour whatever the inputs.
+        if let (true, Some(a)) = (ok.iter().all(|g| *g), alpha) {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "fail",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!("{file}: {}", alpha_sentence(a)),
+                terms: vec![
+                    "the colour's red, green and blue channels are right on every diagnostic case"
+                        .into(),
+                ],
+                pictures: None,
+            });
+            continue;
+        }
         if gpu.windows(2).all(|w| w[0] == w[1]) {
             out.push(FileDiagnosis {
                 file: file.to_string(),
@@ -437,7 +468,10 @@ pub fn diagnose_shading(
             }
             None => group_lines(&cases, &ok, &CONDITIONS.map(|(g, _)| g)),
         };
-        let (slips, alternatives, sentence) = conclude(file, &sets);
+        let (slips, alternatives, mut sentence) = conclude(file, &sets);
+        if let Some(a) = alpha {
+            sentence = format!("{sentence}; and {}", alpha_sentence(a));
+        }
         out.push(FileDiagnosis {
             file: file.to_string(),
             verdict: "fail",

@@ -166,9 +166,25 @@ impl std::fmt::Display for PixelFailure {
             PixelClass::NotCovered => "background",
             PixelClass::Ambiguous => "on an edge",
         };
+        let alpha = self.gpu[3];
+        if alpha != 255 && self.allowed.iter().any(|a| a.contains(self.gpu)) {
+            // Only the alpha is wrong: name that channel, not colours that are right.
+            return write!(
+                f,
+                "pixel ({}, {}), {where_}: the GPU drew alpha {alpha} where it must be 255 (1.0); its red, green and blue {} are allowed",
+                self.x,
+                self.y,
+                bytes([r, g, b]),
+            );
+        }
+        let alpha = if alpha == 255 {
+            String::new()
+        } else {
+            format!(" with alpha {alpha} (255 is right)")
+        };
         write!(
             f,
-            "pixel ({}, {}), {where_}: the GPU drew {}, the reference {}; allowed",
+            "pixel ({}, {}), {where_}: the GPU drew {}{alpha}, the reference {}; allowed",
             self.x,
             self.y,
             bytes([r, g, b]),
@@ -685,5 +701,33 @@ mod tests {
         // The clear colour 0.7 in f32 is 178.4999… × 1/255: 178 or 179.
         assert_eq!(unorm8_range(Interval::point(0.7)), (178, 179));
         assert_eq!(unorm8_range(Interval::new(0.5, 0.51)), (127, 131));
+    }
+
+    /// A pixel whose colour is allowed but whose alpha is not is reported by its alpha, the
+    /// channel that is wrong; one wrong in both says both.
+    #[test]
+    fn a_wrong_alpha_is_named() {
+        let allowed = vec![allowed(Source::Triangle(3), [Interval::point(0.5); 3])];
+        let failure = |gpu| PixelFailure {
+            x: 4,
+            y: 5,
+            gpu,
+            reference: [128, 128, 128, 255],
+            class: PixelClass::Covered,
+            allowed: allowed.clone(),
+        };
+        let only_alpha = failure([128, 128, 128, 0]).to_string();
+        assert!(
+            only_alpha.contains("alpha 0 where it must be 255")
+                && only_alpha.contains("(128, 128, 128) are allowed"),
+            "{only_alpha}"
+        );
+        let both = failure([10, 128, 128, 0]).to_string();
+        assert!(
+            both.contains("drew (10, 128, 128) with alpha 0 (255 is right)"),
+            "{both}"
+        );
+        let colour = failure([10, 128, 128, 255]).to_string();
+        assert!(!colour.contains("alpha"), "{colour}");
     }
 }

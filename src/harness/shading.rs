@@ -211,13 +211,14 @@ pub fn reference_result(case: &ShadingCase, diffuse: &Ramp, specular: &Ramp) -> 
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShadingMismatch {
     /// The output: `n_dot_l`, `h_dot_n`, `specular`, `diffuse_coord`, `specular_coord`,
-    /// `phong.r` .. `artsy.b`.
+    /// `phong.r` .. `phong.a`, `artsy.r` .. `artsy.a`.
     pub field: String,
     /// What the GPU wrote.
     pub gpu: f32,
-    /// The reference's own f32 value.
+    /// The reference's own f32 value; for a colour channel, as the framebuffer keeps it
+    /// ([`bounds::stored`]).
     pub reference: f32,
-    /// Where the GPU value may lie.
+    /// Where the GPU value may lie; for a colour channel, where its stored value may lie.
     pub interval: Interval,
     /// How far outside, in ULP of the nearer bound (infinite for NaN).
     pub ulps: f64,
@@ -285,6 +286,7 @@ pub fn quantity(field: &str) -> String {
             "r" => "red",
             "g" => "green",
             "b" => "blue",
+            "a" => "alpha",
             other => other,
         }
         .to_string()
@@ -327,12 +329,22 @@ impl std::fmt::Display for ShadingMismatch {
         } else {
             "NaN is never allowed".to_string()
         };
-        let [gpu, reference, lo, hi] = numbers_apart([
+        let colour = self.field.contains('.');
+        let stored = bounds::stored(self.gpu);
+        let [gpu, reference, lo, hi, as_stored] = numbers_apart([
             f64::from(self.gpu),
             f64::from(self.reference),
             self.interval.lo,
             self.interval.hi,
+            f64::from(stored),
         ]);
+        // A channel the framebuffer saturates is shown as the student's shader made it and as
+        // it was compared.
+        let gpu = if colour && stored.to_bits() != self.gpu.to_bits() && !self.gpu.is_nan() {
+            format!("{gpu} (stored as {as_stored})")
+        } else {
+            gpu
+        };
         write!(
             f,
             "{what}: the GPU gave {gpu}, the reference {reference}; allowed {lo} to {hi} ({outside})",
@@ -406,6 +418,26 @@ impl Observed {
             Observed::Artsy => 8..11,
         }
     }
+
+    /// Whether the Phong and the artsy colour's alpha are observed (the colours' fourth
+    /// channel: the course's framebuffer stores it, and a fragment shader writes 1).
+    fn alphas(self) -> [bool; 2] {
+        match self {
+            Observed::All | Observed::Colours => [true, true],
+            Observed::Phong => [true, false],
+            Observed::Artsy => [false, true],
+        }
+    }
+}
+
+/// The alpha every colour has: the course's fragment shaders write `vec4(c, 1.0)`.
+const ALPHA: f32 = 1.0;
+
+/// Whether the observed alphas of `gpu` are [`ALPHA`] as the framebuffer keeps them.
+#[inline(always)]
+fn alphas_hold(observed: [bool; 2], gpu: &ShadingResult) -> bool {
+    let holds = |a: f32| bounds::stored(a) == ALPHA;
+    (!observed[0] | holds(gpu.phong[3])) & (!observed[1] | holds(gpu.artsy[3]))
 }
 
 /// Judges shading samples against one pair of ramps: the ramps prepared for the bounds once,
@@ -494,12 +526,15 @@ impl<'a> ShadingJudge<'a> {
         // would split the lanes' straight-line code and spill its registers at each output.
         let observed = self.observed.outputs();
         let unobserved: [bool; filter::OUTPUTS] = std::array::from_fn(|k| !observed.contains(&k));
-        let mut all = [true; N];
+        let alphas = self.observed.alphas();
+        let mut all = gpu.map(|g| alphas_hold(alphas, g));
         filter::shading_inner_each(
             cases,
             &self.diffuse_table,
             &self.specular_table,
             |k, point, radius| {
+                // A colour channel is compared as computed, not as stored: an accepted
+                // value lies inside the full interval, so inside it as stored too.
                 for i in 0..N {
                     let d = (f64::from(value(gpu[i], k)) - point[i]).abs();
                     all[i] &= (d <= radius[i]) | unobserved[k];
@@ -530,6 +565,9 @@ impl<'a> ShadingJudge<'a> {
 
     /// Checks every observed output of one sample, in the order they are computed, and returns
     /// the first outside its interval: the earliest wrong value is the one nearest the cause.
+    /// Colour channels are compared as the framebuffer keeps them ([`bounds::stored`]): a
+    /// shader that clamps its colour draws the same picture as one that does not. The colours'
+    /// alpha must be 1.
     pub fn check(&self, case: &ShadingCase, gpu: &ShadingResult) -> Result<(), ShadingMismatch> {
         let m = &case.shading;
         let xyz = |v: [f32; 4]| [v[0], v[1], v[2]];
@@ -541,26 +579,40 @@ impl<'a> ShadingJudge<'a> {
             &self.diffuse_bounds,
             &self.specular_bounds,
         );
-        let checks: [(&'static str, f32, Interval); 11] = [
-            ("n_dot_l", gpu.n_dot_l, b.n_dot_l),
-            ("h_dot_n", gpu.h_dot_n, b.h_dot_n),
-            ("specular", gpu.specular, b.specular),
-            ("diffuse_coord", gpu.diffuse_coord, b.diffuse_coord),
-            ("specular_coord", gpu.specular_coord, b.specular),
-            ("phong.r", gpu.phong[0], b.phong[0]),
-            ("phong.g", gpu.phong[1], b.phong[1]),
-            ("phong.b", gpu.phong[2], b.phong[2]),
-            ("artsy.r", gpu.artsy[0], b.artsy[0]),
-            ("artsy.g", gpu.artsy[1], b.artsy[1]),
-            ("artsy.b", gpu.artsy[2], b.artsy[2]),
+        let alpha = Interval::point(ALPHA);
+        // (name, the GPU's value, its interval, whether it is a colour channel), in
+        // computation order; the alphas after their colour's channels.
+        let checks: [(&'static str, f32, Interval, bool); 13] = [
+            ("n_dot_l", gpu.n_dot_l, b.n_dot_l, false),
+            ("h_dot_n", gpu.h_dot_n, b.h_dot_n, false),
+            ("specular", gpu.specular, b.specular, false),
+            ("diffuse_coord", gpu.diffuse_coord, b.diffuse_coord, false),
+            ("specular_coord", gpu.specular_coord, b.specular, false),
+            ("phong.r", gpu.phong[0], b.phong[0], true),
+            ("phong.g", gpu.phong[1], b.phong[1], true),
+            ("phong.b", gpu.phong[2], b.phong[2], true),
+            ("phong.a", gpu.phong[3], alpha, true),
+            ("artsy.r", gpu.artsy[0], b.artsy[0], true),
+            ("artsy.g", gpu.artsy[1], b.artsy[1], true),
+            ("artsy.b", gpu.artsy[2], b.artsy[2], true),
+            ("artsy.a", gpu.artsy[3], alpha, true),
         ];
         let outputs = self.observed.outputs();
-        let first = outputs.start;
-        let Some(k) = checks[outputs]
-            .iter()
-            .position(|(_, g, i)| !i.contains(*g))
-            .map(|k| k + first)
-        else {
+        let alphas = self.observed.alphas();
+        // The eleven outputs of `outputs` are the entries of `checks` without the alphas.
+        let observed = |k: usize| match k {
+            8 => alphas[0],
+            12 => alphas[1],
+            _ => outputs.contains(&(k - usize::from(k > 8))),
+        };
+        let holds = |(_, g, i, colour): &(&str, f32, Interval, bool)| {
+            if *colour {
+                bounds::stored_holds(*i, *g)
+            } else {
+                i.contains(*g)
+            }
+        };
+        let Some(k) = (0..checks.len()).find(|&k| observed(k) && !holds(&checks[k])) else {
             return Ok(());
         };
         // Only a failure needs the reference's own f32 values, for the record.
@@ -574,17 +626,27 @@ impl<'a> ShadingJudge<'a> {
             r.phong[0],
             r.phong[1],
             r.phong[2],
+            r.phong[3],
             r.artsy[0],
             r.artsy[1],
             r.artsy[2],
+            r.artsy[3],
         ];
-        let (field, g, i) = checks[k];
+        let (field, g, i, colour) = checks[k];
+        // A colour channel is recorded as stored: the reference and the interval that the
+        // GPU's stored value was compared with.
+        let (reference, interval) = if colour {
+            (bounds::stored(nominal[k]), bounds::stored_bound(i))
+        } else {
+            (nominal[k], i)
+        };
+        let compared = if colour { bounds::stored(g) } else { g };
         Err(ShadingMismatch {
             field: field.to_string(),
             gpu: g,
-            reference: nominal[k],
-            interval: i,
-            ulps: ulps_outside(i, g),
+            reference,
+            interval,
+            ulps: ulps_outside(interval, compared),
             unwritten: g.to_bits() == crate::reference::cases::SENTINEL_WORD,
         })
     }
@@ -795,15 +857,15 @@ impl ShadingJudge<'_> {
                 & b.specular.contains(gpu.specular)
                 & b.diffuse_coord.contains(gpu.diffuse_coord)
                 & b.specular.contains(gpu.specular_coord));
-        let phong = (self.observed == Observed::Artsy)
-            | (b.phong[0].contains(gpu.phong[0])
-                & b.phong[1].contains(gpu.phong[1])
-                & b.phong[2].contains(gpu.phong[2]));
-        let artsy = (self.observed == Observed::Phong)
-            | (b.artsy[0].contains(gpu.artsy[0])
-                & b.artsy[1].contains(gpu.artsy[1])
-                & b.artsy[2].contains(gpu.artsy[2]));
-        intermediates & phong & artsy
+        // Colours as the framebuffer keeps them (see `check`).
+        let holds = |i: [Interval; 3], c: [f32; 4]| {
+            bounds::stored_holds(i[0], c[0])
+                & bounds::stored_holds(i[1], c[1])
+                & bounds::stored_holds(i[2], c[2])
+        };
+        let phong = (self.observed == Observed::Artsy) | holds(b.phong, gpu.phong);
+        let artsy = (self.observed == Observed::Phong) | holds(b.artsy, gpu.artsy);
+        intermediates & phong & artsy & alphas_hold(self.observed.alphas(), gpu)
     }
 }
 
@@ -1390,12 +1452,26 @@ mod tests {
             let Err(m) = judge.check(&quad[k], &set(&base[k], WORDS[j], f32::NAN)) else {
                 panic!("NaN passed");
             };
-            let hi = m.interval.hi;
-            let mut inside = hi as f32;
-            if f64::from(inside) > hi {
+            // A colour channel is compared as stored, and nothing above 1 is stored: where its
+            // interval reaches 1, the end with values outside it is the lower one.
+            let (lo, hi) = (m.interval.lo, m.interval.hi);
+            let upper = j < 5 || hi < 1.0;
+            if !upper && lo <= 0.0 {
+                continue;
+            }
+            let mut inside = if upper { hi } else { lo } as f32;
+            if upper && f64::from(inside) > hi {
                 inside = inside.next_down();
             }
-            for (x, fails) in [(inside, false), (inside.next_up(), true)] {
+            if !upper && f64::from(inside) < lo {
+                inside = inside.next_up();
+            }
+            let beyond = if upper {
+                inside.next_up()
+            } else {
+                inside.next_down()
+            };
+            for (x, fails) in [(inside, false), (beyond, true)] {
                 let mut results = base.to_vec();
                 results[k] = set(&base[k], WORDS[j], x);
                 let fast = judge
@@ -1405,13 +1481,85 @@ mod tests {
                     .first_failure_baseline(quad, &results)
                     .map(|(i, m)| (i, m.field));
                 assert_eq!(fast, baseline, "case {}, {} = {x}", q * 4 + k, m.field);
-                if fails && f64::from(x) > hi {
+                if fails && !m.interval.contains(x) {
                     assert_eq!(baseline, Some((k, m.field.clone())));
                     outside += 1;
                 }
             }
         }
         assert!(outside > 1_900, "{outside}");
+    }
+
+    /// Colours are judged as the RGBA8 framebuffer keeps them: a result with every channel
+    /// clamped to [0, 1] (as `clamp(c, 0.0, 1.0)` writes it) passes wherever the unclamped one
+    /// does, in the one-sample check and the judging loops alike; a channel inside [0, 1] but
+    /// outside its interval still fails, and so does a NaN or an alpha other than 1.
+    #[test]
+    fn colours_are_judged_as_the_framebuffer_keeps_them() {
+        let d = random_ramp(5, 256);
+        let s = random_ramp(6, 16);
+        let judge = ShadingJudge::new(&d, &s, 8);
+        let cases = random_cases(12, 4_000);
+        let clamp = |c: [f32; 4]| c.map(|x| x.clamp(0.0, 1.0));
+        let clamped: Vec<ShadingResult> = cases
+            .iter()
+            .map(|c| {
+                let r = reference_result(c, &d, &s);
+                ShadingResult {
+                    phong: clamp(r.phong),
+                    artsy: clamp(r.artsy),
+                    ..r
+                }
+            })
+            .collect();
+        let saturated = clamped
+            .iter()
+            .zip(&cases)
+            .filter(|(r, c)| reference_result(c, &d, &s).phong != r.phong)
+            .count();
+        assert!(saturated > 400, "only {saturated} cases saturate a channel");
+        assert!(judge.first_failure(&cases, &clamped).is_none());
+        assert!(judge.first_failure_baseline(&cases, &clamped).is_none());
+        for (c, r) in cases.iter().zip(&clamped) {
+            judge.check(c, r).unwrap();
+        }
+        // Moved a ten-thousandth beyond its interval (as stored) and still inside [0, 1], a
+        // channel fails: the comparison inside [0, 1] is as precise as before.
+        let mut moved = 0;
+        for (c, r) in cases.iter().zip(&clamped) {
+            let stored = judge.check(c, &set(r, 13, f32::NAN)).unwrap_err().interval;
+            let y = if stored.lo > 1e-4 {
+                stored.lo - 1e-4
+            } else if stored.hi < 1.0 - 1e-4 {
+                stored.hi + 1e-4
+            } else {
+                continue;
+            };
+            let Err(m) = judge.check(c, &set(r, 13, y as f32)) else {
+                panic!("{y} passed outside [{}, {}]", stored.lo, stored.hi);
+            };
+            assert_eq!(m.field, "artsy.g");
+            moved += 1;
+        }
+        assert!(moved > 3_900, "{moved}");
+        let (c, r) = (&cases[0], &clamped[0]);
+        for (word, field) in [(11, "phong.a"), (15, "artsy.a")] {
+            let m = judge.check(c, &set(r, word, 0.0)).unwrap_err();
+            assert_eq!(m.field, field);
+            assert!(m.to_string().contains("alpha"), "{m}");
+            assert!(judge
+                .first_failure(&cases[..1], &[set(r, word, 0.0)])
+                .is_some());
+        }
+        assert!(judge.check(c, &set(r, 8, f32::NAN)).is_err());
+        // Above 1 is stored as 1: said so where a channel fails that way.
+        let dark = cases
+            .iter()
+            .zip(&clamped)
+            .find(|(_, r)| r.phong[0] < 0.9)
+            .unwrap();
+        let m = judge.check(dark.0, &set(dark.1, 8, 1.5)).unwrap_err();
+        assert!(m.to_string().contains("1.5 (stored as 1)"), "{m}");
     }
 
     #[test]
