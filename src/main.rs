@@ -96,9 +96,10 @@ struct VerifyArgs {
     models: Vec<String>,
     #[command(flatten)]
     shaders: ShaderArgs,
-    /// Report folder.
-    #[arg(long, default_value = "target/artrender-report")]
-    report: PathBuf,
+    /// Report folder (default: `artrender/report` in the user's cache folder,
+    /// `$XDG_CACHE_HOME` or `~/.cache`, so nothing is written into the folder you run in).
+    #[arg(long)]
+    report: Option<PathBuf>,
     /// Print the summary as one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -476,6 +477,18 @@ fn edges(args: &EdgesArgs, verbose: bool) -> Result<bool> {
     Ok(mismatches == 0)
 }
 
+/// Where `verify` writes its report without `--report`: `artrender/report` in the user's
+/// cache folder (`$XDG_CACHE_HOME`, else `~/.cache`), else in the system's temporary folder.
+/// Never under the folder the command runs in, which is often the student's homework.
+fn default_report_dir() -> PathBuf {
+    let absolute = |v: Option<std::ffi::OsString>| v.map(PathBuf::from).filter(|p| p.is_absolute());
+    absolute(std::env::var_os("XDG_CACHE_HOME"))
+        .or_else(|| absolute(std::env::var_os("HOME")).map(|h| h.join(".cache")))
+        .unwrap_or_else(std::env::temp_dir)
+        .join("artrender")
+        .join("report")
+}
+
 fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     use artrender::harness::properties::VIEW_MODELS;
     use artrender::verify::{summary_json, verify, VerifyOptions};
@@ -506,6 +519,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
             .map_or(0, |d| d.as_nanos() as u64)
             & MAX_SEED
     });
+    let report = args.report.clone().unwrap_or_else(default_report_dir);
     let opts = VerifyOptions {
         cases: args.cases,
         seed,
@@ -513,7 +527,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         frame_models,
         shaders,
         shader_origin,
-        report: args.report.clone(),
+        report: report.clone(),
         progress: !args.json,
     };
     artrender::report::write_report(
@@ -526,6 +540,7 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         "shader files: {}",
         artrender::verify::ShaderFiles::of(&opts.shaders).describe()
     );
+    eprintln!("report: {}", report.join("index.html").display());
     let summary = verify(&gpu, &opts)?;
     if args.json {
         println!("{}", summary_json(&summary));
@@ -549,14 +564,16 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
                 println!("    {term}");
             }
         }
+        let outcome = summary.outcome();
         println!(
             "{}: report in {}",
-            if summary.passed && summary.stopped.is_empty() {
-                "passed"
-            } else {
-                "FAILED"
+            match outcome {
+                artrender::summary::Outcome::Passed => "passed".to_string(),
+                artrender::summary::Outcome::NotVerified =>
+                    format!("NOT VERIFIED ({})", summary.unverified.join("; ")),
+                other => other.word().to_uppercase(),
             },
-            args.report.join("index.html").display()
+            report.join("index.html").display()
         );
     }
     if let Some((last, rest)) = summary.stopped.split_last() {

@@ -155,11 +155,21 @@ fn files_section(dir: &Path, summary: &Summary) -> String {
 }
 
 fn html(dir: &Path, summary: &Summary) -> String {
-    let (status, class) = match (summary.complete, summary.passed) {
-        (false, _) => ("INCOMPLETE: this run has not finished (or was interrupted); the results below are partial", "incomplete"),
-        (true, true) => ("PASSED: every check passed", "passed"),
-        (true, false) => ("FAILED: at least one check failed", "failed"),
+    use crate::summary::Outcome;
+    let outcome = summary.outcome();
+    let (status, class) = match outcome {
+        Outcome::Incomplete => ("INCOMPLETE: this run has not finished (or was interrupted); the results below are partial".to_string(), "incomplete"),
+        Outcome::Passed => ("PASSED: every check ran and passed".to_string(), "passed"),
+        Outcome::Failed => ("FAILED: at least one check failed".to_string(), "failed"),
+        Outcome::NotVerified => (
+            format!(
+                "NOT VERIFIED: {}; the checks that ran passed",
+                summary.unverified.join("; ")
+            ),
+            "unverified",
+        ),
     };
+    let status = escape(&status);
     let rows: String = summary
         .checks
         .iter()
@@ -232,7 +242,7 @@ fn html(dir: &Path, summary: &Summary) -> String {
 <style>
 body {{ font-family: sans-serif; margin: 2em; }}
 .banner {{ padding: .8em; font-weight: bold; }}
-.passed {{ background: #c8f0c8; }} .failed {{ background: #f4c0c0; }} .incomplete {{ background: #f8e0a0; }}
+.passed {{ background: #c8f0c8; }} .failed {{ background: #f4c0c0; }} .incomplete, .unverified {{ background: #f8e0a0; }}
 table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #999; padding: .3em .6em; }}
 tr.fail td {{ background: #fbe0e0; }}
 pre {{ background: #f4f4f4; padding: .6em; overflow-x: auto; }}
@@ -272,14 +282,9 @@ function flip(button) {{
 {failures}
 </body></html>
 "#,
-        status_short = if summary.complete {
-            if summary.passed {
-                "passed"
-            } else {
-                "FAILED"
-            }
-        } else {
-            "INCOMPLETE"
+        status_short = match outcome {
+            Outcome::Passed => "passed".to_string(),
+            other => other.word().to_uppercase(),
         },
         complete = summary.complete,
         seed = summary.seed,

@@ -98,8 +98,12 @@ pub struct CheckSummary {
 pub struct Summary {
     /// False until every check has run.
     pub complete: bool,
-    /// Whether every check that ran passed.
+    /// Whether the run verified the shaders: it is complete, every check ran and passed, and
+    /// every file compiled. A run in which a check did not run is never passed.
     pub passed: bool,
+    /// What the run did not verify, one sentence each (a file that does not compile and the
+    /// checks it stopped; a check that did not run): empty when everything was verified.
+    pub unverified: Vec<String>,
     /// The adapter.
     pub adapter: Value,
     /// The seed.
@@ -136,12 +140,94 @@ pub struct StoppedFile {
     pub checks: Vec<String>,
 }
 
+/// What a run found, as a whole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// The run has not finished (or was interrupted).
+    Incomplete,
+    /// Every check ran and passed, and every file compiled.
+    Passed,
+    /// A check failed.
+    Failed,
+    /// No check that ran failed, but something was not verified (see [`Summary::unverified`]).
+    NotVerified,
+}
+
+impl Outcome {
+    /// The outcome in one word or two, as the terminal, the report and `--json` say it.
+    pub fn word(self) -> &'static str {
+        match self {
+            Outcome::Incomplete => "incomplete",
+            Outcome::Passed => "passed",
+            Outcome::Failed => "failed",
+            Outcome::NotVerified => "not verified",
+        }
+    }
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn in_words(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
 impl Summary {
+    /// What the run found so far.
+    pub fn outcome(&self) -> Outcome {
+        if !self.complete {
+            Outcome::Incomplete
+        } else if self.any_check_failed() {
+            Outcome::Failed
+        } else if self.passed {
+            Outcome::Passed
+        } else {
+            Outcome::NotVerified
+        }
+    }
+
+    /// Whether a check that ran failed.
+    pub fn any_check_failed(&self) -> bool {
+        self.checks.iter().any(|c| c.failures > 0)
+    }
+
+    /// Sets [`Summary::passed`] and [`Summary::unverified`] from what ran, what did not and
+    /// what did not compile; called before every write of the summary.
+    pub fn settle(&mut self) {
+        let mut unverified: Vec<String> = self
+            .stopped
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} does not compile, so {} did not run",
+                    s.file,
+                    in_words(&s.checks)
+                )
+            })
+            .collect();
+        if self.complete {
+            let others: Vec<String> = self
+                .not_run
+                .iter()
+                .filter(|n| !self.stopped.iter().any(|s| s.checks.contains(n)))
+                .cloned()
+                .collect();
+            if !others.is_empty() {
+                unverified.push(format!("{} did not run", in_words(&others)));
+            }
+        }
+        self.passed = self.complete && !self.any_check_failed() && unverified.is_empty();
+        self.unverified = unverified;
+    }
+
     /// The summary of a run that has not started its checks: incomplete, adapter unknown.
     pub fn empty(seed: u64, cases: u32) -> Summary {
         Summary {
             complete: false,
-            passed: true,
+            passed: false,
+            unverified: Vec::new(),
             adapter: Value::Null,
             seed,
             cases,

@@ -199,7 +199,8 @@ enum ShadingKernel {
 pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     let mut summary = Summary {
         complete: false,
-        passed: true,
+        passed: false,
+        unverified: Vec::new(),
         adapter: failures::adapter(&gpu.info),
         seed: opts.seed,
         cases: opts.cases,
@@ -212,6 +213,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         stopped: stopped_files(&opts.shaders),
         diagnosis: Vec::new(),
     };
+    summary.settle();
     // Records and pictures of an earlier run's failures would sit beside this run's verdict.
     failures::remove_written(&opts.report.join("failures"))?;
     write_report(&opts.report, &summary)?;
@@ -299,15 +301,15 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
             }
         };
         progress.done(index, total, &check);
-        summary.passed &= check.failures == 0;
         summary.checks.push(check);
         summary.not_run.retain(|n| n != name);
+        summary.settle();
         write_report(&opts.report, &summary)?;
         // A device lost during a check fails it with GPU errors; stop the run as an
         // environment error, with the report showing what ran and what did not.
         gpu.check_alive()?;
     }
-    if !summary.passed || !summary.stopped.is_empty() {
+    if summary.any_check_failed() || !summary.stopped.is_empty() {
         summary.diagnosis = diagnose(gpu, opts, &renderer, shading, &capture, &models)?;
         if let ShaderSet::Glsl(p) = &opts.shaders {
             // The catalogue speaks the course's names; the student reads their own.
@@ -336,6 +338,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         }
     }
     summary.complete = true;
+    summary.settle();
     write_report(&opts.report, &summary)?;
     Ok(summary)
 }

@@ -1,0 +1,260 @@
+//! Trust: correct code written another way passes, a run that did not verify everything is
+//! never "passed", and a failure is blamed on the right file and channel. Each test runs
+//! `verify --glsl` on the exported solution edited as a student would, on every adapter.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::cli::{artrender, backends, edit_file, temp_dir, verify};
+use serde_json::Value;
+
+/// The exported GLSL solution in a fresh folder, with each `(file, from, to)` edit made.
+fn edited(name: &str, edits: &[(&str, &str, &str)]) -> PathBuf {
+    let dir = temp_dir(name).join("glsl");
+    let out = artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for (file, from, to) in edits {
+        edit_file(&dir, file, from, to);
+    }
+    dir
+}
+
+/// Replaces the body of `main` in `dir/file` (everything from `void main() {` on) with `body`,
+/// and puts `before` above it (helper functions of the student's own).
+fn rewrite_main(dir: &Path, file: &str, before: &str, body: &str) {
+    let path = dir.join(file);
+    let src = std::fs::read_to_string(&path).unwrap();
+    let at = src.find("void main() {").expect("a main");
+    std::fs::write(
+        &path,
+        format!("{}{before}void main() {{\n{body}}}\n", &src[..at]),
+    )
+    .unwrap();
+}
+
+/// `verify --glsl DIR` on `backend` with `extra` arguments: the exit code and the summary.
+fn run(backend: &str, name: &str, dir: &Path, extra: &[&str]) -> (Option<i32>, Value, PathBuf) {
+    let report = temp_dir(&format!("{name}-{backend}-report"));
+    let mut args = vec!["--glsl", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (out, s) = verify(backend, &report, &args);
+    (out.status.code(), s, report)
+}
+
+/// The diagnosis of `file` in a summary.
+fn diagnosis_of<'a>(s: &'a Value, file: &str) -> &'a Value {
+    s["diagnosis"]
+        .as_array()
+        .expect("a diagnosis")
+        .iter()
+        .find(|d| d["file"] == file)
+        .unwrap_or_else(|| panic!("no diagnosis of {file}: {s}"))
+}
+
+/// Correct maths written in other students' styles: the colour clamped (as the RGBA8
+/// framebuffer does anyway) with `clamp` or `min`; `clamp(dot(l, n), 0.0, 1.0)` for the
+/// diffuse intensity; operands swapped (`e + l`, `dot(n, h)`, `Id * kd`); the view vector as
+/// `vec3(0.0) - p`; `pow(max(0.0, h·n), s)` without the solution's guard; the ramp coordinate
+/// as `(n·l + 1) / 2` read at v = 0; helper functions and temporaries; the colour written
+/// channel by channel. Each submission must pass every check on every adapter.
+#[test]
+fn correct_code_written_another_way_passes() {
+    let a = edited("styles-a", &[]);
+    rewrite_main(
+        &a,
+        "phong.frag",
+        "vec3 ambient_term() {\n    return Ia.rgb * ka.rgb;\n}\n\n",
+        "    vec3 N = normalize(normal_in_eye_space);
+    vec3 L = normalize(light_in_eye_space - position_in_eye_space);
+    vec3 E = normalize(vec3(0.0) - position_in_eye_space);
+    vec3 H = normalize(E + L);
+    vec3 diffuse = Id.rgb * kd.rgb * clamp(dot(L, N), 0.0, 1.0);
+    vec3 specular = Is.rgb * ks.rgb * pow(max(0.0, dot(N, H)), s);
+    color = vec4(clamp(ambient_term() + diffuse + specular, 0.0, 1.0), 1.0);
+",
+    );
+    rewrite_main(
+        &a,
+        "artsy.frag",
+        "float diffuse_coordinate(vec3 n, vec3 l) {\n    return (dot(n, l) + 1.0) / 2.0;\n}\n\n",
+        "    vec3 n = normalize(normal_in_eye_space);
+    vec3 l = normalize(light_in_eye_space - position_in_eye_space);
+    vec3 e = normalize(-position_in_eye_space);
+    vec3 h = normalize(l + e);
+    float spec = pow(max(dot(n, h), 0.0), s);
+    vec3 d = texture(diffuse_ramp, vec2(diffuse_coordinate(n, l), 0.0)).rgb;
+    vec3 sp = texture(specular_ramp, vec2(spec, 0.0)).rgb;
+    vec3 c = ka.rgb * Ia.rgb + kd.rgb * Id.rgb * d + ks.rgb * Is.rgb * sp;
+    color = vec4(min(c, vec3(1.0)), 1.0);
+",
+    );
+    let b = edited(
+        "styles-b",
+        &[
+            (
+                "phong.frag",
+                "color = vec4(c, 1.0);",
+                "color.rgb = min(c, vec3(1.0));\n    color.a = 1.0;",
+            ),
+            (
+                "artsy.frag",
+                "color = vec4(c, 1.0);",
+                "color = vec4(clamp(c, vec3(0.0), vec3(1.0)), 1.0);",
+            ),
+        ],
+    );
+    for backend in backends() {
+        for (name, dir) in [("styles-a", &a), ("styles-b", &b)] {
+            let (code, s, _) = run(backend, name, dir, &["--cases", "25", "--seed", "21"]);
+            assert_eq!(code, Some(0), "{name} on {backend}: {s}");
+            assert_eq!(s["passed"], true, "{name} on {backend}");
+        }
+    }
+}
+
+/// The clamp leaves slips visible: the clamped solution with the normal left unnormalised
+/// still fails, and the diagnosis still names that slip.
+#[test]
+fn a_slip_behind_a_clamp_is_still_caught_and_named() {
+    let dir = edited(
+        "clamped-slip",
+        &[
+            (
+                "phong.frag",
+                "color = vec4(c, 1.0);",
+                "color = vec4(clamp(c, 0.0, 1.0), 1.0);",
+            ),
+            (
+                "phong.frag",
+                "vec3 n = normalize(normal_in_eye_space);",
+                "vec3 n = normal_in_eye_space;",
+            ),
+        ],
+    );
+    for backend in backends() {
+        let (code, s, _) = run(
+            backend,
+            "clamped-slip",
+            &dir,
+            &["--cases", "10", "--seed", "9"],
+        );
+        assert_eq!(code, Some(1), "{backend}: {s}");
+        let d = diagnosis_of(&s, "phong.frag");
+        assert_eq!(
+            d["slips"],
+            serde_json::json!(["normal-not-normalised"]),
+            "{backend}: {d}"
+        );
+        assert_eq!(
+            diagnosis_of(&s, "artsy.frag")["verdict"],
+            "pass",
+            "{backend}"
+        );
+    }
+}
+
+/// A file that does not compile makes the run "not verified", never "passed": in the JSON,
+/// the report's banner and the terminal alike, each saying which file stopped which checks.
+#[test]
+fn a_file_that_does_not_compile_is_never_passed() {
+    let dir = edited(
+        "no-semicolon",
+        &[(
+            "phong.frag",
+            "vec3 v = normalize(-position_in_eye_space);",
+            "vec3 v = normalize(-position_in_eye_space)",
+        )],
+    );
+    for backend in backends() {
+        let (code, s, report) = run(
+            backend,
+            "no-semicolon",
+            &dir,
+            &["--cases", "5", "--seed", "3"],
+        );
+        assert_eq!(code, Some(2), "{backend}: {s}");
+        assert_eq!(s["complete"], true);
+        assert_eq!(s["passed"], false, "{backend}: {s}");
+        let unverified = s["unverified"].as_array().expect("unverified");
+        assert!(
+            unverified.iter().any(|u| u
+                .as_str()
+                .unwrap()
+                .starts_with("phong.frag does not compile, so ")),
+            "{backend}: {s}"
+        );
+        let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+        assert!(
+            html.contains("NOT VERIFIED: phong.frag does not compile"),
+            "{backend}"
+        );
+        assert!(!html.contains("PASSED"), "{backend}");
+        let terminal = artrender(&[
+            "verify",
+            "--backend",
+            backend,
+            "--cases",
+            "5",
+            "--report",
+            report.to_str().unwrap(),
+            "--glsl",
+            dir.to_str().unwrap(),
+        ]);
+        let stdout = String::from_utf8_lossy(&terminal.stdout);
+        assert_eq!(terminal.status.code(), Some(2));
+        assert!(
+            stdout.contains("NOT VERIFIED (phong.frag does not compile, so "),
+            "{backend}: {stdout}"
+        );
+        assert!(!stdout.contains("passed: report"), "{backend}: {stdout}");
+    }
+}
+
+/// `vec4(c, 0.0)` in phong.frag is blamed on phong.frag, by its alpha, and not on phong.vert.
+#[test]
+fn a_wrong_alpha_is_blamed_on_the_fragment_shader() {
+    let dir = edited(
+        "alpha",
+        &[(
+            "phong.frag",
+            "color = vec4(c, 1.0);",
+            "color = vec4(c, 0.0);",
+        )],
+    );
+    for backend in backends() {
+        let (code, s, _) = run(backend, "alpha", &dir, &["--cases", "10", "--seed", "5"]);
+        assert_eq!(code, Some(1), "{backend}: {s}");
+        let kernel = s["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == "shading-kernel")
+            .unwrap();
+        let message = kernel["message"].as_str().unwrap_or_default();
+        assert!(
+            message.contains("phong.frag") && message.contains("alpha"),
+            "{backend}: {kernel}"
+        );
+        let d = diagnosis_of(&s, "phong.frag");
+        assert_eq!(d["verdict"], "fail", "{backend}: {d}");
+        assert!(
+            d["sentence"].as_str().unwrap().contains("alpha"),
+            "{backend}: {d}"
+        );
+        assert_ne!(
+            diagnosis_of(&s, "phong.vert")["verdict"],
+            "fail",
+            "{backend}: {s}"
+        );
+        assert_eq!(
+            diagnosis_of(&s, "artsy.frag")["verdict"],
+            "pass",
+            "{backend}"
+        );
+    }
+}
