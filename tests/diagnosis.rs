@@ -220,12 +220,12 @@ fn an_unmodified_starter_fragment_shader_is_named_as_such() {
 }
 
 #[test]
-fn the_readme_lists_every_slip_of_the_catalogue() {
-    let readme = std::fs::read_to_string("README.md").unwrap();
+fn the_diagnosis_docs_list_every_slip_of_the_catalogue() {
+    let docs = std::fs::read_to_string("docs/diagnosis.md").unwrap();
     for row in CATALOGUE {
         assert!(
-            readme.contains(&format!("| `{}` | ", row.name)),
-            "the README's catalogue lacks {}",
+            docs.contains(&format!("| `{}` | ", row.name)),
+            "the catalogue of docs/diagnosis.md lacks {}",
             row.name
         );
     }

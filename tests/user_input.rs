@@ -200,9 +200,9 @@ fn export_never_overwrites_edited_files_without_force() {
 }
 
 #[test]
-fn the_viewer_takes_every_option_the_readme_documents() {
-    let readme = std::fs::read_to_string("README.md").unwrap();
-    let section = &readme[readme.find("## The viewer").unwrap()..];
+fn the_viewer_takes_every_option_its_docs_document() {
+    let docs = std::fs::read_to_string("docs/viewer.md").unwrap();
+    let section = &docs[docs.find("# The viewer").unwrap()..];
     let section = &section[..section.find("**The panel.**").unwrap()];
     let help = artrender(&["view", "--help"]);
     let help = String::from_utf8_lossy(&help.stdout);
@@ -213,14 +213,14 @@ fn the_viewer_takes_every_option_the_readme_documents() {
             let name = option.split([' ', '=']).next().unwrap();
             assert!(
                 help.contains(&format!("{name} ")),
-                "the README documents {name}, which `view --help` lacks:\n{help}"
+                "docs/viewer.md documents {name}, which `view --help` lacks:\n{help}"
             );
             seen += 1;
         }
     }
     assert!(
         seen >= 9,
-        "found only {seen} options in the README's viewer table"
+        "found only {seen} options in the option table of docs/viewer.md"
     );
     // `--models DIR` is read (and its folder checked) before any window opens.
     let out = artrender(&["view", "--models", "/nonexistent-models"]);
