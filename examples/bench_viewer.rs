@@ -6,7 +6,7 @@
 //! `cargo run --release --example bench_viewer [-- gl] [-- frames N] [-- blob] [-- hd] [-- obj PATH]`
 //! (`blob`: the built-in 327,680-triangle model; `hd`: 1920 × 1080); with
 //! `obj PATH` the torus is also written as an OBJ file, to time the whole window with
-//! `artrender -v view --model PATH --script ...` (see the README's "The viewer").
+//! `artrender -v view --model PATH --script ...` (see `docs/viewer.md`).
 
 use std::f32::consts::TAU;
 use std::time::Instant;

@@ -1,7 +1,7 @@
-//! Builds a class of submissions for `artrender grade` (the README's grading benchmark):
-//! `cargo run --release --example make_class -- DIR [N]` writes N (default 100) entries into
-//! DIR: the exported solution and each wrong variant of `tests/diagnosis.rs` in turn, the two
-//! namings alternating, a third of them folders nested two levels down
+//! Builds a class of submissions for `artrender grade` (the grading benchmark of
+//! `docs/performance.md`): `cargo run --release --example make_class -- DIR [N]` writes N (default
+//! 100) entries into DIR: the exported solution and each wrong variant of `tests/diagnosis.rs` in
+//! turn, the two namings alternating, a third of them folders nested two levels down
 //! (`student-007/a5-artrender/shaders/`), a third `.zip` and a third `.tar.gz` archives.
 
 #[allow(dead_code, unreachable_pub, missing_docs)]

@@ -1,5 +1,5 @@
 //! Bad input: every kind of broken OBJ or ramp file a user may hand the tool, each with the
-//! exact error it gets or the behaviour it is defined to have (README "Bad input").
+//! exact error it gets or the behaviour it is defined to have (`docs/bad-input.md`).
 //!
 //! Test images are generated here with the `image` crate's PNG encoder and, for the formats it
 //! cannot write (palette, grey below 8 bits), with the `png` crate it uses itself.

@@ -4,7 +4,7 @@
 //! The property is the same everywhere: no panic, and either a sane result (finite positions
 //! in the unit box, unit normals, indices in range, an edge mesh whose counts add up) or an
 //! error of one short line that starts with the file's name. Each test prints how many inputs
-//! it ran and how long it took (README "Bad input"). Case counts keep each test to a few
+//! it ran and how long it took (`docs/bad-input.md`). Case counts keep each test to a few
 //! seconds in release on two cores; set `ARTRENDER_FUZZ_SCALE=N` to run N times as many for a
 //! deeper search. A failing case is shrunk and its seed kept in `tests/regressions/<test>.txt`.
 

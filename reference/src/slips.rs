@@ -2,10 +2,10 @@
 //! variant of the reference with exactly that one mistake, so that a failing shader can be told
 //! which mistake explains what it computes.
 //!
-//! [`CATALOGUE`] is the one table of slips that the diagnosis, its tests, the README and the
-//! report read: its name, the course file it is made in, the reference function it perturbs and
-//! one sentence in the course's words. [`shade`] and [`outline_clip`] evaluate the reference with
-//! any set of slips in the interval arithmetic of [`crate::bounds`] (the same WGSL accuracy
+//! [`CATALOGUE`] is the one table of slips that the diagnosis, its tests, `docs/diagnosis.md` and
+//! the report read: its name, the course file it is made in, the reference function it perturbs
+//! and one sentence in the course's words. [`shade`] and [`outline_clip`] evaluate the reference
+//! with any set of slips in the interval arithmetic of [`crate::bounds`] (the same WGSL accuracy
 //! rules), so a variant's bounds are as sound as the correct reference's: a GPU value outside the
 //! correct bounds but inside a variant's, on every case, is evidence for that variant.
 //!

@@ -171,8 +171,8 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
 
 impl Rubric {
     /// The course's rubric: per file, "modified in some way" (3), "properly implemented" (5)
-    /// and a third item (2), mapped onto the verdicts of `verify`'s diagnosis (see the README's
-    /// table).
+    /// and a third item (2), mapped onto the verdicts of `verify`'s diagnosis (see the
+    /// table of `docs/grading.md`).
     pub fn course() -> Rubric {
         let item = |name: &str, points, file: &str, requires: &[&str]| Item {
             name: name.into(),

@@ -7,7 +7,7 @@
 //! models. Each output is then held against the correct reference's bounds and against those of
 //! every slip of [`crate::reference::slips`] made in that file, alone and in pairs. A slip
 //! *explains* a file when every output lies within its bounds and some output lies outside the
-//! correct reference's: the evidence rule of the README's "Diagnosis".
+//! correct reference's: the evidence rule of `docs/diagnosis.md`.
 
 use glam::{Vec3, Vec4};
 use serde::Serialize;

@@ -61,7 +61,7 @@ pub struct ViewerArgs {
     /// Where the S key writes its screenshots (created if missing).
     #[arg(long, default_value = ".")]
     pub screenshot_dir: PathBuf,
-    /// Drive the window from a script of events (see the README's "The viewer"); the real
+    /// Drive the window from a script of events (see `docs/viewer.md`); the real
     /// mouse and keyboard are ignored while it runs. Exit 0 at its `quit`, 1 when a step fails.
     #[arg(long)]
     pub script: Option<PathBuf>,
