@@ -118,14 +118,16 @@ struct EdgesArgs {
     #[command(flatten)]
     view: ViewArgs,
     #[command(flatten)]
+    shaders: ShaderArgs,
+    #[command(flatten)]
     gpu: GpuArgs,
 }
 
 #[derive(Args, Debug)]
 struct ShaderArgs {
     /// Shaders: a folder of .wgsl files named as in `shaders export`, or one file; files it
-    /// lacks stay built in.
-    #[arg(long, conflicts_with = "glsl")]
+    /// lacks stay built in (`--shaders` is the same option).
+    #[arg(long, alias = "shaders", value_name = "PATH", conflicts_with = "glsl")]
     shader: Option<PathBuf>,
     /// The course's own GLSL shaders: a folder holding phong.vert, phong.frag, artsy.vert,
     /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
@@ -400,26 +402,45 @@ fn edges(args: &EdgesArgs, verbose: bool) -> Result<bool> {
     use artrender::harness::kernels::Kernels;
     use artrender::reference::edge_mesh::EdgeMesh;
 
+    use artrender::harness::edges::{check_edges_by_clip, EdgeStats};
+
     let mesh = resolve_model(&args.model)?;
     let edge_mesh = EdgeMesh::build(&mesh);
     let scene = scene(&args.view);
     let frame = scene.frame(args.view.width as f32 / args.view.height as f32);
+    let (set, _) = args.shaders.load()?;
     let gpu = open_gpu(&args.gpu, verbose)?;
-    let sources = ShaderSources::builtin();
-    let kernels = Kernels::new(&gpu, &sources)?;
-    let kernel = check_edges(
-        &frame,
-        &edge_mesh.vertices,
-        &kernels.run_outline(&frame, &edge_mesh.vertices)?,
-    );
-    let renderer = Renderer::new(&gpu, &sources)?;
-    let capture = Capture::new(&renderer, &sources)?;
+    // The k_outline kernel of WGSL shaders; the course's outline.vert has no kernel, only its
+    // vertex stage.
+    let kernel = match &set {
+        ShaderSet::Wgsl(sources) => {
+            let kernels = Kernels::new(&gpu, sources)?;
+            check_edges(
+                &frame,
+                &edge_mesh.vertices,
+                &kernels.run_outline(&frame, &edge_mesh.vertices)?,
+            )
+        }
+        ShaderSet::Glsl(_) => EdgeStats::default(),
+    };
+    let renderer = Renderer::from_set(&gpu, &set)?;
+    let capture = Capture::from_set(&renderer, &set)?;
     let stage = if capture.can_capture_outline() {
         let model = renderer.upload_model_with_edges(&mesh, &edge_mesh);
         let results = capture.outline(&model, &scene, args.view.width, args.view.height)?;
-        Some(check_edges(&frame, &edge_mesh.vertices, &results))
+        // artrender's WGSL exposes its decisions; the course's outline.vert only its position.
+        Some(if capture.outline_decisions() {
+            check_edges(&frame, &edge_mesh.vertices, &results)
+        } else {
+            check_edges_by_clip(&frame, &edge_mesh.vertices, &results)
+        })
     } else {
         None
+    };
+    // The counts: the kernel's, or where there is none, the vertex stage's.
+    let counts = match (&set, &stage) {
+        (ShaderSet::Glsl(_), Some(s)) => s,
+        _ => &kernel,
     };
     let mismatched_edges = |s: &artrender::harness::edges::EdgeStats| {
         let mut e: Vec<usize> = s.mismatches.iter().map(|m| m.vertex / 4).collect();
@@ -435,8 +456,8 @@ fn edges(args: &EdgesArgs, verbose: bool) -> Result<bool> {
         "edges": edge_mesh.edge_count(),
         "boundary_edges": edge_mesh.boundary_edges,
         "degenerate_triangles": edge_mesh.degenerate_triangles,
-        "silhouette_edges": kernel.silhouette_edges,
-        "ambiguous_edges": kernel.ambiguous_edges,
+        "silhouette_edges": counts.silhouette_edges,
+        "ambiguous_edges": counts.ambiguous_edges,
         "mismatches": mismatches,
         "vertex_stage_checked": stage.is_some(),
     });

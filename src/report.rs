@@ -54,6 +54,61 @@ fn image_tag(path: &Path, alt: &str, class: &str) -> Option<String> {
     ))
 }
 
+/// A shading failure's case in words: each input of the shrunk case beside the case as found,
+/// and what the GPU gave at each; `None` for a record without both cases.
+fn case_table(record: &serde_json::Value) -> Option<String> {
+    let shrunk = record.get("case")?.as_object()?;
+    let found = record.get("case_as_found")?.as_object()?;
+    let words = |v: Option<&serde_json::Value>| match v {
+        Some(serde_json::Value::Array(a)) => {
+            let parts: Vec<String> = a
+                .iter()
+                .map(|x| crate::harness::shading::number(x.as_f64().unwrap_or(f64::NAN)))
+                .collect();
+            format!("({})", parts.join(", "))
+        }
+        Some(serde_json::Value::Number(x)) => {
+            crate::harness::shading::number(x.as_f64().unwrap_or(f64::NAN))
+        }
+        Some(other) => other.to_string(),
+        None => String::new(),
+    };
+    let length = |case: &serde_json::Map<String, serde_json::Value>| {
+        let n = case.get("normal_in_eye_space")?.as_array()?;
+        let sq: f64 = n.iter().filter_map(|x| x.as_f64()).map(|x| x * x).sum();
+        Some(crate::harness::shading::number(sq.sqrt()))
+    };
+    let mut rows = String::new();
+    for (key, value) in shrunk {
+        let name = key.replace('_', " ");
+        rows.push_str(&format!(
+            "<tr><th>{}</th><td>{}</td><td>{}</td></tr>",
+            escape(&name),
+            escape(&words(Some(value))),
+            escape(&words(found.get(key)))
+        ));
+    }
+    if let (Some(a), Some(b)) = (length(shrunk), length(found)) {
+        rows.push_str(&format!(
+            "<tr><th>length of the normal</th><td>{a}</td><td>{b}</td></tr>"
+        ));
+    }
+    rows.push_str(&format!(
+        "<tr><th>the GPU gave ({})</th><td>{}</td><td>{}</td></tr>",
+        escape(
+            record
+                .get("quantity")
+                .and_then(|q| q.as_str())
+                .unwrap_or("the output")
+        ),
+        escape(&words(record.get("gpu"))),
+        escape(&words(record.get("gpu_as_found")))
+    ));
+    Some(format!(
+        "<h4>The failing case</h4><table class=\"case\"><tr><th></th><th>shrunk toward the course's scene</th><th>as found</th></tr>{rows}</table>"
+    ))
+}
+
 fn failure_section(dir: &Path, check: &CheckSummary) -> String {
     let mut s = format!(
         "<section class=\"failure\" id=\"{0}\"><h3>{0} failed</h3>",
@@ -64,8 +119,15 @@ fn failure_section(dir: &Path, check: &CheckSummary) -> String {
     }
     if let Some(record) = &check.record {
         let text = std::fs::read_to_string(record).unwrap_or_default();
+        if let Some(table) = serde_json::from_str(&text)
+            .ok()
+            .and_then(|r| case_table(&r))
+        {
+            s.push_str(&table);
+        }
         s.push_str(&format!(
-            "<h4>Minimal failing case</h4><pre>{}</pre>",
+            "<details><summary>The whole failure record ({})</summary><pre>{}</pre></details>",
+            escape(&record.file_name().unwrap_or_default().to_string_lossy()),
             escape(&text)
         ));
         let stem = record

@@ -137,7 +137,7 @@ fn a_slip_behind_a_clamp_is_still_caught_and_named() {
         ],
     );
     for backend in backends() {
-        let (code, s, _) = run(
+        let (code, s, report) = run(
             backend,
             "clamped-slip",
             &dir,
@@ -155,7 +155,48 @@ fn a_slip_behind_a_clamp_is_still_caught_and_named() {
             "pass",
             "{backend}"
         );
+        shrunk_case_is_clear(backend, &s, &report);
     }
+}
+
+/// The shading kernel's failure was shrunk only while it stayed clear: its stored value lies
+/// outside the interval by at least the margin (a step of the 8-bit framebuffer, or half the
+/// found case's distance), and the message and the report show the case as found beside it,
+/// in words, with the record itself folded away.
+fn shrunk_case_is_clear(backend: &str, s: &Value, report: &Path) {
+    let kernel = s["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "shading-kernel")
+        .unwrap();
+    let f = &kernel["failure"];
+    let gpu = f["gpu"].as_f64().unwrap().clamp(0.0, 1.0);
+    let (lo, hi) = (
+        f["interval"]["lo"].as_f64().unwrap(),
+        f["interval"]["hi"].as_f64().unwrap(),
+    );
+    let distance = (lo - gpu).max(gpu - hi);
+    let margin = f["shrink_margin"].as_f64().unwrap();
+    assert!(margin > 1e-3, "{backend}: a margin a reader can see: {f}");
+    assert!(
+        distance >= margin,
+        "{backend}: {distance} outside, margin {margin}: {f}"
+    );
+    let message = kernel["message"].as_str().unwrap();
+    assert!(
+        message.contains("from the case as found, position in eye space"),
+        "{backend}: {message}"
+    );
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        html.contains("<table class=\"case\">") && html.contains("as found</th>"),
+        "{backend}"
+    );
+    assert!(
+        html.contains("<details><summary>The whole failure record"),
+        "{backend}"
+    );
 }
 
 /// A file that does not compile makes the run "not verified", never "passed": in the JSON,
@@ -255,6 +296,62 @@ fn a_wrong_alpha_is_blamed_on_the_fragment_shader() {
             diagnosis_of(&s, "artsy.frag")["verdict"],
             "pass",
             "{backend}"
+        );
+    }
+}
+
+/// One name for the shader options everywhere (`--shader`, with `--shaders` the same option),
+/// and `edges` takes them too: the exported `outline.vert` has no mismatch on any adapter, and
+/// one that displaces every vertex has some.
+#[test]
+fn edges_checks_a_students_outline_stage() {
+    for command in ["view", "render", "verify", "stages", "edges"] {
+        let help = artrender(&[command, "--help"]);
+        let help = String::from_utf8_lossy(&help.stdout);
+        assert!(help.contains("--shader <"), "{command}: {help}");
+        assert!(help.contains("--glsl <DIR>"), "{command}: {help}");
+        assert!(!help.contains("--shaders <"), "{command}: {help}");
+    }
+    let right = edited("edges-right", &[]);
+    let wrong = edited(
+        "edges-wrong",
+        &[(
+            "outline.vert",
+            "vec3 displaced = silhouette ? vertex + thickness * normal : vertex;",
+            "vec3 displaced = vertex + thickness * normal;",
+        )],
+    );
+    for backend in backends() {
+        let edges = |dir: &Path, flag: &str| {
+            let out = artrender(&[
+                "edges",
+                "--json",
+                "--model",
+                "torus",
+                "--yaw",
+                "30",
+                "--backend",
+                backend,
+                flag,
+                dir.to_str().unwrap(),
+            ]);
+            let json: Value = serde_json::from_slice(&out.stdout)
+                .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+            (out.status.code(), json)
+        };
+        let (code, json) = edges(&right, "--glsl");
+        assert_eq!(code, Some(0), "{backend}: {json}");
+        assert_eq!(json["vertex_stage_checked"], true, "{backend}: {json}");
+        assert_eq!(json["mismatches"], 0, "{backend}: {json}");
+        assert!(
+            json["silhouette_edges"].as_u64().unwrap() > 0,
+            "{backend}: {json}"
+        );
+        let (code, json) = edges(&wrong, "--glsl");
+        assert_eq!(code, Some(1), "{backend}: {json}");
+        assert!(
+            json["mismatches"].as_u64().unwrap() > 0,
+            "{backend}: {json}"
         );
     }
 }

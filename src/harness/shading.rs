@@ -226,6 +226,23 @@ pub struct ShadingMismatch {
     pub unwritten: bool,
 }
 
+impl ShadingMismatch {
+    /// How far the GPU's value lies outside its interval, in the output's own units (for a
+    /// colour channel, its stored value's distance); infinite for a NaN.
+    pub fn distance(&self) -> f64 {
+        let x = if self.field.contains('.') {
+            bounds::stored(self.gpu)
+        } else {
+            self.gpu
+        };
+        if x.is_nan() {
+            return f64::INFINITY;
+        }
+        let x = f64::from(x);
+        (self.interval.lo - x).max(x - self.interval.hi).max(0.0)
+    }
+}
+
 /// A number for people: four decimals, in scientific notation (four significant digits)
 /// where large or tiny.
 pub fn number(x: f64) -> String {

@@ -15,7 +15,7 @@ use super::failures::{self, interval};
 use super::kernels::Kernels;
 use super::properties::{ramp_pair, result_json, PropertyConfig, PropertyFailure, ShadingRunner};
 use super::shading::{
-    case_json, check_batch, describe_case, make_counter_cases, quantity, reference_result,
+    case_json, check_batch, describe_case, make_counter_cases, number, quantity, reference_result,
     ShadingJudge, ShadingMismatch,
 };
 use super::sub_texel_bits;
@@ -138,12 +138,20 @@ fn record_failure(
     let bits = sub_texel_bits(&gpu.info);
     let judge = ShadingJudge::new(d, s, bits).observing(runner.observed());
     let field = found.mismatch.field.clone();
+    // A shrunk case must fail as clearly as a reader can see: by a step of the course's
+    // 8-bit framebuffer, or by half the found case's distance where that is less.
+    let margin = clear_margin(found.mismatch.distance());
     let still_fails = |cases: &[ShadingCase]| -> Vec<Option<ShadingMismatch>> {
         match runner.run_shading(cases, d, s) {
             Ok(results) => cases
                 .iter()
                 .zip(&results)
-                .map(|(c, r)| judge.check(c, r).err().filter(|m| m.field == field))
+                .map(|(c, r)| {
+                    judge
+                        .check(c, r)
+                        .err()
+                        .filter(|m| m.field == field && m.distance() >= margin)
+                })
                 .collect(),
             Err(_) => vec![None; cases.len()],
         }
@@ -157,8 +165,17 @@ fn record_failure(
         .and_then(|r| judge.check(&minimal, &r).err())
         .unwrap_or_else(|| found.mismatch.clone());
     let file = runner.file(&mismatch.field);
+    let as_found = if minimal == found.case {
+        "not shrunk: no case nearer the course's scene fails as clearly".to_string()
+    } else {
+        format!(
+            "shrunk toward the course's scene in {steps} steps from the case as found, {}, where the GPU gave {}",
+            describe_case(&found.case),
+            number(f64::from(found.mismatch.gpu)),
+        )
+    };
     let message = format!(
-        "{file}: {mismatch}; at {} (case {} of batch {} of seed {}, shrunk toward the course's scene in {steps} steps)",
+        "{file}: {mismatch}; at {} ({as_found}; case {} of batch {} of seed {})",
         describe_case(&minimal),
         found.index,
         found.batch,
@@ -178,7 +195,9 @@ fn record_failure(
             "index": found.index,
             "case": case_json(&minimal),
             "case_as_found": case_json(&found.case),
+            "gpu_as_found": found.mismatch.gpu,
             "shrink_steps": steps,
+            "shrink_margin": margin,
             "ramps": { "diffuse_width": d.width(), "specular_width": s.width() },
             "field": mismatch.field,
             "gpu": mismatch.gpu,
@@ -196,6 +215,17 @@ fn record_failure(
         record,
         checked,
     }
+}
+
+/// One step of the course's 8-bit framebuffer: a colour apart by this much shows in its
+/// picture, so a failure by this much is one a reader can see.
+pub const CLEAR_DISTANCE: f64 = 1.0 / 255.0;
+
+/// How far outside its interval a shrunk case must stay, given the found case's distance:
+/// [`CLEAR_DISTANCE`], or half the found distance where that is less (a slip that is small
+/// from the start stays at least half as large).
+pub fn clear_margin(found: f64) -> f64 {
+    (found / 2.0).min(CLEAR_DISTANCE)
 }
 
 /// The course's scene as a shading case: its light and material, and the point of the unit

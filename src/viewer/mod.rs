@@ -45,8 +45,13 @@ pub struct ViewerArgs {
     #[arg(long = "models", alias = "models-dir", value_name = "DIR")]
     pub models_dir: Option<PathBuf>,
     /// A folder of .wgsl files named as in `shaders export` (files it lacks stay built in),
-    /// reloaded when they change.
-    #[arg(long, conflicts_with = "glsl")]
+    /// reloaded when they change (`--shaders` is the same option).
+    #[arg(
+        long = "shader",
+        alias = "shaders",
+        value_name = "DIR",
+        conflicts_with = "glsl"
+    )]
     pub shaders: Option<PathBuf>,
     /// A folder of the course's six GLSL files (as `verify --glsl` takes), reloaded when they
     /// change.
