@@ -6,6 +6,7 @@
 
 pub mod assets;
 pub mod error;
+pub mod files;
 pub mod glsl;
 pub mod gpu;
 pub mod grade;

@@ -11,6 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
 use artrender::error::{Error, Result};
+use artrender::files::{check_png_name, check_writable, ensure_dir, export_files, save_png};
 use artrender::glsl::dialect::Dialect;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
@@ -19,9 +20,7 @@ use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::reference::ramp::Ramp;
 use artrender::reference::scene::Scene;
-use artrender::stages::{
-    check_png_name, check_writable, ensure_dir, export_files, render_stage, save_png, STAGES,
-};
+use artrender::stages::{render_stage, STAGES};
 
 #[derive(Parser, Debug)]
 #[command(

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::stages::{ensure_dir, write_atomic};
+use crate::files::{ensure_dir, write_atomic};
 use crate::summary::{CheckSummary, Summary};
 
 /// Writes `DIR/summary.json` and `DIR/index.html` for the run so far.

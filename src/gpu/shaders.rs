@@ -211,7 +211,7 @@ pub(crate) fn write_files<const N: usize>(
     dir: &Path,
     files: [(&str, String); N],
 ) -> Result<Vec<PathBuf>> {
-    crate::stages::export_files(dir, &files, true)
+    crate::files::export_files(dir, &files, true)
 }
 
 /// The error for a folder given as WGSL shaders that holds none: it names the folder, and

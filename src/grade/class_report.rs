@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::rubric::{ItemScore, Rubric, FILES};
 use crate::error::{Error, Result};
-use crate::stages::{ensure_dir, write_atomic};
+use crate::files::{ensure_dir, write_atomic};
 
 /// One file's verdict in a row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

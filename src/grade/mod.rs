@@ -22,8 +22,8 @@ use std::time::{Duration, Instant};
 use clap::Args;
 
 use crate::error::{Error, Result};
+use crate::files::{ensure_dir, write_atomic};
 use crate::gpu::BackendChoice;
-use crate::stages::{ensure_dir, write_atomic};
 use cache::HashParams;
 use child::ChildJob;
 use class_report::{write_class, Class, Row};

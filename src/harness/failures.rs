@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
+use crate::files::save_png;
 use crate::reference::interval::Interval;
-use crate::stages::save_png;
 
 /// The environment variable that overrides the failure folder.
 pub const FAILURES_ENV: &str = "ARTRENDER_FAILURES";

@@ -15,11 +15,11 @@ use winit::window::WindowId;
 
 use crate::assets::ramps::RampRole;
 use crate::error::{Error, Result};
+use crate::files::save_png;
 use crate::gpu::program::ShaderSet;
 use crate::gpu::render::FrameRequest;
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::Ramp;
-use crate::stages::save_png;
 use crate::viewer::catalog::Catalog;
 use crate::viewer::gfx::{open, Gfx};
 use crate::viewer::runner::{Probe, Runner};

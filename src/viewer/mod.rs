@@ -126,7 +126,7 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
         Some(path) => Some(script::Script::load(path)?),
         None => None,
     };
-    crate::stages::ensure_dir(&args.screenshot_dir)?;
+    crate::files::ensure_dir(&args.screenshot_dir)?;
     let setup = app::Setup {
         args: args.clone(),
         verbose,
