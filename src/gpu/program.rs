@@ -7,7 +7,6 @@
 use std::borrow::Cow;
 
 use crate::error::{Error, Result};
-use crate::gpu::render::compile;
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
 
@@ -200,5 +199,27 @@ impl ShaderSet {
                 })
             }
         }
+    }
+}
+
+/// Compiles one module of `sources`: checked by naga first (errors name the user's file and
+/// line), then created on the device inside an error scope (a driver's own refusal is reported
+/// too, never a panic).
+pub fn compile(gpu: &Gpu, sources: &ShaderSources, module: Module) -> Result<wgpu::ShaderModule> {
+    let text = sources.module_source(module)?;
+    let label = format!("{module:?}");
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let shader = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&label),
+            source: wgpu::ShaderSource::Wgsl(text.into()),
+        });
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(Error::Shader {
+            location: format!("{label} module"),
+            message: e.to_string(),
+        }),
+        None => Ok(shader),
     }
 }

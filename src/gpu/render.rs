@@ -13,7 +13,7 @@ pub(crate) use crate::gpu::resources::{cleared_depth, target};
 pub use crate::gpu::resources::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture,
 };
-use crate::gpu::shaders::{Module, ShaderSources};
+use crate::gpu::shaders::ShaderSources;
 use crate::gpu::Gpu;
 use crate::reference::edge_mesh::{EdgeMesh, EdgeVertex};
 use crate::reference::mesh::Mesh;
@@ -128,28 +128,6 @@ fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGrou
             min_binding_size: None,
         },
         count: None,
-    }
-}
-
-/// Compiles one module of `sources`: checked by naga first (errors name the user's file and
-/// line), then created on the device inside an error scope (a driver's own refusal is reported
-/// too, never a panic).
-pub fn compile(gpu: &Gpu, sources: &ShaderSources, module: Module) -> Result<wgpu::ShaderModule> {
-    let text = sources.module_source(module)?;
-    let label = format!("{module:?}");
-    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let shader = gpu
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(&label),
-            source: wgpu::ShaderSource::Wgsl(text.into()),
-        });
-    match pollster::block_on(scope.pop()) {
-        Some(e) => Err(Error::Shader {
-            location: format!("{label} module"),
-            message: e.to_string(),
-        }),
-        None => Ok(shader),
     }
 }
 

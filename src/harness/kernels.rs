@@ -6,10 +6,9 @@ use wgpu::util::DeviceExt;
 mod stream;
 
 use crate::error::Result;
+use crate::gpu::program::compile;
 use crate::gpu::readback::{map_read, map_write, read_buffer_prefix};
-use crate::gpu::render::{
-    compile, ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, GpuModel,
-};
+use crate::gpu::render::{ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, GpuModel};
 use crate::gpu::shaders::{Module, ShaderSources};
 use crate::gpu::Gpu;
 use crate::reference::cases::{
