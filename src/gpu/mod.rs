@@ -8,8 +8,14 @@ pub mod resources;
 pub mod shaders;
 
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use crate::error::{Error, Result};
+
+/// How long a readback may take by default before it is reported as an error instead of
+/// hanging: far above the slowest frame seen on a software adapter (about a second for
+/// 1024 × 768). [`Gpu::set_readback_timeout`] changes it.
+pub const READBACK_TIMEOUT: Duration = Duration::from_secs(60);
 
 /// Which wgpu backend to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -47,7 +53,7 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     errors: Arc<Mutex<Vec<String>>>,
     lost: Arc<Mutex<Option<String>>>,
-    readback_timeout: std::time::Duration,
+    readback_timeout: Duration,
 }
 
 fn instance(backends: wgpu::Backends) -> wgpu::Instance {
@@ -140,17 +146,17 @@ impl Gpu {
             info,
             errors,
             lost,
-            readback_timeout: readback::READBACK_TIMEOUT,
+            readback_timeout: READBACK_TIMEOUT,
         })
     }
 
     /// How long a readback may wait for the GPU before it is an error.
-    pub fn readback_timeout(&self) -> std::time::Duration {
+    pub fn readback_timeout(&self) -> Duration {
         self.readback_timeout
     }
 
-    /// Sets how long a readback may wait (default [`readback::READBACK_TIMEOUT`]).
-    pub fn set_readback_timeout(&mut self, timeout: std::time::Duration) {
+    /// Sets how long a readback may wait (default [`READBACK_TIMEOUT`]).
+    pub fn set_readback_timeout(&mut self, timeout: Duration) {
         self.readback_timeout = timeout;
     }
 

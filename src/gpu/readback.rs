@@ -6,11 +6,6 @@ use std::time::Duration;
 use crate::error::{Error, Result};
 use crate::gpu::Gpu;
 
-/// How long a readback may take by default before it is reported as an error instead of
-/// hanging: far above the slowest frame seen on a software adapter (about a second for
-/// 1024 × 768). [`Gpu::set_readback_timeout`] changes it.
-pub const READBACK_TIMEOUT: Duration = Duration::from_secs(60);
-
 /// Maps `buffer` (created with `MAP_READ`) after the work submitted so far and returns its
 /// bytes.
 pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
