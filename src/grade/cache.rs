@@ -7,7 +7,7 @@ use std::path::Path;
 
 use sha2::{Digest, Sha256};
 
-use super::rubric::FILES;
+use super::row::FILES;
 
 /// What every hash of one grading run shares.
 #[derive(Clone, Debug)]

@@ -10,8 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use super::class_report::{CheckOutcome, FileVerdict, Row};
-use super::rubric::{CHECKS, FILES};
+use super::row::{CheckOutcome, FileVerdict, Row, CHECKS, FILES};
 
 /// What one child is asked to do.
 #[derive(Clone, Debug)]

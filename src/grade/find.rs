@@ -5,7 +5,7 @@
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-use super::rubric::FILES;
+use super::row::FILES;
 
 /// The most bytes one archive may unpack to.
 pub const MAX_UNPACKED_BYTES: u64 = 64 << 20;

@@ -11,6 +11,7 @@ pub mod cache;
 pub mod child;
 pub mod class_report;
 pub mod find;
+pub mod row;
 pub mod rubric;
 
 use std::collections::VecDeque;
@@ -26,8 +27,9 @@ use crate::files::{ensure_dir, write_atomic};
 use crate::gpu::BackendChoice;
 use cache::HashParams;
 use child::ChildJob;
-use class_report::{write_class, Class, Row};
+use class_report::{write_class, Class};
 use find::Kind;
+use row::Row;
 use rubric::Rubric;
 
 /// `artrender grade`'s options.

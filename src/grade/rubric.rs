@@ -26,24 +26,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::class_report::Row;
+use super::row::{ItemScore, Row, CHECKS, FILES, VERDICTS};
 use crate::error::{Error, Result};
-
-/// The six files, in the course's order.
-pub const FILES: [&str; 6] = [
-    "phong.vert",
-    "phong.frag",
-    "artsy.vert",
-    "artsy.frag",
-    "outline.vert",
-    "outline.frag",
-];
-
-/// The verdicts a file can have.
-pub const VERDICTS: [&str; 5] = ["pass", "fail", "starter", "unjudged", "does not compile"];
-
-/// The checks of `verify`.
-pub const CHECKS: [&str; 4] = ["shading-kernel", "fragments", "edges", "frames"];
 
 /// One item of a rubric.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -66,19 +50,6 @@ pub struct Rubric {
     /// The items, in order.
     #[serde(rename = "item")]
     pub items: Vec<Item>,
-}
-
-/// The outcome of one item for one submission.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ItemScore {
-    /// The item's name.
-    pub name: String,
-    /// The points awarded: all of the item's or none.
-    pub awarded: u32,
-    /// The item's points.
-    pub points: u32,
-    /// Where not awarded: why, in the diagnosis's words.
-    pub reason: Option<String>,
 }
 
 /// A parsed condition.

@@ -1,0 +1,157 @@
+//! One submission's row of the class report: the six files and the four checks it is judged
+//! on, each file's verdict, each check's outcome and each rubric item's score. The rubric
+//! scores a row; the class report writes the rows.
+
+use serde::{Deserialize, Serialize};
+
+/// The six files, in the course's order.
+pub const FILES: [&str; 6] = [
+    "phong.vert",
+    "phong.frag",
+    "artsy.vert",
+    "artsy.frag",
+    "outline.vert",
+    "outline.frag",
+];
+
+/// The verdicts a file can have.
+pub const VERDICTS: [&str; 5] = ["pass", "fail", "starter", "unjudged", "does not compile"];
+
+/// The checks of `verify`.
+pub const CHECKS: [&str; 4] = ["shading-kernel", "fragments", "edges", "frames"];
+
+/// The outcome of one item for one submission.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ItemScore {
+    /// The item's name.
+    pub name: String,
+    /// The points awarded: all of the item's or none.
+    pub awarded: u32,
+    /// The item's points.
+    pub points: u32,
+    /// Where not awarded: why, in the diagnosis's words.
+    pub reason: Option<String>,
+}
+
+/// One file's verdict in a row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FileVerdict {
+    /// `phong.frag`, ...
+    pub file: String,
+    /// pass, fail, starter, unjudged or does not compile.
+    pub verdict: String,
+    /// The diagnosis's sentence for the file (its compile error where it does not compile).
+    pub sentence: String,
+    /// The slips the diagnosis named.
+    #[serde(default)]
+    pub slips: Vec<String>,
+    /// The diagnosis's term lines.
+    #[serde(default)]
+    pub terms: Vec<String>,
+}
+
+/// One check's outcome in a row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CheckOutcome {
+    /// The check's name.
+    pub name: String,
+    /// Whether it passed.
+    pub passed: bool,
+    /// Its failure message.
+    pub message: Option<String>,
+}
+
+/// One submission's row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The student: the entry's name without `.zip` or `.tar.gz`.
+    pub name: String,
+    /// The entry's file name in the submissions folder.
+    pub entry: String,
+    /// Where the six files were found, relative to the entry (`.` for the entry itself).
+    pub found: Option<String>,
+    /// `graded`, `timed out`, `crashed`, `error` (artrender could not verify it) or
+    /// `bad input` (no six files, or an archive refused).
+    pub status: String,
+    /// For every status but `graded`: what happened, in one line.
+    pub problem: Option<String>,
+    /// Whether every check passed.
+    pub passed: bool,
+    /// The verdict of each of the six files.
+    pub files: Vec<FileVerdict>,
+    /// The checks that ran.
+    pub checks: Vec<CheckOutcome>,
+    /// What the GLSL front end accepted with a warning.
+    pub warnings: Vec<String>,
+    /// Seconds the grading took.
+    pub seconds: f64,
+    /// The submission's own report, relative to the class report.
+    pub report: Option<String>,
+    /// The points awarded.
+    pub score: u32,
+    /// The rubric's items, each awarded or not with the reason.
+    pub items: Vec<ItemScore>,
+    /// The content hash its grading was made for (see `cache.rs`).
+    pub hash: String,
+    /// The `--timeout` it was graded with, in seconds.
+    pub timeout: u64,
+}
+
+impl Row {
+    /// A row for a submission that could not be graded: every file unjudged, `problem` the
+    /// reason.
+    pub fn not_graded(name: &str, entry: &str, status: &str, problem: String) -> Row {
+        Row {
+            name: name.into(),
+            entry: entry.into(),
+            found: None,
+            status: status.into(),
+            problem: Some(problem.clone()),
+            passed: false,
+            files: FILES
+                .iter()
+                .map(|f| FileVerdict {
+                    file: f.to_string(),
+                    verdict: "unjudged".into(),
+                    sentence: problem.clone(),
+                    slips: Vec::new(),
+                    terms: Vec::new(),
+                })
+                .collect(),
+            checks: Vec::new(),
+            warnings: Vec::new(),
+            seconds: 0.0,
+            report: None,
+            score: 0,
+            items: Vec::new(),
+            hash: String::new(),
+            timeout: 0,
+        }
+    }
+
+    /// The verdict of `file`.
+    pub fn verdict(&self, file: &str) -> &str {
+        self.files
+            .iter()
+            .find(|f| f.file == file)
+            .map_or("unjudged", |f| f.verdict.as_str())
+    }
+
+    /// One line per file that is not `pass`: `file: sentence`.
+    pub fn diagnosis_lines(&self) -> Vec<String> {
+        if let Some(p) = &self.problem {
+            return vec![p.clone()];
+        }
+        self.files
+            .iter()
+            .filter(|f| f.verdict != "pass")
+            .map(|f| {
+                if f.sentence.starts_with(&f.file) {
+                    f.sentence.clone()
+                } else {
+                    format!("{}: {}", f.file, f.sentence)
+                }
+            })
+            .collect()
+    }
+}
