@@ -14,6 +14,7 @@ pub mod fragments;
 pub mod frames;
 pub mod kernels;
 pub mod properties;
+pub mod run;
 pub mod shading;
 pub mod streamed;
 

@@ -13,7 +13,7 @@ use serde_json::json;
 
 use super::failures::{self, interval};
 use super::kernels::Kernels;
-use super::properties::{ramp_pair, result_json, PropertyConfig, PropertyFailure, ShadingRunner};
+use super::run::{ramp_pair, result_json, PropertyConfig, PropertyFailure, ShadingRunner};
 use super::shading::{
     case_json, check_batch, describe_case, make_counter_cases, quantity, reference_result,
     ShadingJudge, ShadingMismatch,
