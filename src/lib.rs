@@ -5,6 +5,7 @@
 //! GPU buffers and pipelines ([`gpu`]) → frames ([`stages`]).
 
 pub mod assets;
+pub mod checks;
 pub mod error;
 pub mod files;
 pub mod glsl;

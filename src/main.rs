@@ -157,7 +157,7 @@ impl ShaderArgs {
                 let (set, warnings) = glsl.compile_partial(self.strict)?;
                 // Where nothing could run, the first error is the whole answer, as before any
                 // GPU work.
-                let all = artrender::verify::CASE_SCALES.iter().all(|(check, _, _)| {
+                let all = artrender::checks::CASE_SCALES.iter().all(|(check, _, _)| {
                     set.stopped
                         .iter()
                         .any(|s| s.checks.iter().any(|c| c == check))

@@ -149,7 +149,7 @@ impl Summary {
             shader_files: ShaderFiles::default(),
             models: Vec::new(),
             checks: Vec::new(),
-            not_run: crate::verify::CASE_SCALES
+            not_run: crate::checks::CASE_SCALES
                 .iter()
                 .map(|(n, _, _)| n.to_string())
                 .collect(),

@@ -13,6 +13,7 @@ use std::time::Instant;
 
 use serde_json::{json, Value};
 
+use crate::checks::{CASE_SCALES, GLSL_SHADING_BATCH};
 use crate::error::Result;
 use crate::glsl::kernel::GlslKernel;
 use crate::gpu::program::ShaderSet;
@@ -50,23 +51,6 @@ pub struct VerifyOptions {
     /// Whether to draw progress on the terminal.
     pub progress: bool,
 }
-
-/// How `--cases N` scales each check: (check, proptest cases per N, batch size).
-/// `frames` draws N / 10 (at least 1) random views per model, each rendered at every stage.
-pub const CASE_SCALES: [(&str, u32, usize); 4] = [
-    ("shading-kernel", 1, SHADING_BATCH),
-    ("fragments", 1, 0),
-    ("edges", 10, 0),
-    ("frames", 1, 0),
-];
-
-/// Samples a batch of the shading check holds on artrender's kernel, which makes its cases
-/// itself (100 batches, 10 million samples, at the default scale).
-pub const SHADING_BATCH: usize = 100_000;
-
-/// Samples a batch of the shading check holds on a student's fragment shaders, whose cases
-/// are made on the CPU and uploaded (100 batches, 2 million samples, at the default scale).
-pub const GLSL_SHADING_BATCH: usize = 20_000;
 
 /// The largest share of a frame's pixels that may be ambiguous (within the sub-pixel precision
 /// of an edge, or where depths or silhouette decisions could go either way).
