@@ -4,6 +4,7 @@
 mod files;
 
 use std::collections::HashMap;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use glam::Vec2;
@@ -13,45 +14,57 @@ use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, OwnedDisplayHandle};
 use winit::window::WindowId;
 
-use crate::assets::ramps::RampRole;
+use crate::assets::ramps::{builtin_ramp, RampRole};
 use crate::error::{Error, Result};
 use crate::files::save_png;
-use crate::gpu::program::ShaderSet;
 use crate::gpu::render::FrameRequest;
-use crate::reference::mesh::Mesh;
-use crate::reference::ramp::Ramp;
-use crate::viewer::catalog::Catalog;
-use crate::viewer::gfx::{open, Gfx};
+use crate::viewer::gfx::{open, without_source_location, Gfx};
 use crate::viewer::runner::{Probe, Runner};
-use crate::viewer::script::Script;
+use crate::viewer::setup::Setup;
 use crate::viewer::state::{Button, Effect, Input, Key, ViewState};
 use crate::viewer::ui::{self, Action, Info, RampSettings};
 use crate::viewer::watch::{Target, Watch};
-use crate::viewer::ViewerArgs;
-use files::{ramp_watch, Errors};
 
 /// An idle window wakes this often to look at the watched files.
 const IDLE_WAKE: Duration = Duration::from_millis(250);
 
-/// Everything read from the command line before the window opens.
-#[derive(Debug)]
-pub struct Setup {
-    /// The options.
-    pub args: ViewerArgs,
-    /// Print the adapter and surface format.
-    pub verbose: bool,
-    /// The model list.
-    pub catalog: Catalog,
-    /// The first model, already loaded.
-    pub first: Mesh,
-    /// The diffuse ramp.
-    pub diffuse: Ramp,
-    /// The specular ramp.
-    pub specular: Ramp,
-    /// The shaders.
-    pub shaders: ShaderSet,
-    /// The script, if any.
-    pub script: Option<Script>,
+/// Problems the window shows, by where they came from; each is replaced by the next attempt.
+#[derive(Debug, Default)]
+struct Errors {
+    shader: Option<String>,
+    diffuse: Option<String>,
+    specular: Option<String>,
+    model: Option<String>,
+    gpu: Option<String>,
+}
+
+impl Errors {
+    fn list(&self) -> Vec<String> {
+        [
+            &self.shader,
+            &self.diffuse,
+            &self.specular,
+            &self.model,
+            &self.gpu,
+        ]
+        .into_iter()
+        .flatten()
+        .cloned()
+        .collect()
+    }
+
+    fn ramp(&mut self, role: RampRole) -> &mut Option<String> {
+        match role {
+            RampRole::Diffuse => &mut self.diffuse,
+            RampRole::Specular => &mut self.specular,
+        }
+    }
+}
+
+fn ramp_watch(spec: &str, role: RampRole) -> Option<Watch> {
+    builtin_ramp(role, spec)
+        .is_none()
+        .then(|| Watch::new(Target::File(PathBuf::from(spec))))
 }
 
 pub(crate) struct App {
@@ -157,20 +170,6 @@ fn event_loop() -> Result<EventLoop<()>> {
     }
 }
 
-/// winit's operating-system errors without the place in winit's source they were raised at
-/// (`os error at …/winit-0.30.13/src/platform_impl/linux/mod.rs:765: `), a path of the machine
-/// artrender was built on that means nothing to its user.
-pub(crate) fn without_source_location(text: &str) -> String {
-    let Some(rest) = text.strip_prefix("os error at ") else {
-        return text.to_string();
-    };
-    let Some(at) = rest.find(".rs:") else {
-        return text.to_string();
-    };
-    let after = rest[at + 4..].trim_start_matches(|c: char| c.is_ascii_digit());
-    after.strip_prefix(": ").unwrap_or(after).to_string()
-}
-
 /// Runs the viewer until its window closes or its script ends it.
 pub fn run(setup: Setup) -> Result<bool> {
     let event_loop = event_loop()?;
@@ -182,7 +181,7 @@ pub fn run(setup: Setup) -> Result<bool> {
         ramps: RampSettings::new(&setup.args.diffuse_ramp, &setup.args.specular_ramp),
         diffuse_watch: ramp_watch(&setup.args.diffuse_ramp, RampRole::Diffuse),
         specular_watch: ramp_watch(&setup.args.specular_ramp, RampRole::Specular),
-        shader_watch: crate::viewer::shader_dir(&setup.args)
+        shader_watch: crate::viewer::setup::shader_dir(&setup.args)
             .map(|d| Watch::new(Target::ShaderDir(d.to_path_buf()))),
         errors: Errors::default(),
         notice: String::new(),

@@ -9,9 +9,8 @@ use winit::window::Window;
 use crate::error::{Error, Result};
 use crate::gpu::render::{GpuModel, GpuRamps, Renderer};
 use crate::gpu::{BackendChoice, Gpu};
-use crate::viewer::app::Setup;
 use crate::viewer::display::Display;
-use crate::viewer::Present;
+use crate::viewer::setup::{Present, Setup};
 
 /// The window's GPU side, made when the event loop starts.
 pub(crate) struct Gfx {
@@ -38,7 +37,7 @@ pub(crate) fn open(
     let window = Arc::new(event_loop.create_window(attributes).map_err(|e| {
         Error::Usage(format!(
             "cannot open a window: {}",
-            crate::viewer::app::without_source_location(&e.to_string())
+            without_source_location(&e.to_string())
         ))
     })?);
     if setup.args.present == Present::Copy {
@@ -132,4 +131,18 @@ fn finish(
         egui_state,
         _instance: instance,
     })
+}
+
+/// winit's operating-system errors without the place in winit's source they were raised at
+/// (`os error at …/winit-0.30.13/src/platform_impl/linux/mod.rs:765: `), a path of the machine
+/// artrender was built on that means nothing to its user.
+pub(crate) fn without_source_location(text: &str) -> String {
+    let Some(rest) = text.strip_prefix("os error at ") else {
+        return text.to_string();
+    };
+    let Some(at) = rest.find(".rs:") else {
+        return text.to_string();
+    };
+    let after = rest[at + 4..].trim_start_matches(|c: char| c.is_ascii_digit());
+    after.strip_prefix(": ").unwrap_or(after).to_string()
 }

@@ -3,51 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::assets::ramps::{builtin_ramp, load_ramp, resolve_ramp, RampRole};
+use crate::assets::ramps::{load_ramp, resolve_ramp, RampRole};
 use crate::gpu::render::Renderer;
-use crate::viewer::app::App;
+use crate::viewer::app::{ramp_watch, App};
 use crate::viewer::gfx::Gfx;
-use crate::viewer::watch::{Target, Watch};
-use crate::viewer::{load_shaders, shader_dir};
-
-/// Problems the window shows, by where they came from; each is replaced by the next attempt.
-#[derive(Debug, Default)]
-pub(super) struct Errors {
-    pub(super) shader: Option<String>,
-    pub(super) diffuse: Option<String>,
-    pub(super) specular: Option<String>,
-    pub(super) model: Option<String>,
-    pub(super) gpu: Option<String>,
-}
-
-impl Errors {
-    pub(super) fn list(&self) -> Vec<String> {
-        [
-            &self.shader,
-            &self.diffuse,
-            &self.specular,
-            &self.model,
-            &self.gpu,
-        ]
-        .into_iter()
-        .flatten()
-        .cloned()
-        .collect()
-    }
-
-    pub(super) fn ramp(&mut self, role: RampRole) -> &mut Option<String> {
-        match role {
-            RampRole::Diffuse => &mut self.diffuse,
-            RampRole::Specular => &mut self.specular,
-        }
-    }
-}
-
-pub(super) fn ramp_watch(spec: &str, role: RampRole) -> Option<Watch> {
-    builtin_ramp(role, spec)
-        .is_none()
-        .then(|| Watch::new(Target::File(PathBuf::from(spec))))
-}
+use crate::viewer::setup::{load_shaders, shader_dir};
+use crate::viewer::watch::Watch;
 
 impl App {
     pub(super) fn open_file(&mut self, gfx: &mut Gfx, path: &Path) {
