@@ -3,8 +3,10 @@
 
 use crate::error::{Error, Result};
 use crate::glsl::dialect::{Dialect, Kind};
+use crate::glsl::kernel;
 use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
-use crate::glsl::{GlslFile, GlslSources};
+use crate::glsl::{program_files, GlslFile, GlslSources, GlslWarning};
+use crate::gpu::program::{Precompiled, Program, StageModule, Stopped};
 use crate::gpu::shaders::error_chain;
 
 /// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
@@ -263,6 +265,119 @@ pub fn compile_stage(
         module,
         outputs: t.outputs,
     })
+}
+
+/// Compiling the six files: every program's stages and the shading kernels, with the
+/// warnings, a file that does not compile stopping only the checks that need it.
+impl GlslSources {
+    /// Translates and compiles every file in every mode the harness uses, with no GPU, so a
+    /// shader that does not compile is reported (at the student's `file:line:column`) before any
+    /// GPU work.
+    pub fn check(&self) -> Result<()> {
+        self.compile().map(drop)
+    }
+
+    /// Every program's stages and the shading kernels as naga modules, and the warnings: what
+    /// the GPU side ([`crate::gpu::program::ShaderSet::Glsl`]) builds pipelines from. Every error names the student's
+    /// `file:line:column`.
+    pub fn compile(&self) -> Result<Precompiled> {
+        let stage = |file: GlslFile, s: CompiledStage| StageModule {
+            label: file.file_name().to_string(),
+            module: s.module,
+        };
+        let mut programs = Vec::new();
+        for program in Program::ALL {
+            let ((vert, _), (frag, _)) = program_files(program);
+            let (v, f) = self.compile_program(program)?;
+            programs.push((program, stage(vert, v), stage(frag, f)));
+        }
+        let kernel = |frag: GlslFile| -> Result<StageModule> {
+            let mode = Mode::Kernel {
+                width: kernel::WIDTH,
+            };
+            Ok(stage(
+                frag,
+                compile_stage(self, frag, mode, Link::default())?,
+            ))
+        };
+        Ok(Precompiled {
+            programs,
+            kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
+            warnings: self.warnings().iter().map(ToString::to_string).collect(),
+            stopped: Vec::new(),
+            dialect: self.dialect.name,
+        })
+    }
+
+    /// [`GlslSources::compile_with`], where a file that does not compile stops only the checks
+    /// that need it ([`GlslFile::checks`]): it is replaced by the solution's file of the same
+    /// dialect, so the pipelines build, and listed in [`Precompiled::stopped`] with its error
+    /// and those checks. An error that names none of the six files stops everything.
+    pub fn compile_partial(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let solution = GlslSources::solution_in(self.dialect);
+        let mut sources = self.clone();
+        let mut stopped = Vec::new();
+        loop {
+            match sources.compile_with(strict) {
+                Ok((mut set, warnings)) => {
+                    set.stopped = stopped;
+                    return Ok((set, warnings));
+                }
+                Err(e) => {
+                    let line = e.to_string();
+                    let Some(file) = GlslFile::ALL.into_iter().find(|f| {
+                        let origin = format!("{}:", sources.origin(*f));
+                        !stopped.iter().any(|s: &Stopped| s.file == f.file_name())
+                            && (line.starts_with(&origin)
+                                || line.starts_with(&format!("{} (", sources.origin(*f))))
+                    }) else {
+                        return Err(e);
+                    };
+                    stopped.push(Stopped {
+                        file: file.file_name().to_string(),
+                        error: line,
+                        checks: file.checks().iter().map(|c| c.to_string()).collect(),
+                    });
+                    let path = sources.path(file);
+                    sources = sources.with(file, solution.source(file));
+                    sources.set_path(file, path);
+                }
+            }
+        }
+    }
+
+    /// [`GlslSources::compile`], and the warnings; under `strict` the first warning is an
+    /// error instead (exit 2), saying how many more there are.
+    pub fn compile_with(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
+        let set = self.compile()?;
+        let warnings = self.warnings();
+        match warnings.first() {
+            Some(w) if strict => {
+                let more = match warnings.len() - 1 {
+                    0 => String::new(),
+                    1 => ", and 1 more warning".into(),
+                    n => format!(", and {n} more warnings"),
+                };
+                Err(Error::Shader {
+                    location: w.location.clone(),
+                    message: format!("{} (an error under --strict{more})", w.message),
+                })
+            }
+            _ => Ok((set, warnings)),
+        }
+    }
+
+    /// Translates and compiles the vertex and fragment stage of `program`.
+    pub fn compile_program(&self, program: Program) -> Result<(CompiledStage, CompiledStage)> {
+        let ((vert, vm), (frag, fm)) = program_files(program);
+        let v = compile_stage(self, vert, vm, Link::default())?;
+        let link = Link {
+            varyings: &v.outputs,
+            vertex_file: vert.file_name(),
+        };
+        let f = compile_stage(self, frag, fm, link)?;
+        Ok((v, f))
+    }
 }
 
 #[cfg(test)]

@@ -13,8 +13,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::gpu::program::{Precompiled, Program, StageModule, Stopped};
-use compile::CompiledStage;
+use crate::gpu::program::Program;
 use dialect::{Dialect, COURSE, DIALECTS};
 pub use translate::{Link, Mode, Stage};
 
@@ -310,82 +309,6 @@ impl GlslSources {
         out.into_iter().map(|(_, _, _, w)| w).collect()
     }
 
-    /// Translates and compiles every file in every mode the harness uses, with no GPU, so a
-    /// shader that does not compile is reported (at the student's `file:line:column`) before any
-    /// GPU work.
-    pub fn check(&self) -> Result<()> {
-        self.compile().map(drop)
-    }
-
-    /// Every program's stages and the shading kernels as naga modules, and the warnings: what
-    /// the GPU side ([`crate::gpu::program::ShaderSet::Glsl`]) builds pipelines from. Every error names the student's
-    /// `file:line:column`.
-    pub fn compile(&self) -> Result<Precompiled> {
-        let stage = |file: GlslFile, s: CompiledStage| StageModule {
-            label: file.file_name().to_string(),
-            module: s.module,
-        };
-        let mut programs = Vec::new();
-        for program in Program::ALL {
-            let ((vert, _), (frag, _)) = program_files(program);
-            let (v, f) = self.compile_program(program)?;
-            programs.push((program, stage(vert, v), stage(frag, f)));
-        }
-        let kernel = |frag: GlslFile| -> Result<StageModule> {
-            let mode = Mode::Kernel {
-                width: kernel::WIDTH,
-            };
-            Ok(stage(
-                frag,
-                compile::compile_stage(self, frag, mode, Link::default())?,
-            ))
-        };
-        Ok(Precompiled {
-            programs,
-            kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
-            warnings: self.warnings().iter().map(ToString::to_string).collect(),
-            stopped: Vec::new(),
-            dialect: self.dialect.name,
-        })
-    }
-
-    /// [`GlslSources::compile_with`], where a file that does not compile stops only the checks
-    /// that need it ([`GlslFile::checks`]): it is replaced by the solution's file of the same
-    /// dialect, so the pipelines build, and listed in [`Precompiled::stopped`] with its error
-    /// and those checks. An error that names none of the six files stops everything.
-    pub fn compile_partial(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
-        let solution = GlslSources::solution_in(self.dialect);
-        let mut sources = self.clone();
-        let mut stopped = Vec::new();
-        loop {
-            match sources.compile_with(strict) {
-                Ok((mut set, warnings)) => {
-                    set.stopped = stopped;
-                    return Ok((set, warnings));
-                }
-                Err(e) => {
-                    let line = e.to_string();
-                    let Some(file) = GlslFile::ALL.into_iter().find(|f| {
-                        let origin = format!("{}:", sources.origin(*f));
-                        !stopped.iter().any(|s: &Stopped| s.file == f.file_name())
-                            && (line.starts_with(&origin)
-                                || line.starts_with(&format!("{} (", sources.origin(*f))))
-                    }) else {
-                        return Err(e);
-                    };
-                    stopped.push(Stopped {
-                        file: file.file_name().to_string(),
-                        error: line,
-                        checks: file.checks().iter().map(|c| c.to_string()).collect(),
-                    });
-                    let path = sources.path(file);
-                    sources = sources.with(file, solution.source(file));
-                    sources.set_path(file, path);
-                }
-            }
-        }
-    }
-
     /// Where a file was read from.
     fn path(&self, file: GlslFile) -> Option<PathBuf> {
         self.files
@@ -399,39 +322,6 @@ impl GlslSources {
         if let Some(entry) = self.files.iter_mut().find(|e| e.0 == file) {
             entry.2 = path;
         }
-    }
-
-    /// [`GlslSources::compile`], and the warnings; under `strict` the first warning is an
-    /// error instead (exit 2), saying how many more there are.
-    pub fn compile_with(&self, strict: bool) -> Result<(Precompiled, Vec<GlslWarning>)> {
-        let set = self.compile()?;
-        let warnings = self.warnings();
-        match warnings.first() {
-            Some(w) if strict => {
-                let more = match warnings.len() - 1 {
-                    0 => String::new(),
-                    1 => ", and 1 more warning".into(),
-                    n => format!(", and {n} more warnings"),
-                };
-                Err(Error::Shader {
-                    location: w.location.clone(),
-                    message: format!("{} (an error under --strict{more})", w.message),
-                })
-            }
-            _ => Ok((set, warnings)),
-        }
-    }
-
-    /// Translates and compiles the vertex and fragment stage of `program`.
-    pub fn compile_program(&self, program: Program) -> Result<(CompiledStage, CompiledStage)> {
-        let ((vert, vm), (frag, fm)) = program_files(program);
-        let v = compile::compile_stage(self, vert, vm, Link::default())?;
-        let link = Link {
-            varyings: &v.outputs,
-            vertex_file: vert.file_name(),
-        };
-        let f = compile::compile_stage(self, frag, fm, link)?;
-        Ok((v, f))
     }
 
     /// Writes the six files into `dir`, in the form [`GlslSources::from_dir`] takes.
@@ -455,7 +345,7 @@ fn origin_of(file: GlslFile, path: Option<&Path>, dialect: &Dialect) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gpu::program::ShaderSet;
+    use crate::gpu::program::{ShaderSet, Stopped};
 
     #[test]
     fn a_broken_file_stops_only_the_checks_that_need_it() {
