@@ -31,11 +31,10 @@
 //! their file: the student's `main` is renamed by a `#define` and called from a `main` the
 //! translation appends, which then writes what the harness reads (see [`Mode`]).
 
-use std::fmt;
-
 pub(crate) mod lex;
 
 use crate::glsl::dialect::{Block, Dialect, Kind, Meaning, Slot, SLOTS};
+pub use lex::TranslateError;
 use lex::{blank_directives, parse_statement, statements, strip_comments, tokens, Decl, Statement};
 
 /// The stage a file is compiled for.
@@ -65,23 +64,6 @@ pub enum Mode {
         /// The width of the target in pixels.
         width: u32,
     },
-}
-
-/// A translation failure, at the student's line and column (1-based).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TranslateError {
-    /// The line in the student's file.
-    pub line: u32,
-    /// The column.
-    pub column: u32,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for TranslateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}: {}", self.line, self.column, self.message)
-    }
 }
 
 /// A construct GL drivers accept that the translation accepts too, but that is deprecated or

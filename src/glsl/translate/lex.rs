@@ -1,7 +1,24 @@
 //! Reading the course's GLSL just far enough to translate it: comments blanked, top-level
 //! statements split, and the `in`, `out` and `uniform` declarations parsed.
 
-use super::TranslateError;
+use std::fmt;
+
+/// A translation failure, at the student's line and column (1-based).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TranslateError {
+    /// The line in the student's file.
+    pub line: u32,
+    /// The column.
+    pub column: u32,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for TranslateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
 
 /// One `in`, `out` or `uniform` declaration of a single variable.
 #[derive(Clone, Debug)]
