@@ -47,7 +47,27 @@ pub struct Kernels {
     ramp_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     pool: std::sync::Mutex<Vec<(&'static str, wgpu::Buffer)>>,
-    slots: std::sync::Mutex<Vec<stream::StreamSlot>>,
+    slots: std::sync::Mutex<Vec<StreamSlot>>,
+}
+
+/// One in-flight chunk's buffers: the cases are made in `host`; with mappable storage they are
+/// copied into the cases buffer and the results read from the results buffer, otherwise they
+/// go up through `staging` and the results come back through `readback`. (wgpu maps memory
+/// for writing write-only, so the cases cannot be made in place.) A counter stream writes only
+/// `batch`; its judge makes the cases again.
+#[derive(Debug)]
+struct StreamSlot {
+    batch: wgpu::Buffer,
+    cases: wgpu::Buffer,
+    results: wgpu::Buffer,
+    staging: Option<wgpu::Buffer>,
+    readback: Option<wgpu::Buffer>,
+    host: Vec<ShadingCase>,
+    last: Option<wgpu::SubmissionIndex>,
+    /// Cases the buffers hold.
+    capacity: usize,
+    /// Cases of the chunk in flight.
+    len: usize,
 }
 
 fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {

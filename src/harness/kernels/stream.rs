@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use super::{map_after, max_batch, sized, workgroups, Kernels};
+use super::{map_after, max_batch, sized, workgroups, Kernels, StreamSlot};
 use crate::error::{Error, Result};
 use crate::gpu::render::{ramp_bind_group, ramp_texture};
 use crate::reference::cases::{CounterBatch, ShadingCase, ShadingResult};
@@ -35,26 +35,6 @@ enum Source<'a> {
     /// Made by the GPU itself from the key and each case's index (`k_shading_counter`), and
     /// by the judge again on the CPU: only the results travel.
     Counter(Key),
-}
-
-/// One in-flight chunk's buffers: the cases are made in `host`; with mappable storage they are
-/// copied into the cases buffer and the results read from the results buffer, otherwise they
-/// go up through `staging` and the results come back through `readback`. (wgpu maps memory
-/// for writing write-only, so the cases cannot be made in place.) A counter stream writes only
-/// `batch`; its judge makes the cases again.
-#[derive(Debug)]
-pub(super) struct StreamSlot {
-    batch: wgpu::Buffer,
-    cases: wgpu::Buffer,
-    results: wgpu::Buffer,
-    staging: Option<wgpu::Buffer>,
-    readback: Option<wgpu::Buffer>,
-    host: Vec<ShadingCase>,
-    last: Option<wgpu::SubmissionIndex>,
-    /// Cases the buffers hold.
-    capacity: usize,
-    /// Cases of the chunk in flight.
-    len: usize,
 }
 
 /// What the workers share: the next chunk to take, and where to stop.
