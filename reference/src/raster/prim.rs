@@ -5,7 +5,7 @@
 use crate::interval::{Interval, F32_UNIT_ROUNDOFF as U};
 
 use super::setup::{area2, area2_uncertainty, plane_slack, snap, WinVertex};
-use super::{Coverage, NominalVaryings, Varyings, Viewport};
+use super::values::{Coverage, NominalVaryings, Varyings, Viewport};
 
 /// An edge as L∞ distance: a·x + b·y + c is how far (x, y) lies inside, measured so that the
 /// square of half-width d about the point fits inside exactly when the value is at least d.

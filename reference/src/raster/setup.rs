@@ -9,7 +9,7 @@ use crate::interval::{self as iv, Interval, F32_UNIT_ROUNDOFF as U};
 use crate::mesh::Mesh;
 use crate::scene::Frame;
 
-use super::Viewport;
+use super::values::Viewport;
 
 /// What the vertex stage hands the rasterizer for one vertex: the clip position and the
 /// varyings (eye-space position, then eye-space normal), each as the interval the GPU's f32
