@@ -17,6 +17,7 @@ pub mod rubric;
 use std::collections::VecDeque;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -28,7 +29,7 @@ use crate::gpu::BackendChoice;
 use cache::HashParams;
 use child::ChildJob;
 use class_report::{write_class, Class};
-use find::Kind;
+use find::{Entry, Kind};
 use row::Row;
 use rubric::Rubric;
 
@@ -117,6 +118,73 @@ fn backend_name(b: BackendChoice) -> &'static str {
 /// Grades the class. Fails only for usage or input errors before any grading (exit 2); every
 /// submission's own trouble is its row.
 pub fn run(args: &GradeArgs) -> Result<bool> {
+    check_args(args)?;
+    let (subs, out) = (&args.submissions, &args.output);
+    let rubric = match &args.rubric {
+        Some(p) => Rubric::from_file(p)?,
+        None => Rubric::course(),
+    };
+    let entries = find::entries(subs).map_err(|source| Error::Read {
+        path: subs.clone(),
+        source,
+    })?;
+    ensure_dir(out)?;
+    let previous = class_report::read_previous(out);
+    let seed = seed_of(args, previous.as_ref());
+    let mut plan = Plan::new(args, seed, previous.as_ref());
+    for e in &entries {
+        plan.add(e)?;
+    }
+    let Plan {
+        mut rows,
+        mut pending,
+        unchanged,
+        ..
+    } = plan;
+    let graded = rows.len() - unchanged;
+    let to_run = pending.len();
+    let jobs = jobs_for(args, to_run);
+    share_cores(&mut pending, jobs);
+    eprintln!(
+        "grading {} submission{} of {} with seed {seed}, --cases {}, {} at once ({} unchanged since the last grading)",
+        to_run,
+        if to_run == 1 { "" } else { "s" },
+        subs.display(),
+        args.cases,
+        jobs,
+        unchanged
+    );
+
+    let mut class = Class {
+        complete: false,
+        artrender: env!("CARGO_PKG_VERSION").into(),
+        submissions: subs.display().to_string(),
+        seed,
+        cases: args.cases,
+        dialect: args.dialect.clone(),
+        max_score: rubric.total(),
+        rubric,
+        graded,
+        unchanged,
+        summary: String::new(),
+        rows: Vec::new(),
+    };
+    publish(out, &mut class, &rows, false)?;
+    let children = Children::start(pending, jobs);
+    let bar = progress_bar(to_run);
+    let started = Instant::now();
+    children.collect(args, &mut class, &mut rows, to_run, bar.as_ref())?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    publish(out, &mut class, &rows, true)?;
+    print_class(&class, to_run, started.elapsed().as_secs_f64(), args)?;
+    Ok(true)
+}
+
+/// Refuses, before anything is written, a submissions path that is not a folder, an output
+/// folder inside it, and an unknown `--dialect`.
+fn check_args(args: &GradeArgs) -> Result<()> {
     let subs = &args.submissions;
     match std::fs::metadata(subs) {
         Ok(m) if m.is_dir() => {}
@@ -144,276 +212,329 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
     if let Some(d) = &args.dialect {
         crate::glsl::dialect::Dialect::by_name(d).map_err(Error::Usage)?;
     }
-    let rubric = match &args.rubric {
-        Some(p) => Rubric::from_file(p)?,
-        None => Rubric::course(),
-    };
-    let entries = find::entries(subs).map_err(|source| Error::Read {
-        path: subs.clone(),
-        source,
-    })?;
-    ensure_dir(out)?;
-    let previous = class_report::read_previous(out);
-    let seed = args
-        .seed
-        .or_else(|| previous.as_ref().map(|p| p.seed))
+    Ok(())
+}
+
+/// The seed of the grading: `--seed`, else the previous grading's, else drawn from the clock
+/// (at most 2^53 - 1, so that JSON keeps it exactly).
+fn seed_of(args: &GradeArgs, previous: Option<&Class>) -> u64 {
+    args.seed
+        .or_else(|| previous.map(|p| p.seed))
         .unwrap_or_else(|| {
             std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
                 .map_or(0, |d| d.as_nanos() as u64)
                 & ((1 << 53) - 1)
-        });
+        })
+}
+
+/// Children run at once: `--jobs` or the cores, no more than there are submissions to run.
+fn jobs_for(args: &GradeArgs, to_run: usize) -> usize {
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,
     );
-    let backend = backend_name(args.backend);
-    let params = HashParams {
-        seed,
-        cases: args.cases,
-        dialect: args.dialect.as_deref(),
-        backend,
-    };
-    let timeout = Duration::from_secs(args.timeout);
-    let reuse = |entry: &str, hash: &str| -> Option<Row> {
-        if args.force {
-            return None;
-        }
-        let row = previous
-            .as_ref()?
-            .rows
-            .iter()
-            .find(|r| r.entry == entry && r.hash == hash)?;
-        // A timeout that was shorter than now could end differently; a report deleted since
-        // is made again.
-        let short = row.status == "timed out" && row.timeout < args.timeout;
-        let gone = row.report.as_ref().is_some_and(|r| !out.join(r).exists());
-        (!short && !gone).then(|| row.clone())
-    };
+    jobs.min(to_run.max(1))
+}
 
-    // Every entry's row, from the cache or to be graded.
-    let mut rows: Vec<Row> = Vec::new();
-    let mut pending: VecDeque<Pending> = VecDeque::new();
-    let mut unchanged = 0;
-    for e in &entries {
-        let bad = |problem: String| {
-            let mut row = Row::not_graded(&e.name, &e.file_name, "bad input", problem.clone());
-            row.hash = cache::of_problem(&problem, &params);
-            row.timeout = args.timeout;
-            row
-        };
-        let root = match e.kind {
-            Kind::Other => {
-                rows.push(bad(
-                    "not a submission: neither a folder nor a .zip or .tar.gz archive".into(),
-                ));
-                continue;
-            }
-            Kind::Folder => e.path.clone(),
-            Kind::Zip | Kind::TarGz => {
-                let hash = cache::of_file(&e.path, &params);
-                if let Some(row) = reuse(&e.file_name, &hash) {
-                    rows.push(row);
-                    unchanged += 1;
-                    continue;
-                }
-                let dest = out.join("unpacked").join(&e.file_name);
-                ensure_dir(&out.join("unpacked"))?;
-                if let Err(problem) = find::unpack(&e.path, e.kind, &dest) {
-                    let mut row = bad(problem);
-                    row.hash = hash;
-                    rows.push(row);
-                    continue;
-                }
-                let shaders = match find::find_shaders(&dest) {
-                    Ok(dir) => dir,
-                    Err(problem) => {
-                        let mut row = bad(problem);
-                        row.hash = hash;
-                        rows.push(row);
-                        continue;
-                    }
-                };
-                let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
-                row.found = Some(find::relative(&dest, &shaders));
-                row.hash = hash;
-                pending.push_back(Pending {
-                    index: rows.len(),
-                    job: job_for(args, seed, out, &e.file_name, canonical(&shaders), timeout),
-                });
-                rows.push(row);
-                continue;
-            }
-        };
-        match find::find_shaders(&root) {
-            Err(problem) => {
-                let row = bad(problem);
-                if reuse(&e.file_name, &row.hash).is_some() {
-                    unchanged += 1;
-                }
-                rows.push(row);
-            }
-            Ok(dir) => {
-                let hash = cache::of_shaders(&dir, &params);
-                if let Some(row) = reuse(&e.file_name, &hash) {
-                    rows.push(row);
-                    unchanged += 1;
-                    continue;
-                }
-                let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
-                row.found = Some(find::relative(&root, &dir));
-                row.hash = hash;
-                pending.push_back(Pending {
-                    index: rows.len(),
-                    job: job_for(args, seed, out, &e.file_name, canonical(&dir), timeout),
-                });
-                rows.push(row);
-            }
-        }
-    }
-    let graded = rows.len() - unchanged;
-    let to_run = pending.len();
-    let jobs = jobs.min(to_run.max(1));
-    // Lavapipe's rasterizer threads default to one a core in every child: with several
-    // children at once, share the cores out instead.
+/// Lavapipe's rasterizer threads default to one a core in every child: with several children
+/// at once, the cores are shared out instead.
+fn share_cores(pending: &mut VecDeque<Pending>, jobs: usize) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let lavapipe_threads = (jobs > 1).then(|| (cores / jobs).max(1));
     for p in pending.iter_mut() {
         p.job.lavapipe_threads = lavapipe_threads;
     }
-    eprintln!(
-        "grading {} submission{} of {} with seed {seed}, --cases {}, {} at once ({} unchanged since the last grading)",
-        to_run,
-        if to_run == 1 { "" } else { "s" },
-        subs.display(),
-        args.cases,
-        jobs,
-        unchanged
-    );
+}
 
-    let mut class = Class {
-        complete: false,
-        artrender: env!("CARGO_PKG_VERSION").into(),
-        submissions: subs.display().to_string(),
-        seed,
-        cases: args.cases,
-        dialect: args.dialect.clone(),
-        max_score: rubric.total(),
-        rubric,
-        graded,
-        unchanged,
-        summary: String::new(),
-        rows: Vec::new(),
-    };
-    let publish = |class: &mut Class, rows: &[Row], complete: bool| -> Result<()> {
-        let mut sorted: Vec<Row> = rows.to_vec();
-        for r in &mut sorted {
-            r.items = class.rubric.score(r);
-            r.score = r.items.iter().map(|i| i.awarded).sum();
+/// Every entry's row, from the previous grading where its content is unchanged, and the
+/// submissions left to verify, each with the index of its row.
+struct Plan<'a> {
+    args: &'a GradeArgs,
+    seed: u64,
+    params: HashParams<'a>,
+    previous: Option<&'a Class>,
+    rows: Vec<Row>,
+    pending: VecDeque<Pending>,
+    /// Rows reused from the previous grading.
+    unchanged: usize,
+}
+
+impl<'a> Plan<'a> {
+    fn new(args: &'a GradeArgs, seed: u64, previous: Option<&'a Class>) -> Plan<'a> {
+        Plan {
+            args,
+            seed,
+            params: HashParams {
+                seed,
+                cases: args.cases,
+                dialect: args.dialect.as_deref(),
+                backend: backend_name(args.backend),
+            },
+            previous,
+            rows: Vec::new(),
+            pending: VecDeque::new(),
+            unchanged: 0,
         }
-        sorted.sort_by(|a, b| a.name.cmp(&b.name).then(a.entry.cmp(&b.entry)));
-        class.summary = class_report::summary_line(&sorted, &class.rubric);
-        class.rows = sorted;
-        class.complete = complete;
-        write_class(out, class)
-    };
-    publish(&mut class, &rows, false)?;
-
-    // The children: `jobs` workers take the next submission; results come back here.
-    let queue = Arc::new(Mutex::new(pending));
-    let (tx, rx) = mpsc::channel::<(usize, ChildJob, child::ChildEnd, f64)>();
-    let running = Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    let mut workers = Vec::new();
-    for _ in 0..jobs {
-        let queue = Arc::clone(&queue);
-        let tx = tx.clone();
-        let running = Arc::clone(&running);
-        workers.push(std::thread::spawn(move || loop {
-            let next = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None);
-            let Some(p) = next else { break };
-            running.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-            let start = Instant::now();
-            let end = child::run(&p.job);
-            let secs = start.elapsed().as_secs_f64();
-            running.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
-            if tx.send((p.index, p.job, end, secs)).is_err() {
-                break;
-            }
-        }));
     }
-    drop(tx);
-    let bar = progress_bar(to_run);
-    let (mut done, mut failed) = (0usize, 0usize);
-    let started = Instant::now();
-    loop {
+
+    /// The previous grading's row of `entry`, where it was made for `hash` and still holds: a
+    /// timeout that was shorter than now could end differently, and a report deleted since is
+    /// made again. None under `--force`.
+    fn reuse(&self, entry: &str, hash: &str) -> Option<Row> {
+        if self.args.force {
+            return None;
+        }
+        let row = self
+            .previous?
+            .rows
+            .iter()
+            .find(|r| r.entry == entry && r.hash == hash)?;
+        let short = row.status == "timed out" && row.timeout < self.args.timeout;
+        let gone = row
+            .report
+            .as_ref()
+            .is_some_and(|r| !self.args.output.join(r).exists());
+        (!short && !gone).then(|| row.clone())
+    }
+
+    /// The row of an entry that is no submission, or whose six files cannot be had.
+    fn bad(&self, e: &Entry, problem: String) -> Row {
+        let mut row = Row::not_graded(&e.name, &e.file_name, "bad input", problem.clone());
+        row.hash = cache::of_problem(&problem, &self.params);
+        row.timeout = self.args.timeout;
+        row
+    }
+
+    /// Adds the row of `e`: reused, bad input, or to be graded.
+    fn add(&mut self, e: &Entry) -> Result<()> {
+        match e.kind {
+            Kind::Other => {
+                let row = self.bad(
+                    e,
+                    "not a submission: neither a folder nor a .zip or .tar.gz archive".into(),
+                );
+                self.rows.push(row);
+            }
+            Kind::Folder => self.add_folder(e),
+            Kind::Zip | Kind::TarGz => self.add_archive(e)?,
+        }
+        Ok(())
+    }
+
+    /// A folder: the six files found in it, hashed.
+    fn add_folder(&mut self, e: &Entry) {
+        let root = &e.path;
+        match find::find_shaders(root) {
+            Err(problem) => {
+                let row = self.bad(e, problem);
+                if self.reuse(&e.file_name, &row.hash).is_some() {
+                    self.unchanged += 1;
+                }
+                self.rows.push(row);
+            }
+            Ok(dir) => {
+                let hash = cache::of_shaders(&dir, &self.params);
+                if let Some(row) = self.reuse(&e.file_name, &hash) {
+                    self.rows.push(row);
+                    self.unchanged += 1;
+                    return;
+                }
+                self.grade(e, find::relative(root, &dir), hash, &dir);
+            }
+        }
+    }
+
+    /// An archive: hashed as a file, then unpacked under the output folder and the six files
+    /// found there.
+    fn add_archive(&mut self, e: &Entry) -> Result<()> {
+        let out = &self.args.output;
+        let hash = cache::of_file(&e.path, &self.params);
+        if let Some(row) = self.reuse(&e.file_name, &hash) {
+            self.rows.push(row);
+            self.unchanged += 1;
+            return Ok(());
+        }
+        let dest = out.join("unpacked").join(&e.file_name);
+        ensure_dir(&out.join("unpacked"))?;
+        let found = find::unpack(&e.path, e.kind, &dest).and_then(|()| find::find_shaders(&dest));
+        match found {
+            Err(problem) => {
+                let mut row = self.bad(e, problem);
+                row.hash = hash;
+                self.rows.push(row);
+            }
+            Ok(shaders) => self.grade(e, find::relative(&dest, &shaders), hash, &shaders),
+        }
+        Ok(())
+    }
+
+    /// Queues the six files in `shaders` for a child, with a row for its verdicts.
+    fn grade(&mut self, e: &Entry, found: String, hash: String, shaders: &Path) {
+        let args = self.args;
+        let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
+        row.found = Some(found);
+        row.hash = hash;
+        let timeout = Duration::from_secs(args.timeout);
+        self.pending.push_back(Pending {
+            index: self.rows.len(),
+            job: job_for(
+                args,
+                self.seed,
+                &args.output,
+                &e.file_name,
+                canonical(shaders),
+                timeout,
+            ),
+        });
+        self.rows.push(row);
+    }
+}
+
+/// Scores the rows, sorts them by name and writes the class report; `complete` once every
+/// child has ended.
+fn publish(out: &Path, class: &mut Class, rows: &[Row], complete: bool) -> Result<()> {
+    let mut sorted: Vec<Row> = rows.to_vec();
+    for r in &mut sorted {
+        r.items = class.rubric.score(r);
+        r.score = r.items.iter().map(|i| i.awarded).sum();
+    }
+    sorted.sort_by(|a, b| a.name.cmp(&b.name).then(a.entry.cmp(&b.entry)));
+    class.summary = class_report::summary_line(&sorted, &class.rubric);
+    class.rows = sorted;
+    class.complete = complete;
+    write_class(out, class)
+}
+
+/// What a worker sends back: the row's index, the job, how the child ended, its seconds.
+type Ended = (usize, ChildJob, child::ChildEnd, f64);
+
+/// The children: `jobs` workers, each taking the next submission until none is left, and
+/// sending back how its child ended.
+struct Children {
+    rx: mpsc::Receiver<Ended>,
+    running: Arc<AtomicUsize>,
+    workers: Vec<std::thread::JoinHandle<()>>,
+}
+
+impl Children {
+    fn start(pending: VecDeque<Pending>, jobs: usize) -> Children {
+        let queue = Arc::new(Mutex::new(pending));
+        let (tx, rx) = mpsc::channel::<Ended>();
+        let running = Arc::new(AtomicUsize::new(0));
+        let mut workers = Vec::new();
+        for _ in 0..jobs {
+            let queue = Arc::clone(&queue);
+            let tx = tx.clone();
+            let running = Arc::clone(&running);
+            workers.push(std::thread::spawn(move || loop {
+                let next = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None);
+                let Some(p) = next else { break };
+                running.fetch_add(1, Ordering::SeqCst);
+                let start = Instant::now();
+                let end = child::run(&p.job);
+                let secs = start.elapsed().as_secs_f64();
+                running.fetch_sub(1, Ordering::SeqCst);
+                if tx.send((p.index, p.job, end, secs)).is_err() {
+                    break;
+                }
+            }));
+        }
+        Children {
+            rx,
+            running,
+            workers,
+        }
+    }
+
+    /// Fills each row as its child ends, says so (on the progress bar where there is one),
+    /// and writes the class report again; returns once every worker is done.
+    fn collect(
+        self,
+        args: &GradeArgs,
+        class: &mut Class,
+        rows: &mut [Row],
+        to_run: usize,
+        bar: Option<&indicatif::ProgressBar>,
+    ) -> Result<()> {
+        let (mut done, mut failed) = (0usize, 0usize);
         let message = |done: usize, failed: usize| {
-            let run = running.load(std::sync::atomic::Ordering::SeqCst);
+            let run = self.running.load(Ordering::SeqCst);
             format!(
                 "{run} running, {failed} failed to run, {} waiting",
                 to_run.saturating_sub(done + run)
             )
         };
-        let got = rx.recv_timeout(Duration::from_millis(500));
-        let (index, job, end, secs) = match got {
-            Ok(x) => x,
-            Err(mpsc::RecvTimeoutError::Timeout) => {
-                if let Some(b) = &bar {
+        loop {
+            let (index, job, end, secs) = match self.rx.recv_timeout(Duration::from_millis(500)) {
+                Ok(x) => x,
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if let Some(b) = bar {
+                        b.set_message(message(done, failed));
+                    }
+                    continue;
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            };
+            let row = &mut rows[index];
+            record(args, row, end, &job, secs);
+            done += 1;
+            if row.status != "graded" {
+                failed += 1;
+            }
+            let line = format!(
+                "[{done}/{to_run}] {}: {} ({secs:.1} s)",
+                row.name,
+                outcome(row)
+            );
+            match bar {
+                Some(b) => {
+                    b.println(line);
+                    b.set_position(done as u64);
                     b.set_message(message(done, failed));
                 }
-                continue;
+                None => eprintln!("{line}"),
             }
-            Err(mpsc::RecvTimeoutError::Disconnected) => break,
-        };
-        let stderr = match &end {
-            child::ChildEnd::Exited(_, _, e) | child::ChildEnd::Signal(_, e) => e.clone(),
-            _ => String::new(),
-        };
-        let row = &mut rows[index];
-        child::fill_row(row, end, &job);
-        row.seconds = secs;
-        row.timeout = args.timeout;
-        let report_rel = format!("reports/{}/index.html", row.entry);
-        if out.join(&report_rel).exists() {
-            row.report = Some(report_rel);
-            let _ = write_atomic(
-                &out.join("reports").join(&row.entry).join("stderr.txt"),
-                stderr.as_bytes(),
-            );
+            publish(&args.output, class, rows, false)?;
         }
-        done += 1;
-        if row.status != "graded" {
-            failed += 1;
+        for w in self.workers {
+            let _ = w.join();
         }
-        let line = format!(
-            "[{done}/{to_run}] {}: {} ({secs:.1} s)",
-            row.name,
-            outcome(row)
+        Ok(())
+    }
+}
+
+/// Fills `row` from how its child ended, and links the submission's report where the child
+/// wrote one, with the child's stderr kept beside it.
+fn record(args: &GradeArgs, row: &mut Row, end: child::ChildEnd, job: &ChildJob, secs: f64) {
+    let out = &args.output;
+    let stderr = match &end {
+        child::ChildEnd::Exited(_, _, e) | child::ChildEnd::Signal(_, e) => e.clone(),
+        _ => String::new(),
+    };
+    child::fill_row(row, end, job);
+    row.seconds = secs;
+    row.timeout = args.timeout;
+    let report_rel = format!("reports/{}/index.html", row.entry);
+    if out.join(&report_rel).exists() {
+        row.report = Some(report_rel);
+        let _ = write_atomic(
+            &out.join("reports").join(&row.entry).join("stderr.txt"),
+            stderr.as_bytes(),
         );
-        match &bar {
-            Some(b) => {
-                b.println(line);
-                b.set_position(done as u64);
-                b.set_message(message(done, failed));
-            }
-            None => eprintln!("{line}"),
-        }
-        publish(&mut class, &rows, false)?;
     }
-    for w in workers {
-        let _ = w.join();
-    }
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    publish(&mut class, &rows, true)?;
-    let elapsed = started.elapsed().as_secs_f64();
+}
+
+/// The class on stdout (a table, or JSON under `--json`), and on stderr how long it took and
+/// where the class report is.
+fn print_class(class: &Class, to_run: usize, elapsed: f64, args: &GradeArgs) -> Result<()> {
     if args.json {
         println!(
             "{}",
-            serde_json::to_string(&class).map_err(|e| Error::Usage(e.to_string()))?
+            serde_json::to_string(class).map_err(|e| Error::Usage(e.to_string()))?
         );
     } else {
-        print_table(&class);
+        print_table(class);
     }
     eprintln!(
         "{} graded, {} unchanged in {elapsed:.1} s{}; class report in {}",
@@ -424,9 +545,9 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
         } else {
             String::new()
         },
-        out.join("index.html").display()
+        args.output.join("index.html").display()
     );
-    Ok(true)
+    Ok(())
 }
 
 fn job_for(
