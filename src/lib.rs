@@ -5,7 +5,9 @@
 //! GPU buffers and pipelines ([`gpu`]) → frames ([`stages`]).
 
 pub mod assets;
+pub mod checks;
 pub mod error;
+pub mod files;
 pub mod glsl;
 pub mod gpu;
 pub mod grade;
