@@ -150,7 +150,15 @@ impl ShaderArgs {
     /// [`ShaderArgs::load`]; with `partial` (verify), a GLSL file that does not compile stops
     /// only the checks that need it: its error is printed, and the set records what it stops.
     fn load_for(&self, partial: bool) -> Result<(ShaderSet, String)> {
-        if let Some(dir) = &self.glsl {
+        if let Some(given) = &self.glsl {
+            // The folder given, or the one below it that holds the six files.
+            let dir = &artrender::glsl::find::locate(given)?;
+            if dir != given {
+                eprintln!(
+                    "artrender: note: the six files were found in {}",
+                    dir.display()
+                );
+            }
             let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
             // Under --strict the first error or warning stops the run, as before any GPU work.

@@ -5,6 +5,7 @@
 
 pub mod compile;
 pub mod dialect;
+pub mod find;
 pub mod kernel;
 pub mod translate;
 
@@ -199,8 +200,9 @@ impl GlslSources {
         Ok(first.map_or(&COURSE, |f| f.0))
     }
 
-    /// The six files from `dir`, in the dialect their declarations name; a missing one is an
-    /// error that names it.
+    /// The six files from `dir`, or from the one folder below it that holds them
+    /// ([`find::locate`]), in the dialect their declarations name; a missing one is an error
+    /// that names it, or says what was found instead.
     pub fn from_dir(dir: &Path) -> Result<GlslSources> {
         GlslSources::from_dir_in(dir, None)
     }
@@ -208,24 +210,10 @@ impl GlslSources {
     /// The six files from `dir`, read in `dialect` (`--dialect`), or in the dialect their
     /// declarations name where it is `None`.
     pub fn from_dir_in(dir: &Path, dialect: Option<&'static Dialect>) -> Result<GlslSources> {
-        if !dir.is_dir() {
-            return Err(Error::Shader {
-                location: dir.display().to_string(),
-                message: "not a folder (verify --glsl takes the folder holding phong.vert, phong.frag, artsy.vert, artsy.frag, outline.vert and outline.frag)".into(),
-            });
-        }
+        let dir = find::locate(dir)?;
         let mut files = Vec::new();
         for f in GlslFile::ALL {
             let path = dir.join(f.file_name());
-            if !path.is_file() {
-                return Err(Error::Shader {
-                    location: path.display().to_string(),
-                    message: format!(
-                        "missing: verify --glsl needs all six course files ({})",
-                        GlslFile::ALL.map(|f| f.file_name()).join(", ")
-                    ),
-                });
-            }
             let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
                 path: path.clone(),
                 source,

@@ -5,14 +5,10 @@
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-use super::rubric::FILES;
-
 /// The most bytes one archive may unpack to.
 pub const MAX_UNPACKED_BYTES: u64 = 64 << 20;
 /// The most entries one archive may hold.
 pub const MAX_ARCHIVE_ENTRIES: usize = 10_000;
-/// How deep below an entry the six files are looked for.
-const MAX_DEPTH: usize = 8;
 
 /// What kind of entry a submission is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,44 +75,19 @@ fn strip_suffix_ci(name: &str, lower: &str, suffix: &str) -> Option<String> {
         .then(|| name[..name.len() - suffix.len()].to_string())
 }
 
+pub use crate::glsl::find::relative;
+
 /// The folder under `root` that holds the six files, or why there is none, in one line.
-/// Hidden folders and `__MACOSX` are not searched, nor are links followed.
+/// Hidden folders and `__MACOSX` are not searched, nor are links followed
+/// ([`crate::glsl::find::search`]).
 pub fn find_shaders(root: &Path) -> Result<PathBuf, String> {
-    let mut found: Vec<(PathBuf, Vec<&str>)> = Vec::new();
-    let mut stack = vec![(root.to_path_buf(), 0usize)];
-    while let Some((dir, depth)) = stack.pop() {
-        let Ok(read) = std::fs::read_dir(&dir) else {
-            continue;
-        };
-        let mut held = Vec::new();
-        for e in read.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let Ok(t) = e.file_type() else { continue };
-            if t.is_dir() {
-                if depth < MAX_DEPTH && !name.starts_with('.') && name != "__MACOSX" {
-                    stack.push((e.path(), depth + 1));
-                }
-            } else if t.is_file() {
-                if let Some(f) = FILES.iter().find(|f| **f == name) {
-                    held.push(*f);
-                }
-            }
-        }
-        if !held.is_empty() {
-            held.sort_by_key(|f| FILES.iter().position(|g| g == f));
-            found.push((dir, held));
-        }
-    }
+    let files = crate::glsl::find::file_names();
+    let found = crate::glsl::find::search(root);
     let rel = |p: &Path| relative(root, p);
-    let complete: Vec<&PathBuf> = found
-        .iter()
-        .filter(|(_, h)| h.len() == FILES.len())
-        .map(|(p, _)| p)
-        .collect();
-    match complete.len() {
-        1 => return Ok(complete[0].clone()),
-        0 => {}
-        _ => {
+    match found.complete().as_slice() {
+        [one] => return Ok(one.to_path_buf()),
+        [] => {}
+        complete => {
             let mut names: Vec<String> = complete.iter().map(|p| rel(p)).collect();
             names.sort();
             return Err(format!(
@@ -126,15 +97,13 @@ pub fn find_shaders(root: &Path) -> Result<PathBuf, String> {
             ));
         }
     }
-    if found.is_empty() {
+    let Some((dir, held)) = found.fullest() else {
         return Err(format!(
             "none of the six files ({}) is in it",
-            FILES.join(", ")
+            files.join(", ")
         ));
-    }
-    found.sort_by(|a, b| b.1.len().cmp(&a.1.len()).then(a.0.cmp(&b.0)));
-    let (dir, held) = &found[0];
-    let missing: Vec<&str> = FILES
+    };
+    let missing: Vec<&str> = files
         .iter()
         .filter(|f| !held.contains(f))
         .copied()
@@ -145,15 +114,6 @@ pub fn find_shaders(root: &Path) -> Result<PathBuf, String> {
         held.join(", "),
         missing.join(", ")
     ))
-}
-
-/// `path` relative to `root`, `.` for the root itself.
-pub fn relative(root: &Path, path: &Path) -> String {
-    match path.strip_prefix(root) {
-        Ok(p) if p.as_os_str().is_empty() => ".".into(),
-        Ok(p) => p.display().to_string(),
-        Err(_) => path.display().to_string(),
-    }
 }
 
 /// Unpacks `archive` into `dest` (which must not exist yet: it is made under a temporary name

@@ -1,0 +1,153 @@
+//! `verify --glsl DIR` where DIR is not the folder holding the six files: the folder above
+//! them is searched as `grade` searches a submission, and where no folder holds them, one line
+//! says what was found instead and what the course names it (exit 2).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::cli::{artrender, edit_file, temp_dir};
+
+/// Exports the GLSL solution into `dir`.
+fn export_glsl(dir: &Path) {
+    let out = artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// `verify --glsl dir --strict`'s stderr, which must exit 2. `--strict` stops at the first
+/// error before any GPU work, so a broken file ends the run there.
+fn refused(dir: &Path) -> String {
+    let report = temp_dir("folders-report");
+    let out = artrender(&[
+        "verify",
+        "--glsl",
+        dir.to_str().unwrap(),
+        "--strict",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    stderr
+}
+
+/// The only line of `stderr`.
+fn one_line(stderr: &str) -> &str {
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{stderr}");
+    lines[0]
+}
+
+#[test]
+fn the_folder_above_the_six_files_is_searched_and_named() {
+    let root = temp_dir("folders-above");
+    let shaders: PathBuf = root.join("assignment5").join("shaders");
+    export_glsl(&shaders);
+    // A slip in phong.frag stops the run before any GPU work and shows which files were read.
+    edit_file(
+        &shaders,
+        "phong.frag",
+        "uniform float s;",
+        "uniform float s",
+    );
+    let stderr = refused(&root);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!(
+            "artrender: note: the six files were found in {}",
+            shaders.display()
+        ),
+        "{stderr}"
+    );
+    assert!(
+        lines[1].starts_with(&format!("artrender: {}/phong.frag:12:", shaders.display())),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_name_in_other_letter_case_is_named_with_the_courses() {
+    let dir = temp_dir("folders-case").join("glsl");
+    export_glsl(&dir);
+    std::fs::rename(dir.join("phong.vert"), dir.join("Phong.vert")).unwrap();
+    assert_eq!(
+        one_line(&refused(&dir)),
+        format!(
+            "artrender: {}: found Phong.vert; the course names it phong.vert (names are case-sensitive)",
+            dir.display()
+        )
+    );
+}
+
+#[test]
+fn glsl_files_named_glsl_are_told_the_courses_endings() {
+    let dir = temp_dir("folders-glsl").join("glsl");
+    export_glsl(&dir);
+    std::fs::rename(dir.join("phong.frag"), dir.join("phong.glsl")).unwrap();
+    assert_eq!(
+        one_line(&refused(&dir)),
+        format!(
+            "artrender: {}: found phong.glsl; the course's files end in .vert and .frag (phong.vert, phong.frag, artsy.vert, artsy.frag, outline.vert and outline.frag)",
+            dir.display()
+        )
+    );
+    // All six so named: each counted.
+    for name in [
+        "phong.vert",
+        "artsy.vert",
+        "artsy.frag",
+        "outline.vert",
+        "outline.frag",
+    ] {
+        std::fs::rename(dir.join(name), dir.join(format!("{name}.glsl"))).unwrap();
+    }
+    assert!(one_line(&refused(&dir)).contains(
+        ": found artsy.frag.glsl and 5 more .glsl files; the course's files end in .vert and .frag"
+    ),);
+}
+
+#[test]
+fn a_wgsl_folder_is_pointed_to_shader() {
+    let dir = temp_dir("folders-wgsl").join("wgsl");
+    let out = artrender(&["shaders", "export", dir.to_str().unwrap()]);
+    assert!(out.status.success());
+    let d = dir.display();
+    assert_eq!(
+        one_line(&refused(&dir)),
+        format!("artrender: {d} holds WGSL files (artsy.wgsl ...): `--shader {d}` takes those")
+    );
+}
+
+#[test]
+fn two_folders_holding_the_six_files_are_both_named() {
+    let root = temp_dir("folders-two");
+    export_glsl(&root.join("first"));
+    export_glsl(&root.join("second").join("shaders"));
+    assert_eq!(
+        one_line(&refused(&root)),
+        format!(
+            "artrender: {}: 2 folders hold the six files: first and second/shaders; give verify --glsl one of them",
+            root.display()
+        )
+    );
+}
+
+#[test]
+fn a_file_missing_below_is_named_where_the_others_are() {
+    let root = temp_dir("folders-missing");
+    let shaders = root.join("shaders");
+    export_glsl(&shaders);
+    std::fs::remove_file(shaders.join("artsy.frag")).unwrap();
+    assert_eq!(
+        one_line(&refused(&root)),
+        format!(
+            "artrender: {}/artsy.frag: missing: verify --glsl needs all six course files (phong.vert, phong.frag, artsy.vert, artsy.frag, outline.vert, outline.frag)",
+            shaders.display()
+        )
+    );
+}
