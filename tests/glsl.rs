@@ -163,6 +163,16 @@ fn refused(dir: &std::path::Path) -> String {
 
 /// [`refused`], with `extra` arguments.
 fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
+    let stderr = refused_stderr(dir, extra);
+    // One line for each file that does not compile (where every check is stopped, each of
+    // them is named at once); the first is the test's.
+    let ours = ours(&stderr);
+    assert!(!ours.is_empty(), "{stderr}");
+    ours[0].to_string()
+}
+
+/// The whole stderr of `verify --glsl` on `dir` with `extra` arguments, which must exit 2.
+fn refused_stderr(dir: &std::path::Path, extra: &[&str]) -> String {
     let report = temp_dir("refused-report");
     let mut args = vec![
         "verify",
@@ -175,11 +185,7 @@ fn refused_with(dir: &std::path::Path, extra: &[&str]) -> String {
     let out = artrender(&args);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    // One line for each file that does not compile (where every check is stopped, each of
-    // them is named at once); the first is the test's.
-    let ours = ours(&stderr);
-    assert!(!ours.is_empty(), "{stderr}");
-    ours[0].to_string()
+    stderr
 }
 
 /// artrender's own lines of stderr (those it prints as messages, not progress).
@@ -256,6 +262,198 @@ fn a_missing_file_is_named() {
     assert!(
         stderr.contains("outline.vert: missing: verify --glsl needs all six course files"),
         "{stderr}"
+    );
+}
+
+/// Rust's notation of naga's types and operators, which no message shows a student.
+const RUST_NOTATION: [&str; 8] = [
+    "Vector {", "Matrix {", "Scalar", "Quad", "size:", "f32", "Some(", "Multiply",
+];
+
+/// `file` of the exported solution with `from` replaced by `to` is refused with exactly
+/// `FILE:LINE:COLUMN: words`, at the one place `at` is in the file; with `extra` arguments
+/// (`--strict` stops before any GPU work, where the message is the same). Nothing of Rust's
+/// notation of naga's types is anywhere in stderr.
+fn refused_at(
+    name: &str,
+    file: &str,
+    (from, to): (&str, &str),
+    at: &str,
+    words: &str,
+    extra: &[&str],
+) {
+    let dir = planted(name, file, from, to);
+    let src = std::fs::read_to_string(dir.join(file)).unwrap();
+    assert_eq!(src.matches(at).count(), 1, "{at:?} is not in {file} once");
+    let (line, text) = src
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains(at))
+        .unwrap();
+    let column = text.find(at).unwrap() + 1;
+    let stderr = refused_stderr(&dir, extra);
+    let d = dir.display();
+    assert_eq!(
+        ours(&stderr)[0],
+        format!("artrender: {d}/{file}:{}:{column}: {words}", line + 1),
+        "{stderr}"
+    );
+    for rust in RUST_NOTATION {
+        assert!(!stderr.contains(rust), "{rust:?} in {stderr}");
+    }
+}
+
+/// The `;` ending `statement` in `file` removed is refused at the column just past the line's
+/// last token, `last`, naming the line.
+fn missing_semicolon(name: &str, file: &str, statement: &str, last: &str, extra: &[&str]) {
+    let text = statement.strip_suffix(';').unwrap();
+    let dir = planted(name, file, statement, text);
+    let src = std::fs::read_to_string(dir.join(file)).unwrap();
+    let (line, full) = src
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains(text))
+        .unwrap();
+    let (line, column) = (line + 1, full.len() + 1);
+    let d = dir.display();
+    assert_eq!(
+        refused_with(&dir, extra),
+        format!("artrender: {d}/{file}:{line}:{column}: expected `;` at the end of line {line} (after `{last}`)")
+    );
+}
+
+#[test]
+fn a_type_mismatch_names_its_statement_and_glsl_types() {
+    refused_at(
+        "glsl-type-mismatch",
+        "phong.frag",
+        ("vec3 c = ka.rgb * Ia.rgb", "vec3 c = ka * Ia.rgb"),
+        "ka * Ia.rgb",
+        "type mismatch: `vec4 * vec3` (GL refuses this too)",
+        &[],
+    );
+}
+
+#[test]
+fn a_missing_semicolon_is_placed_at_the_end_of_its_line() {
+    // naga finds it at the next line's first token; the student is told where it goes.
+    missing_semicolon(
+        "glsl-semicolon",
+        "phong.frag",
+        "vec3 v = normalize(-position_in_eye_space);",
+        ")",
+        &[],
+    );
+}
+
+#[test]
+fn a_missing_semicolon_after_a_name_names_that_name() {
+    missing_semicolon(
+        "glsl-semicolon-name",
+        "outline.vert",
+        "vec3 e = -position_in_eye_space;",
+        "position_in_eye_space",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_matrix_times_a_vector_of_another_size_names_both_types() {
+    refused_at(
+        "glsl-matrix-vector",
+        "outline.vert",
+        (
+            "(normal_matrix * vec4(left_normal, 0.0)).xyz",
+            "(normal_matrix * left_normal).xyz",
+        ),
+        "normal_matrix * left_normal",
+        "type mismatch: `mat4 * vec3` (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_matrix_times_a_matrix_of_another_size_names_both_types() {
+    // naga's front end refuses this one itself, with its own message.
+    refused_at(
+        "glsl-matrix-matrix",
+        "outline.vert",
+        (
+            "gl_Position = proj_matrix * (model_view_matrix * vec4(displaced, 1.0));",
+            "gl_Position = (mat3(proj_matrix) * model_view_matrix) * vec4(displaced, 1.0);",
+        ),
+        "mat3(proj_matrix) * model_view_matrix",
+        "type mismatch: `mat3 * mat4` (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_value_of_the_wrong_type_assigned_names_both_types() {
+    refused_at(
+        "glsl-store-type",
+        "phong.frag",
+        ("color = vec4(c, 1.0);", "color = c;"),
+        "c;",
+        "type mismatch: a vec3 is assigned to a vec4 (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_condition_that_is_not_a_bool_names_its_type() {
+    refused_at(
+        "glsl-condition",
+        "outline.vert",
+        ("vec3 displaced = silhouette ?", "vec3 displaced = e ?"),
+        "e ?",
+        "the condition is a vec3, not a bool (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_logical_operator_on_a_float_names_its_type() {
+    refused_at(
+        "glsl-logical",
+        "outline.vert",
+        (
+            "bool silhouette = (dot(left, e) > 0.0) != (dot(right, e) > 0.0);",
+            "bool silhouette = dot(left, e) && (dot(right, e) > 0.0);",
+        ),
+        "dot(left, e) &&",
+        "`&&` does not take a float (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_unary_operator_on_a_vector_names_its_type() {
+    refused_at(
+        "glsl-unary",
+        "outline.vert",
+        (
+            "vec3 e = -position_in_eye_space;",
+            "vec3 e = !position_in_eye_space;",
+        ),
+        "!position_in_eye_space",
+        "`!` does not take a vec3 (GL refuses this too)",
+        &["--strict"],
+    );
+}
+
+#[test]
+fn a_value_returned_from_main_names_its_type() {
+    refused_at(
+        "glsl-return",
+        "phong.frag",
+        (
+            "color = vec4(c, 1.0);",
+            "color = vec4(c, 1.0);\n    return 1.0;",
+        ),
+        "1.0;",
+        "`return` of a float from a function whose type is void (GL refuses this too)",
+        &["--strict"],
     );
 }
 

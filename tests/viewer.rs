@@ -483,9 +483,10 @@ fn check_glsl_reload(backend: BackendChoice) {
     );
     assert_toon(&s.image("toon.png"), "the GLSL solution");
     let line = artsy.lines().position(|l| l.contains(body)).unwrap() + 1;
-    // naga notices the missing semicolon at the closing brace on the next line.
+    // naga notices the missing semicolon at the closing brace on the next line; the message
+    // places it at the end of its own line.
     assert!(
-        s.stderr.contains(&format!("artsy.frag:{}:", line + 1)),
+        s.stderr.contains(&format!("artsy.frag:{line}:")),
         "the broken artsy.frag not reported at its line {line}:\n{}",
         s.stderr
     );

@@ -3,8 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::glsl::dialect::{Dialect, Kind};
-use crate::glsl::translate::{translate, Link, Mode, Stage, Translated};
-use crate::glsl::{GlslFile, GlslSources};
+use crate::glsl::translate::lex::{position, strip_comments};
+use crate::glsl::translate::{translate, Link, Mode, Stage, TranslateError, Translated};
+use crate::glsl::{types, GlslFile, GlslSources};
 use crate::gpu::shaders::error_chain;
 
 /// A compiled stage: the naga module (entry point `main`) and, for a vertex stage, its outputs
@@ -27,8 +28,119 @@ fn locate(origin: &str, t: &Translated, loc: Option<naga::SourceLocation>) -> St
     }
 }
 
+/// The most specific place of a validation error: naga lists the function first and the
+/// statement or expression inside it after, so the last span it gives. An expression that
+/// starts with a swizzle or field (naga's span of `ka.rgb * x` starts at `.rgb`) is taken
+/// from the start of the name before it.
+///
+/// Where naga gives only the function's span, an operator whose operand types do not match is
+/// placed from its operands' spans.
+fn innermost(
+    e: &naga::WithSpan<naga::valid::ValidationError>,
+    module: &naga::Module,
+    text: &str,
+) -> Option<naga::SourceLocation> {
+    use naga::valid::{ExpressionError as X, FunctionError as F};
+    let mut ranges: Vec<_> = e.spans().filter_map(|(span, _)| span.to_range()).collect();
+    if ranges.len() == 1 {
+        if let Some((
+            function,
+            F::Expression {
+                source:
+                    X::InvalidBinaryOperandTypes {
+                        lhs_expr, rhs_expr, ..
+                    },
+                ..
+            },
+        )) = function_of(module, e.as_inner())
+        {
+            let (l, r) = (
+                function.expressions.get_span(*lhs_expr).to_range(),
+                function.expressions.get_span(*rhs_expr).to_range(),
+            );
+            if let (Some(l), Some(r)) = (l, r) {
+                ranges.push(l.start.min(r.start)..l.end.max(r.end));
+            }
+        }
+    }
+    let range = ranges.pop()?;
+    let b = text.as_bytes();
+    let mut start = range.start.min(b.len());
+    if b.get(start) == Some(&b'.') {
+        while start > 0 && (b[start - 1].is_ascii_alphanumeric() || b[start - 1] == b'_') {
+            start -= 1;
+        }
+    }
+    Some(naga::Span::new(start as u32, range.end as u32).location(text))
+}
+
+/// A missing `;` where naga finds the next statement's first token: placed just past the last
+/// token before it, on that token's line, where that is an earlier line (naga reports it at
+/// the start of the next line).
+fn missing_semicolon(
+    kind: &naga::front::glsl::ErrorKind,
+    t: &Translated,
+    at: naga::SourceLocation,
+) -> Option<TranslateError> {
+    use naga::front::glsl::{ErrorKind as K, ExpectedToken, TokenValue};
+    let K::InvalidToken(_, expected) = kind else {
+        return None;
+    };
+    if !expected.contains(&ExpectedToken::Token(TokenValue::Semicolon)) {
+        return None;
+    }
+    let code = strip_comments(&t.text);
+    let (start, end) = previous_token(&code, at.offset as usize)?;
+    let (line, column) = position(&code, end);
+    if line >= at.line_number {
+        return None;
+    }
+    let line = t.original_line(line)?;
+    Some(TranslateError {
+        line,
+        column,
+        message: format!(
+            "expected `;` at the end of line {line} (after `{}`)",
+            &code[start..end]
+        ),
+    })
+}
+
+/// The byte range of the last token before `offset` in `code` (comments blanked), preprocessor
+/// lines skipped.
+fn previous_token(code: &str, offset: usize) -> Option<(usize, usize)> {
+    let b = code.as_bytes();
+    let mut end = offset.min(b.len());
+    loop {
+        while end > 0 && b[end - 1].is_ascii_whitespace() {
+            end -= 1;
+        }
+        if end == 0 {
+            return None;
+        }
+        let line_start = code[..end].rfind('\n').map_or(0, |n| n + 1);
+        if code[line_start..end].trim_start().starts_with('#') {
+            end = line_start;
+            continue;
+        }
+        break;
+    }
+    let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_' || c == b'.';
+    let mut start = end - 1;
+    if word(b[start]) {
+        while start > 0 && word(b[start - 1]) {
+            start -= 1;
+        }
+    } else {
+        while !code.is_char_boundary(start) {
+            start -= 1;
+        }
+    }
+    Some((start, end))
+}
+
 /// naga's message in words about the student's code: no Rust names of tokens or errors.
-fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect) -> String {
+fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect, span_text: &str) -> String {
     use naga::front::glsl::{ErrorKind as K, ExpectedToken};
     match kind {
         K::UnknownVariable(name) => match dialect.slot(name).map(|s| s.kind) {
@@ -67,28 +179,295 @@ fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect) -> String {
                 Some(name) if BUILTINS.contains(&name) => {
                     format!("no overload of `{name}` takes these arguments")
                 }
-                _ => message.to_string(),
+                _ => semantic_words(message, span_text),
             }
         }
-        other => other.to_string(),
+        other => types::in_glsl_names(&other.to_string()),
     }
 }
 
-/// A validation error in words about the student's code: no handles of naga's IR.
-fn validation_words(e: &naga::valid::ValidationError) -> String {
-    use naga::valid::{FunctionError as F, ValidationError as V};
-    if let V::Function { source, .. } = e {
-        match source {
-            F::InvalidStoreTypes { .. } => {
-                return "the value assigned is not of the type of what it is assigned to (GL refuses this too)".into()
-            }
-            F::InvalidStorePointer(_) => {
-                return "this cannot be assigned to: uniforms and inputs are read-only (GL refuses this too)".into()
+/// The one binary operator outside parentheses in an expression's text (`m * q`), if there is
+/// exactly one.
+fn single_operator(text: &str) -> Option<&'static str> {
+    const OPERATORS: [&str; 10] = ["*", "/", "+", "-", "%", "<", ">", "==", "!=", "&&"];
+    let mut depth = 0i32;
+    let mut found = None;
+    let b = text.as_bytes();
+    for (i, &c) in b.iter().enumerate() {
+        match c {
+            b'(' | b'[' => depth += 1,
+            b')' | b']' => depth -= 1,
+            _ if depth == 0 && i > 0 => {
+                let two = text.get(i..i + 2).unwrap_or("");
+                let one = text.get(i..i + 1).unwrap_or("");
+                let op = OPERATORS
+                    .iter()
+                    .find(|o| **o == two)
+                    .or_else(|| OPERATORS.iter().find(|o| **o == one));
+                if let Some(op) = op {
+                    if found.is_some_and(|f| f != *op) {
+                        return None;
+                    }
+                    found = Some(*op);
+                }
             }
             _ => {}
         }
     }
-    // Otherwise naga's own chain, with the IR's handles (`[12]`) and function wrapper taken out.
+    found
+}
+
+/// naga's front end's semantic messages that show Rust `Debug` text, in words; every other
+/// one with its types in GLSL's names.
+fn semantic_words(message: &str, span_text: &str) -> String {
+    let message = types::in_glsl_names(message);
+    if let Some(operands) = message.strip_prefix("Cannot apply operation to ") {
+        if let Some((l, r)) = operands.split_once(" and ") {
+            return match single_operator(span_text) {
+                Some(op) => format!("type mismatch: `{l} {op} {r}` (GL refuses this too)"),
+                None => format!("type mismatch: a {l} and a {r} (GL refuses this too)"),
+            };
+        }
+    }
+    if let Some(error) = message.strip_prefix("Can't resolve type: ") {
+        // `IncompatibleOperands("LogicalAnd(float, _)")` or `...("vec3 * vec4")`.
+        if let Some(inner) = error
+            .strip_prefix("IncompatibleOperands(\"")
+            .and_then(|e| e.strip_suffix("\")"))
+        {
+            if let Some((op, args)) = inner.split_once('(') {
+                let args: Vec<&str> = args
+                    .trim_end_matches(')')
+                    .split(", ")
+                    .filter(|a| *a != "_")
+                    .collect();
+                if let Some(symbol) = operator_symbol(op) {
+                    return format!(
+                        "`{symbol}` does not take a {} (GL refuses this too)",
+                        args.join(" and a ")
+                    );
+                }
+            }
+            return format!(
+                "`{inner}`: these operand types do not go together (GL refuses this too)"
+            );
+        }
+        return format!(
+            "the type of this expression cannot be worked out: {}",
+            words(error)
+        );
+    }
+    message
+}
+
+/// The function a validation error is in.
+fn function_of<'m>(
+    module: &'m naga::Module,
+    e: &'m naga::valid::ValidationError,
+) -> Option<(&'m naga::Function, &'m naga::valid::FunctionError)> {
+    use naga::valid::{EntryPointError, ValidationError as V};
+    match e {
+        V::Function { handle, source, .. } => module
+            .functions
+            .iter()
+            .find(|(h, _)| h == handle)
+            .map(|(_, f)| (f, source)),
+        V::EntryPoint {
+            name,
+            source: EntryPointError::Function(source),
+            ..
+        } => module
+            .entry_points
+            .iter()
+            .find(|ep| ep.name == *name)
+            .map(|ep| (&ep.function, source)),
+        _ => None,
+    }
+}
+
+/// GLSL's name of the type of `expression` in `function`.
+fn type_of(
+    module: &naga::Module,
+    function: &naga::Function,
+    expression: naga::Handle<naga::Expression>,
+) -> Option<String> {
+    let ctx = naga::proc::ResolveContext::with_locals(
+        module,
+        &function.local_variables,
+        &function.arguments,
+    );
+    let mut typifier = naga::front::Typifier::new();
+    typifier
+        .grow(expression, &function.expressions, &ctx)
+        .ok()?;
+    Some(types::glsl_name(
+        typifier.get(expression, &module.types),
+        &module.types,
+    ))
+}
+
+/// A binary operator as GLSL writes it.
+fn binary_symbol(op: naga::BinaryOperator) -> &'static str {
+    use naga::BinaryOperator as B;
+    match op {
+        B::Add => "+",
+        B::Subtract => "-",
+        B::Multiply => "*",
+        B::Divide => "/",
+        B::Modulo => "%",
+        B::Equal => "==",
+        B::NotEqual => "!=",
+        B::Less => "<",
+        B::LessEqual => "<=",
+        B::Greater => ">",
+        B::GreaterEqual => ">=",
+        B::And => "&",
+        B::ExclusiveOr => "^",
+        B::InclusiveOr => "|",
+        B::LogicalAnd => "&&",
+        B::LogicalOr => "||",
+        B::ShiftLeft => "<<",
+        B::ShiftRight => ">>",
+    }
+}
+
+/// An operator's name in naga's `Debug` (`Multiply`, `LogicalNot`) as GLSL writes it.
+fn operator_symbol(name: &str) -> Option<&'static str> {
+    use naga::BinaryOperator as B;
+    let binary = [
+        B::Add,
+        B::Subtract,
+        B::Multiply,
+        B::Divide,
+        B::Modulo,
+        B::Equal,
+        B::NotEqual,
+        B::Less,
+        B::LessEqual,
+        B::Greater,
+        B::GreaterEqual,
+        B::And,
+        B::ExclusiveOr,
+        B::InclusiveOr,
+        B::LogicalAnd,
+        B::LogicalOr,
+        B::ShiftLeft,
+        B::ShiftRight,
+    ];
+    binary
+        .into_iter()
+        .find(|op| format!("{op:?}") == name)
+        .map(binary_symbol)
+        .or(match name {
+            "Negate" => Some("-"),
+            "LogicalNot" => Some("!"),
+            "BitwiseNot" => Some("~"),
+            _ => None,
+        })
+}
+
+/// A validation error in words about the student's code, types in GLSL's names: no handles
+/// of naga's IR, no Rust `Debug` text.
+fn validation_words(e: &naga::valid::ValidationError, module: &naga::Module) -> String {
+    use naga::valid::{CallError, ExpressionError as X, FunctionError as F};
+    if let Some((function, source)) = function_of(module, e) {
+        let ty = |h| type_of(module, function, h).unwrap_or_else(|| "a value".into());
+        match source {
+            F::InvalidStoreTypes { pointer, value } => {
+                return format!(
+                    "type mismatch: a {} is assigned to a {} (GL refuses this too)",
+                    ty(*value),
+                    ty(*pointer)
+                )
+            }
+            F::InvalidStorePointer(_) => {
+                return "this cannot be assigned to: uniforms and inputs are read-only (GL refuses this too)".into()
+            }
+            F::Expression {
+                source:
+                    X::InvalidBinaryOperandTypes {
+                        op,
+                        lhs_type,
+                        rhs_type,
+                        ..
+                    },
+                ..
+            } => {
+                let (l, r) = (
+                    types::glsl_name(lhs_type, &module.types),
+                    types::glsl_name(rhs_type, &module.types),
+                );
+                return format!(
+                    "type mismatch: `{l} {} {r}` (GL refuses this too)",
+                    binary_symbol(*op)
+                );
+            }
+            F::Expression {
+                source: X::InvalidUnaryOperandType(op, operand),
+                ..
+            } => {
+                let symbol = operator_symbol(&format!("{op:?}")).unwrap_or("the operator");
+                return format!(
+                    "`{symbol}` does not take a {} (GL refuses this too)",
+                    ty(*operand)
+                );
+            }
+            F::Expression {
+                source: X::SelectValuesTypeMismatch { accept, reject },
+                ..
+            } => {
+                return format!(
+                    "the two values of `?:` differ in type: a {} and a {} (GL refuses this too)",
+                    types::glsl_name(accept, &module.types),
+                    types::glsl_name(reject, &module.types)
+                )
+            }
+            F::InvalidIfType(condition) => {
+                return format!(
+                    "the condition is a {}, not a bool (GL refuses this too)",
+                    ty(*condition)
+                )
+            }
+            F::InvalidReturnType {
+                expression,
+                expected_ty,
+            } => {
+                let expected = expected_ty.map_or_else(
+                    || "void".to_string(),
+                    |t| types::glsl_name(&module.types[t].inner, &module.types),
+                );
+                return match expression {
+                    Some(value) => format!(
+                        "`return` of a {} from a function whose type is {expected} (GL refuses this too)",
+                        ty(*value)
+                    ),
+                    None => format!(
+                        "`return` without a value from a function whose type is {expected} (GL refuses this too)"
+                    ),
+                };
+            }
+            F::InvalidCall {
+                function: called,
+                error:
+                    CallError::ArgumentType {
+                        index,
+                        required,
+                        seen_expression,
+                    },
+            } => {
+                let name = module.functions[*called].name.as_deref().unwrap_or("the function");
+                return format!(
+                    "argument {} of `{name}` is a {}, but `{name}` takes a {} (GL refuses this too)",
+                    index + 1,
+                    ty(*seen_expression),
+                    types::glsl_name(&module.types[*required].inner, &module.types)
+                );
+            }
+            _ => {}
+        }
+    }
+    // Otherwise naga's own chain, with the IR's handles (`[12]`) and function wrapper taken
+    // out, and types in GLSL's names.
     let chain = error_chain(e);
     let mut out = String::with_capacity(chain.len());
     let mut rest = chain.as_str();
@@ -106,10 +485,11 @@ fn validation_words(e: &naga::valid::ValidationError) -> String {
         }
     }
     out.push_str(rest);
-    match out.split_once(" is invalid: ") {
+    let out = match out.split_once(" is invalid: ") {
         Some((head, tail)) if head.starts_with("Function") => tail.to_string(),
         _ => out,
-    }
+    };
+    types::in_glsl_names(&out)
 }
 
 /// GLSL's built-in functions that students call: naga says "Unknown function" for a call of one
@@ -159,7 +539,10 @@ fn token(t: &naga::front::glsl::TokenValue) -> String {
     let text = match t {
         T::Identifier(name) => return format!("`{name}`"),
         T::FloatConstant(_) | T::IntConstant(_) | T::BoolConstant(_) => return "a number".into(),
-        T::TypeName(_) => return "a type name".into(),
+        T::TypeName(ty) => {
+            return types::plain_name(&ty.inner)
+                .map_or_else(|| "a type name".into(), |name| format!("`{name}`"))
+        }
         T::Semicolon => ";",
         T::Comma => ",",
         T::Colon => ":",
@@ -233,12 +616,29 @@ pub fn compile_stage(
     let module = naga::front::glsl::Frontend::default()
         .parse(&naga::front::glsl::Options::from(stage), &t.text)
         .map_err(|errors| {
-            let first = errors.errors.first();
+            let Some(first) = errors.errors.first() else {
+                return Error::Shader {
+                    location: origin.clone(),
+                    message: "does not compile".into(),
+                };
+            };
+            let location = first.location(&t.text);
+            if let Some(missing) = location.and_then(|l| missing_semicolon(&first.kind, &t, l)) {
+                return Error::Shader {
+                    location: format!("{origin}:{}:{}", missing.line, missing.column),
+                    message: missing.message,
+                };
+            }
             Error::Shader {
-                location: locate(&origin, &t, first.and_then(|e| e.location(&t.text))),
-                message: first.map_or_else(
-                    || "does not compile".into(),
-                    |e| describe(&e.kind, sources.dialect()),
+                location: locate(&origin, &t, location),
+                message: describe(
+                    &first.kind,
+                    sources.dialect(),
+                    first
+                        .meta
+                        .to_range()
+                        .and_then(|r| t.text.get(r))
+                        .unwrap_or(""),
                 ),
             }
         })?;
@@ -247,17 +647,9 @@ pub fn compile_stage(
         naga::valid::Capabilities::all(),
     )
     .validate(&module)
-    .map_err(|e| {
-        // The most specific span: the statement or expression, not the function around it.
-        let span = e
-            .spans()
-            .filter_map(|(span, _)| span.to_range().map(|r| (r.len(), *span)))
-            .min_by_key(|(len, _)| *len)
-            .map(|(_, span)| span.location(&t.text));
-        Error::Shader {
-            location: locate(&origin, &t, span),
-            message: validation_words(e.as_inner()),
-        }
+    .map_err(|e| Error::Shader {
+        location: locate(&origin, &t, innermost(&e, &module, &t.text)),
+        message: validation_words(e.as_inner(), &module),
     })?;
     Ok(CompiledStage {
         module,

@@ -8,6 +8,7 @@ pub mod dialect;
 pub mod find;
 pub mod kernel;
 pub mod translate;
+pub mod types;
 
 use std::collections::BTreeSet;
 use std::fmt;

@@ -235,7 +235,7 @@ pub const FIXTURES: &[Fixture] = &[
     Fixture {
         name: "type-mismatch",
         edits: &[Replace("phong.frag", "    color = vec4(c, 1.0);", "    color = c;")],
-        verdict: Refused("phong.frag:27:13: the value assigned is not of the type of what it is assigned to (GL refuses this too)"),
+        verdict: Refused("phong.frag:27:13: type mismatch: a vec3 is assigned to a vec4 (GL refuses this too)"),
     },
     Fixture {
         name: "no-overload",
