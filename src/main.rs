@@ -127,7 +127,8 @@ struct ShaderArgs {
     #[arg(long, conflicts_with = "glsl")]
     shader: Option<PathBuf>,
     /// The course's own GLSL shaders: a folder holding phong.vert, phong.frag, artsy.vert,
-    /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
+    /// artsy.frag, outline.vert and outline.frag, in the course's dialect, or a folder above
+    /// it (the one folder below that holds the six is read, as `grade` finds them).
     #[arg(long, value_name = "DIR")]
     glsl: Option<PathBuf>,
     /// With `--glsl`: read the files in this naming (course, course-2018) instead of the one
