@@ -129,7 +129,8 @@ struct ShaderArgs {
     #[arg(long, alias = "shaders", value_name = "PATH", conflicts_with = "glsl")]
     shader: Option<PathBuf>,
     /// The course's own GLSL shaders: a folder holding phong.vert, phong.frag, artsy.vert,
-    /// artsy.frag, outline.vert and outline.frag, in the course's dialect.
+    /// artsy.frag, outline.vert and outline.frag, in the course's dialect, or a folder above
+    /// it (the one folder below that holds the six is read, as `grade` finds them).
     #[arg(long, value_name = "DIR")]
     glsl: Option<PathBuf>,
     /// With `--glsl`: read the files in this naming (course, course-2018) instead of the one
@@ -152,7 +153,15 @@ impl ShaderArgs {
     /// [`ShaderArgs::load`]; with `partial` (verify), a GLSL file that does not compile stops
     /// only the checks that need it: its error is printed, and the set records what it stops.
     fn load_for(&self, partial: bool) -> Result<(ShaderSet, String)> {
-        if let Some(dir) = &self.glsl {
+        if let Some(given) = &self.glsl {
+            // The folder given, or the one below it that holds the six files.
+            let dir = &artrender::glsl::find::locate(given)?;
+            if dir != given {
+                eprintln!(
+                    "artrender: note: the six files were found in {}",
+                    dir.display()
+                );
+            }
             let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
             // Under --strict the first error or warning stops the run, as before any GPU work.
