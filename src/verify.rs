@@ -373,9 +373,13 @@ fn diagnose(
         found.push(diagnose_outline(capture, models, opts.seed, outline)?);
     }
     if !models.is_empty() {
-        let right = [0, 1].map(|k| found[k].verdict == "pass");
+        let fragment_wrong = [0, 1].map(|k| (found[k].verdict != "pass").then_some(fragments[k]));
         found.extend(diagnose_surface(
-            renderer, models, opts.seed, surface, right,
+            renderer,
+            models,
+            opts.seed,
+            surface,
+            fragment_wrong,
         )?);
     }
     // The course's scene with each failing file, beside the reference's picture: the stage of

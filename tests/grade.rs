@@ -435,6 +435,30 @@ fn grade_a_class() {
     assert!(summary.contains("half-vector-from-one (1)"), "{summary}");
     let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
     assert_eq!(csv.lines().count(), 13, "{csv}");
+    // For spreadsheets: a byte order mark, short headers with the rubric's wording in a
+    // legend, and the reason beside every item not awarded.
+    let csv = csv
+        .strip_prefix('\u{feff}')
+        .expect("a UTF-8 byte order mark");
+    let header = csv_fields(csv.lines().next().unwrap());
+    assert!(header.iter().all(|h| h.len() <= 16), "{header:?}");
+    let legend = std::fs::read_to_string(out.join("grades-legend.csv")).unwrap();
+    assert!(
+        legend.contains("item 1,3,phong.frag has been modified in some way"),
+        "{legend}"
+    );
+    for line in csv.lines().skip(1) {
+        let fields = csv_fields(line);
+        assert_eq!(fields.len(), header.len(), "{line}");
+        for (k, h) in header.iter().enumerate() {
+            if h.starts_with("item ") && !h.ends_with("why") && fields[k] == "0" {
+                assert!(
+                    fields.get(k + 1).is_some_and(|why| !why.is_empty()),
+                    "{h} not awarded without a reason: {line}"
+                );
+            }
+        }
+    }
     assert!(
         csv.lines()
             .nth(1)
@@ -535,4 +559,23 @@ fn bad_options_are_one_line_and_exit_2() {
     }
     assert!(!class.join("grades").exists());
     assert_eq!(std::fs::read_dir(&class).unwrap().count(), 1);
+}
+
+/// The fields of one CSV line (RFC 4180 quoting).
+fn csv_fields(line: &str) -> Vec<String> {
+    let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                field.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(std::mem::take(&mut field)),
+            (c, _) => field.push(c),
+        }
+    }
+    fields.push(field);
+    fields
 }

@@ -331,7 +331,7 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
             } else if *f == "outline.frag" {
                 (
                     "unjudged",
-                    format!("{f} is judged only by whole frames, which failed or did not run"),
+                    format!("{f} is not judged until the whole frames pass"),
                 )
             } else {
                 ("unjudged", format!("{f} was not judged"))

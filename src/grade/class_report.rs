@@ -115,6 +115,7 @@ pub fn write_class(dir: &Path, class: &Class) -> Result<()> {
     let json = serde_json::to_string_pretty(class).map_err(|e| Error::Usage(e.to_string()))?;
     write_atomic(&dir.join("grades.json"), json.as_bytes())?;
     write_atomic(&dir.join("grades.csv"), csv(class).as_bytes())?;
+    write_atomic(&dir.join("grades-legend.csv"), csv_legend(class).as_bytes())?;
     write_atomic(&dir.join("index.html"), html(class).as_bytes())
 }
 
@@ -132,27 +133,54 @@ fn csv_field(s: &str) -> String {
     }
 }
 
+/// The byte order mark that tells a spreadsheet the file is UTF-8 (the diagnosis has `·` and
+/// `^`; without it, Excel reads the file as the system's code page).
+const UTF8_BOM: &str = "\u{feff}";
+
+/// The short header of rubric item `k` (its wording is in `grades-legend.csv`).
+fn item_column(k: usize) -> String {
+    format!("item {}", k + 1)
+}
+
+/// `grades-legend.csv`: what each short column of `grades.csv` holds, in the rubric's words.
+fn csv_legend(class: &Class) -> String {
+    let mut out = format!("{UTF8_BOM}column,points,meaning\n");
+    for (k, item) in class.rubric.items.iter().enumerate() {
+        let row = [item_column(k), item.points.to_string(), item.name.clone()];
+        let why = [
+            format!("{} why", item_column(k)),
+            String::new(),
+            format!("why \"{}\" was not awarded (empty where it was)", item.name),
+        ];
+        for r in [row, why] {
+            out.push_str(&r.iter().map(|f| csv_field(f)).collect::<Vec<_>>().join(","));
+            out.push('\n');
+        }
+    }
+    out
+}
+
 fn csv(class: &Class) -> String {
     let mut header: Vec<String> =
         vec!["name".into(), "status".into(), "score".into(), "max".into()];
     header.extend(FILES.iter().map(|f| f.to_string()));
-    header.extend(
-        class
-            .rubric
-            .items
-            .iter()
-            .map(|i| format!("{} ({})", i.name, i.points)),
-    );
+    for k in 0..class.rubric.items.len() {
+        header.push(item_column(k));
+        header.push(format!("{} why", item_column(k)));
+    }
     header.extend(
         ["diagnosis", "warnings", "seconds", "found in", "report"]
             .iter()
             .map(|s| s.to_string()),
     );
-    let mut out = header
-        .iter()
-        .map(|h| csv_field(h))
-        .collect::<Vec<_>>()
-        .join(",");
+    let mut out = UTF8_BOM.to_string();
+    out.push_str(
+        &header
+            .iter()
+            .map(|h| csv_field(h))
+            .collect::<Vec<_>>()
+            .join(","),
+    );
     out.push('\n');
     for r in &class.rows {
         let mut fields = vec![
@@ -162,7 +190,10 @@ fn csv(class: &Class) -> String {
             class.max_score.to_string(),
         ];
         fields.extend(FILES.iter().map(|f| r.verdict(f).to_string()));
-        fields.extend(r.items.iter().map(|i| i.awarded.to_string()));
+        for i in &r.items {
+            fields.push(i.awarded.to_string());
+            fields.push(i.reason.clone().unwrap_or_default());
+        }
         fields.push(r.diagnosis_lines().join(" | "));
         fields.push(r.warnings.len().to_string());
         fields.push(format!("{:.1}", r.seconds));

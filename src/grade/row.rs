@@ -137,14 +137,24 @@ impl Row {
             .map_or("unjudged", |f| f.verdict.as_str())
     }
 
-    /// One line per file that is not `pass`: `file: sentence`.
+    /// One line per file that is not `pass`: `file: sentence`, what the student must mend
+    /// first (a file that does not compile, then a wrong one) before what waits on it (the
+    /// starter, a file not judged).
     pub fn diagnosis_lines(&self) -> Vec<String> {
         if let Some(p) = &self.problem {
             return vec![p.clone()];
         }
-        self.files
-            .iter()
-            .filter(|f| f.verdict != "pass")
+        let first = |verdict: &str| match verdict {
+            "does not compile" => 0,
+            "fail" => 1,
+            "starter" => 2,
+            _ => 3,
+        };
+        let mut files: Vec<&FileVerdict> =
+            self.files.iter().filter(|f| f.verdict != "pass").collect();
+        files.sort_by_key(|f| first(&f.verdict));
+        files
+            .into_iter()
             .map(|f| {
                 if f.sentence.starts_with(&f.file) {
                     f.sentence.clone()

@@ -654,13 +654,14 @@ fn outline_terms(frames: &[Frame], samples: &[OutlineSample]) -> Vec<String> {
 /// drawn with the shaders under test, and judged by the reference rasterizer with the correct
 /// matrices and with those each slip of the vertex stage puts in their place
 /// ([`slips::surface_frame`]). Only where the fragment shader of the same pipeline was found
-/// right (`fragment_right`), since a wrong fragment stage shows in these frames too.
+/// right (`fragment_wrong` names it where it was not), since a wrong fragment stage shows in
+/// these frames too: the vertex stage is then `unjudged`, said in a few words.
 pub fn diagnose_surface(
     renderer: &crate::gpu::render::Renderer,
     models: &Models,
     seed: u64,
     files: [&str; 2],
-    fragment_right: [bool; 2],
+    fragment_wrong: [Option<&str>; 2],
 ) -> Result<Vec<FileDiagnosis>> {
     use crate::assets::ramps::{resolve_ramp, RampRole};
     use crate::gpu::render::{FrameRequest, Style};
@@ -674,21 +675,21 @@ pub fn diagnose_surface(
     let s = resolve_ramp(RampRole::Specular, "standard")?;
     let ramps = renderer.upload_ramps(&d, &s);
     let mut out = Vec::new();
-    for ((file, style), right) in files
+    for ((file, style), wrong) in files
         .into_iter()
         .zip([Style::Phong, Style::Artsy])
-        .zip(fragment_right)
+        .zip(fragment_wrong)
     {
-        if !right {
+        if let Some(fragment) = wrong {
             out.push(FileDiagnosis {
                 file: file.to_string(),
                 verdict: "unjudged",
                 slips: Vec::new(),
                 alternatives: Vec::new(),
-                sentence: format!(
-                    "{file} was not judged on its own: whole frames show it only together with the fragment shader of its pipeline, which is wrong; mend that first"
-                ),
-                terms: Vec::new(),
+                sentence: format!("{file} is not judged until {fragment} passes"),
+                terms: vec![format!(
+                    "whole frames show {file} only through {fragment}: mend that first"
+                )],
                 pictures: None,
             });
             continue;
