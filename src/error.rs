@@ -83,6 +83,10 @@ pub enum Error {
         /// The compiler's message.
         message: String,
     },
+    /// The GPU did not finish one step of work within the time limit: a shader whose loop runs
+    /// too long. The sentence names the files and the check where that is known.
+    #[error("{0}")]
+    TooSlow(String),
     /// A GPU operation failed (validation, out of memory, device lost, readback).
     #[error("GPU error: {0}")]
     Gpu(String),

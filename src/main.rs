@@ -95,6 +95,10 @@ struct VerifyArgs {
     models: Vec<String>,
     #[command(flatten)]
     shaders: ShaderArgs,
+    /// The most seconds the GPU may take for one step of work (one draw of a check) before
+    /// the run stops, naming the files that ran (a shader whose loop runs too long).
+    #[arg(long, value_name = "SECS", default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..=86_400))]
+    timeout: u64,
     /// Report folder (default: `artrender/report` in the user's cache folder,
     /// `$XDG_CACHE_HOME` or `~/.cache`, so nothing is written into the folder you run in).
     #[arg(long)]
@@ -563,14 +567,24 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         &opts.report,
         &artrender::verify::Summary::empty(seed, args.cases),
     )?;
-    let gpu = open_gpu(&args.gpu, verbose)?;
+    let mut gpu = open_gpu(&args.gpu, verbose)?;
+    gpu.set_readback_timeout(std::time::Duration::from_secs(args.timeout));
     eprintln!("verifying on {} with seed {seed}", gpu.describe());
     eprintln!(
         "shader files: {}",
         artrender::verify::ShaderFiles::of(&opts.shaders).describe()
     );
     eprintln!("report: {}", report.join("index.html").display());
-    let summary = verify(&gpu, &opts)?;
+    artrender::verify::watch(&gpu);
+    let summary = match verify(&gpu, &opts) {
+        // The GPU may still be running the work that took too long, and releasing the
+        // device would wait for it: say why and leave at once.
+        Err(e @ Error::TooSlow(_)) => {
+            eprintln!("artrender: {e}");
+            std::process::exit(e.exit_code());
+        }
+        other => other?,
+    };
     if args.json {
         println!("{}", summary_json(&summary));
     } else {

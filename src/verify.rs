@@ -14,7 +14,7 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use crate::checks::{CASE_SCALES, GLSL_SHADING_BATCH};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::glsl::kernel::GlslKernel;
 use crate::gpu::program::ShaderSet;
 use crate::gpu::render::Renderer;
@@ -224,6 +224,7 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     };
     let total = CASE_SCALES.len();
     for (index, (name, per, batch)) in CASE_SCALES.iter().enumerate() {
+        set_watch(&opts.shaders, name, gpu);
         if opts.shaders.stopped_by(name).is_some() {
             // It would check the stand-in of a file that did not compile: it stays not run.
             continue;
@@ -291,6 +292,10 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         write_report(&opts.report, &summary)?;
         // A device lost during a check fails it with GPU errors; stop the run as an
         // environment error, with the report showing what ran and what did not.
+        // So does work that ran past the time limit: the GPU may still be running it.
+        if gpu.timed_out() {
+            return Err(Error::TooSlow(too_slow(&opts.shaders, name, gpu)));
+        }
         gpu.check_alive()?;
     }
     if summary.any_check_failed() || !summary.stopped.is_empty() {
@@ -325,6 +330,61 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
     summary.settle();
     write_report(&opts.report, &summary)?;
     Ok(summary)
+}
+
+/// The sentence a watchdog says where the GPU runs past the time limit during the check
+/// `name` (see [`watch`]).
+static WATCHED: std::sync::Mutex<String> = std::sync::Mutex::new(String::new());
+
+fn set_watch(set: &ShaderSet, name: &str, gpu: &Gpu) {
+    if let Ok(mut w) = WATCHED.lock() {
+        *w = too_slow(set, name, gpu);
+    }
+}
+
+/// Watches `gpu` from a thread of its own while `verify` runs: where the GPU has had work for
+/// longer than its readback time limit (a driver that runs the work inside the call that
+/// waits for it cannot time out there), prints why, naming the check's files, and exits with
+/// 2 at once: the GPU is still running that work, and releasing the device would wait for it.
+pub fn watch(gpu: &Gpu) {
+    let gpu = gpu.clone();
+    std::thread::spawn(move || loop {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        if gpu
+            .busy_for()
+            .is_some_and(|d| d > gpu.readback_timeout() + std::time::Duration::from_secs(1))
+        {
+            let sentence = WATCHED.lock().map(|w| w.clone()).unwrap_or_default();
+            eprintln!("artrender: {sentence}");
+            std::process::exit(2);
+        }
+    });
+}
+
+/// What ran past the time limit, in the user's words: the files the check `name` runs, and
+/// what to look at.
+fn too_slow(set: &ShaderSet, name: &str, gpu: &Gpu) -> String {
+    let files = match set {
+        ShaderSet::Glsl(_) => {
+            let files: Vec<&str> = crate::glsl::GlslFile::ALL
+                .into_iter()
+                .filter(|f| f.checks().contains(&name))
+                // The shading kernel draws the fragment stages alone.
+                .filter(|f| name != "shading-kernel" || f.file_name().ends_with(".frag"))
+                .map(|f| f.file_name())
+                .collect();
+            match files.split_last() {
+                Some((last, [])) => last.to_string(),
+                Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+                None => "the shaders".to_string(),
+            }
+        }
+        ShaderSet::Wgsl(_) => "the shaders".to_string(),
+    };
+    format!(
+        "{files} took longer than {} s for one draw of the {name} check; does a loop run too long? (`--timeout SECS` sets the limit)",
+        gpu.readback_timeout().as_secs_f64()
+    )
 }
 
 /// The files of `set` that did not compile, with the checks each stopped.

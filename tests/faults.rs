@@ -168,7 +168,12 @@ fn readback_timeout(gpu: &Gpu) {
     let start = std::time::Instant::now();
     match kernels.run_shading(&cases, &ramp, &ramp) {
         Err(e) => {
-            assert!(e.to_string().contains("readback did not complete"), "{e}");
+            assert!(
+                e.to_string()
+                    .contains("the GPU took longer than 0 s for one step"),
+                "{e}"
+            );
+            assert!(gpu.timed_out());
             assert!(start.elapsed().as_secs() < 30, "no hang");
         }
         // A GPU fast enough to finish before the first poll has nothing to time out.

@@ -355,3 +355,52 @@ fn edges_checks_a_students_outline_stage() {
         );
     }
 }
+
+/// A shader whose loop runs for minutes stops the run after `--timeout` seconds of GPU work
+/// with one sentence naming the check and the files it draws, exit 2, on every adapter (where
+/// the driver runs the work inside the wait, as llvmpipe's GL does, a watchdog says it).
+#[test]
+fn a_shader_that_runs_too_long_is_stopped_with_a_sentence() {
+    let dir = edited(
+        "too-slow",
+        &[(
+            "phong.frag",
+            "    color = vec4(c, 1.0);",
+            "    // A loop that runs far too long, whose result changes nothing.
+    float slow = 0.0;
+    for (int i = 0; i < int(s) * 10000000; i++) {
+        slow = sin(slow + float(i));
+    }
+    color = vec4(slow > s * 100.0 ? vec3(1.0) : c, 1.0);",
+        )],
+    );
+    for backend in backends() {
+        let report = temp_dir(&format!("too-slow-{backend}-report"));
+        let start = std::time::Instant::now();
+        let out = artrender(&[
+            "verify",
+            "--backend",
+            backend,
+            "--timeout",
+            "2",
+            "--cases",
+            "5",
+            "--report",
+            report.to_str().unwrap(),
+            "--glsl",
+            dir.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{backend}: {stderr}");
+        let last = stderr.lines().last().unwrap_or_default();
+        assert!(
+            last.starts_with("artrender: ")
+                && last.contains("phong.frag")
+                && last.contains("took longer than 2 s for one draw of the ")
+                && last.contains("does a loop run too long?"),
+            "{backend}: {stderr}"
+        );
+        // Bounded, not the minutes the loop would take.
+        assert!(start.elapsed().as_secs() < 90, "{backend}: {stderr}");
+    }
+}

@@ -54,6 +54,10 @@ pub struct Gpu {
     errors: Arc<Mutex<Vec<String>>>,
     lost: Arc<Mutex<Option<String>>>,
     readback_timeout: Duration,
+    /// Whether a readback has run past `readback_timeout`.
+    slow: Arc<std::sync::atomic::AtomicBool>,
+    /// Since when the GPU has had work submitted that no readback has seen finish.
+    busy_since: Arc<Mutex<Option<std::time::Instant>>>,
 }
 
 fn instance(backends: wgpu::Backends) -> wgpu::Instance {
@@ -147,6 +151,8 @@ impl Gpu {
             errors,
             lost,
             readback_timeout: READBACK_TIMEOUT,
+            slow: Arc::default(),
+            busy_since: Arc::default(),
         })
     }
 
@@ -158,6 +164,56 @@ impl Gpu {
     /// Sets how long a readback may wait (default [`READBACK_TIMEOUT`]).
     pub fn set_readback_timeout(&mut self, timeout: Duration) {
         self.readback_timeout = timeout;
+    }
+
+    /// The error of a readback that waited longer than [`Gpu::readback_timeout`] (a lost
+    /// device is said as such); remembered, so that [`Gpu::timed_out`] tells the caller that
+    /// the GPU is still busy with that work.
+    pub fn timeout_error(&self) -> Error {
+        if let Err(lost) = self.check_alive() {
+            return lost;
+        }
+        self.slow.store(true, std::sync::atomic::Ordering::Relaxed);
+        self.too_slow()
+    }
+
+    fn too_slow(&self) -> Error {
+        Error::TooSlow(format!(
+            "the GPU took longer than {} s for one step of work; does a loop in a shader run too long?",
+            self.readback_timeout.as_secs_f64()
+        ))
+    }
+
+    /// Submits work to the queue, noting that the GPU is busy from now until a readback sees
+    /// it finish ([`Gpu::busy_for`]).
+    pub fn submit(
+        &self,
+        commands: impl IntoIterator<Item = wgpu::CommandBuffer>,
+    ) -> wgpu::SubmissionIndex {
+        if let Ok(mut since) = self.busy_since.lock() {
+            since.get_or_insert_with(std::time::Instant::now);
+        }
+        self.queue.submit(commands)
+    }
+
+    /// Notes that a readback saw every submitted piece of work before it finish.
+    pub fn finished(&self) {
+        if let Ok(mut since) = self.busy_since.lock() {
+            *since = None;
+        }
+    }
+
+    /// How long the GPU has had work that no readback has seen finish: a watchdog's measure
+    /// where a driver runs the work inside the call that waits for it (llvmpipe's GL), so no
+    /// wait can time out on its own.
+    pub fn busy_for(&self) -> Option<Duration> {
+        self.busy_since.lock().ok()?.map(|t| t.elapsed())
+    }
+
+    /// Whether a readback has waited longer than [`Gpu::readback_timeout`]: the GPU may still
+    /// be running that work, and nothing more should be given to it.
+    pub fn timed_out(&self) -> bool {
+        self.slow.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// One line naming the adapter, its backend and driver.
@@ -172,6 +228,8 @@ impl Gpu {
 
     /// An error if the device has been lost (driver reset, out of memory, destroyed). Checked
     /// before GPU work starts, since wgpu's buffer helpers panic on a lost device.
+    /// Work that ran past the time limit counts too: the GPU may still be running it, so no
+    /// more is given to it (each wait would only run out again).
     pub fn check_alive(&self) -> Result<()> {
         match self
             .lost
@@ -180,6 +238,7 @@ impl Gpu {
             .as_ref()
         {
             Some(why) => Err(Error::Gpu(why.clone())),
+            None if self.timed_out() => Err(self.too_slow()),
             None => Ok(()),
         }
     }

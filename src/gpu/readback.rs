@@ -51,6 +51,8 @@ pub fn map_write(gpu: &Gpu, buffer: &wgpu::Buffer, data: &[u8]) -> Result<()> {
 }
 
 fn wait_mapped(gpu: &Gpu, buffer: &wgpu::Buffer, mode: wgpu::MapMode, size: u64) -> Result<()> {
+    // Nothing more waits on a device that is lost or still busy past its time limit.
+    gpu.check_alive()?;
     let (tx, rx) = mpsc::channel();
     buffer.map_async(mode, ..size, move |r| {
         let _ = tx.send(r);
@@ -60,15 +62,15 @@ fn wait_mapped(gpu: &Gpu, buffer: &wgpu::Buffer, mode: wgpu::MapMode, size: u64)
             submission_index: None,
             timeout: Some(gpu.readback_timeout()),
         })
-        .map_err(|e| Error::Gpu(format!("readback did not complete: {e}")))?;
+        .map_err(|_| gpu.timeout_error())?;
     match rx.recv_timeout(Duration::from_secs(1)) {
-        Ok(Ok(())) => {}
+        Ok(Ok(())) => gpu.finished(),
         Ok(Err(e)) => {
             // A lost device fails every mapping: say that rather than the mapping's own error.
             gpu.check_alive()?;
             return Err(Error::Gpu(format!("buffer mapping failed: {e}")));
         }
-        Err(_) => return Err(Error::Gpu("readback did not complete".into())),
+        Err(_) => return Err(gpu.timeout_error()),
     }
     gpu.take_error()
 }

@@ -185,7 +185,7 @@ pub fn read_texture(
         encoder,
         gpu.device.create_command_encoder(&Default::default()),
     );
-    gpu.queue.submit([done.finish()]);
+    gpu.submit([done.finish()]);
     let bytes = read_buffer(gpu, &buffer)?;
     let mut out = Vec::with_capacity((row * size.height) as usize);
     for y in 0..size.height as usize {

@@ -331,7 +331,7 @@ impl<'r> Capture<'r> {
         if count > 0 {
             encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, bytes);
         }
-        gpu.queue.submit([encoder.finish()]);
+        gpu.submit([encoder.finish()]);
         if count == 0 {
             return Ok(Vec::new());
         }

@@ -113,6 +113,7 @@ fn map_after(
     size: u64,
     after: &Option<wgpu::SubmissionIndex>,
 ) -> Result<()> {
+    gpu.check_alive()?;
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(mode, ..size, move |r| {
         let _ = tx.send(r);
@@ -124,20 +125,19 @@ fn map_after(
         },
         None => wgpu::PollType::Poll,
     };
-    gpu.device
-        .poll(poll)
-        .map_err(|e| crate::Error::Gpu(format!("readback did not complete: {e}")))?;
+    gpu.device.poll(poll).map_err(|_| gpu.timeout_error())?;
     let deadline = std::time::Instant::now() + gpu.readback_timeout();
     loop {
         match rx.try_recv() {
-            Ok(Ok(())) => return gpu.take_error(),
+            Ok(Ok(())) => {
+                gpu.finished();
+                return gpu.take_error();
+            }
             Ok(Err(e)) => {
                 gpu.check_alive()?;
                 return Err(crate::Error::Gpu(format!("buffer mapping failed: {e}")));
             }
-            Err(_) if std::time::Instant::now() > deadline => {
-                return Err(crate::Error::Gpu("readback did not complete".into()));
-            }
+            Err(_) if std::time::Instant::now() > deadline => return Err(gpu.timeout_error()),
             Err(_) => {
                 let _ = gpu.device.poll(wgpu::PollType::Poll);
                 std::thread::yield_now();
@@ -546,7 +546,7 @@ impl Kernels {
         if let Some(readback) = &readback {
             encoder.copy_buffer_to_buffer(&output, 0, readback, 0, size);
         }
-        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.submit([encoder.finish()]);
         let mapped = readback.as_ref().unwrap_or(&output);
         map_read(&self.gpu, mapped, size, |bytes| with_records(bytes, read))
     }
@@ -611,7 +611,7 @@ impl Kernels {
             pass.dispatch_workgroups(x.max(1), y, 1);
         }
         encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, size);
-        self.gpu.queue.submit([encoder.finish()]);
+        self.gpu.submit([encoder.finish()]);
         read_buffer_prefix(&self.gpu, &readback, size)
     }
 

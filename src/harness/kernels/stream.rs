@@ -404,7 +404,7 @@ where
         if let Some(readback) = &slot.readback {
             encoder.copy_buffer_to_buffer(&slot.results, 0, readback, 0, result_bytes);
         }
-        slot.last = Some(gpu.queue.submit([encoder.finish()]));
+        slot.last = Some(gpu.submit([encoder.finish()]));
         Ok(())
     }
 
