@@ -111,7 +111,7 @@ pub fn export_files(dir: &Path, files: &[(&str, String)], force: bool) -> Result
     }
     if !differing.is_empty() && !force {
         return Err(Error::Usage(format!(
-            "{}: not overwriting {} {}, which differ from what would be written (your edits?); \
+            "{}: not overwriting {} {}, which {} from what would be written (your edits?); \
              export into another folder, or pass --force to overwrite",
             dir.display(),
             if differing.len() == 1 {
@@ -119,7 +119,12 @@ pub fn export_files(dir: &Path, files: &[(&str, String)], force: bool) -> Result
             } else {
                 "the files"
             },
-            differing.join(", ")
+            differing.join(", "),
+            if differing.len() == 1 {
+                "differs"
+            } else {
+                "differ"
+            }
         )));
     }
     files

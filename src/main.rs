@@ -593,9 +593,12 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
             "check", "checked", "", "ambiguous", "failures", "seconds"
         );
         for c in &summary.checks {
+            // The unit as the count reads it: `1 sample`, `3 samples`.
+            let counted = artrender::summary::counted(c.checked, &c.unit);
+            let unit = counted.split_once(' ').map_or("", |(_, u)| u);
             println!(
                 "{:<16} {:>12} {:<20} {:>10} {:>9} {:>8.1}",
-                c.name, c.checked, c.unit, c.ambiguous, c.failures, c.seconds
+                c.name, c.checked, unit, c.ambiguous, c.failures, c.seconds
             );
             if let Some(m) = &c.message {
                 println!("  {m}");

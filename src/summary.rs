@@ -165,6 +165,19 @@ impl Outcome {
     }
 }
 
+/// A count with its unit, singular for one: `1 sample`, `3 samples`, `1 edge-quad vertex`.
+pub fn counted(n: u64, unit: &str) -> String {
+    if n != 1 {
+        return format!("{n} {unit}");
+    }
+    let one = unit
+        .strip_suffix("vertices")
+        .map(|s| format!("{s}vertex"))
+        .or_else(|| unit.strip_suffix('s').map(str::to_string))
+        .unwrap_or_else(|| unit.to_string());
+    format!("1 {one}")
+}
+
 /// `a`, `a and b`, `a, b and c`.
 fn in_words(items: &[String]) -> String {
     match items {
@@ -243,5 +256,19 @@ impl Summary {
             stopped: Vec::new(),
             diagnosis: Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::counted;
+
+    #[test]
+    fn one_is_singular() {
+        assert_eq!(counted(1, "samples"), "1 sample");
+        assert_eq!(counted(3, "samples"), "3 samples");
+        assert_eq!(counted(1, "edge-quad vertices"), "1 edge-quad vertex");
+        assert_eq!(counted(0, "edge-quad vertices"), "0 edge-quad vertices");
+        assert_eq!(counted(1, "frame pixels"), "1 frame pixel");
     }
 }

@@ -116,12 +116,11 @@ impl Progress {
     fn done(&self, index: usize, total: usize, c: &CheckSummary) {
         let verdict = if c.failures == 0 { "ok" } else { "FAILED" };
         let line = format!(
-            "[{}/{}] {:<16} {:>10} {} checked, {} ambiguous, {:.1} s: {verdict}",
+            "[{}/{}] {:<16} {:>29} checked, {} ambiguous, {:.1} s: {verdict}",
             index + 1,
             total,
             c.name,
-            c.checked,
-            c.unit,
+            crate::summary::counted(c.checked, &c.unit),
             c.ambiguous,
             c.seconds
         );

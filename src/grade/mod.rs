@@ -145,13 +145,22 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
     let to_run = pending.len();
     let jobs = jobs_for(args, to_run);
     share_cores(&mut pending, jobs);
+    let not_submissions = graded - to_run;
     eprintln!(
-        "grading {} submission{} of {} with seed {seed}, --cases {}, {} at once ({} unchanged since the last grading)",
+        "grading {} submission{} of {} with seed {seed}, --cases {}, {} at once ({}{} unchanged since the last grading)",
         to_run,
         if to_run == 1 { "" } else { "s" },
         subs.display(),
         args.cases,
         jobs,
+        if not_submissions > 0 {
+            format!(
+                "{not_submissions} {} not a submission; ",
+                if not_submissions == 1 { "entry" } else { "entries" }
+            )
+        } else {
+            String::new()
+        },
         unchanged
     );
 
@@ -536,11 +545,25 @@ fn print_class(class: &Class, to_run: usize, elapsed: f64, args: &GradeArgs) -> 
     } else {
         print_table(class);
     }
+    // Entries that are not submissions (a bad archive, a stray file) are rows too, but were
+    // not graded: counted apart, as the first line counted them.
+    let not_submissions = class.graded.saturating_sub(to_run);
     eprintln!(
-        "{} graded, {} unchanged in {elapsed:.1} s{}; class report in {}",
-        class.graded,
+        "{to_run} graded{}, {} unchanged in {elapsed:.1} s{}; class report in {}",
+        if not_submissions > 0 {
+            format!(
+                ", {not_submissions} {} not a submission",
+                if not_submissions == 1 {
+                    "entry"
+                } else {
+                    "entries"
+                }
+            )
+        } else {
+            String::new()
+        },
         class.unchanged,
-        if to_run > 0 {
+        if to_run > 1 {
             format!(" ({:.1} s a submission)", elapsed / to_run as f64)
         } else {
             String::new()

@@ -325,10 +325,15 @@ pub fn edge_property(
                 }),
             )
             .ok();
+            // The failing view's vertices were judged too.
+            let failing = models.meshes[view.model % models.meshes.len()]
+                .0
+                .vertices
+                .len();
             Err(PropertyFailure {
                 message: message.to_string(),
                 record,
-                checked: stats.borrow().vertices as u64,
+                checked: (stats.borrow().vertices + failing) as u64,
             })
         }
         Err(TestError::Abort(message)) => Err(PropertyFailure {
