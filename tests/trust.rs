@@ -61,7 +61,8 @@ fn diagnosis_of<'a>(s: &'a Value, file: &str) -> &'a Value {
 /// diffuse intensity; operands swapped (`e + l`, `dot(n, h)`, `Id * kd`); the view vector as
 /// `vec3(0.0) - p`; `pow(max(0.0, h·n), s)` without the solution's guard; the ramp coordinate
 /// as `(n·l + 1) / 2` read at v = 0; helper functions and temporaries; the colour written
-/// channel by channel. Each submission must pass every check on every adapter.
+/// channel by channel; `pow` of h·n computed unclamped but used only where h·n > 0. Each
+/// submission must pass every check on every adapter.
 #[test]
 fn correct_code_written_another_way_passes() {
     let a = edited("styles-a", &[]);
@@ -100,6 +101,12 @@ fn correct_code_written_another_way_passes() {
                 "phong.frag",
                 "color = vec4(c, 1.0);",
                 "color.rgb = min(c, vec3(1.0));\n    color.a = 1.0;",
+            ),
+            // pow of a negative number computed, but its undefined result never used.
+            (
+                "phong.frag",
+                "float specular = x == 0.0 ? 0.0 : pow(x, s);",
+                "float raw = pow(dot(h, n), s);\n    float specular = dot(h, n) > 0.0 ? raw : 0.0;",
             ),
             (
                 "artsy.frag",
@@ -402,5 +409,44 @@ fn a_shader_that_runs_too_long_is_stopped_with_a_sentence() {
         );
         // Bounded, not the minutes the loop would take.
         assert!(start.elapsed().as_secs() < 90, "{backend}: {stderr}");
+    }
+}
+
+/// What GLSL leaves undefined fails on every adapter, even where the output happens to be
+/// right: `clamp(pow(h·n, s), 0, 1)` is right where pow of a negative number gives NaN and the
+/// clamp turns it into 0 (lavapipe, llvmpipe), but GLSL leaves that result undefined and GPUs
+/// differ; the shading check runs the kernels with the undefined result 0.5 too, and the
+/// message says why.
+#[test]
+fn undefined_results_fail_on_every_adapter() {
+    let dir = edited(
+        "undefined",
+        &[(
+            "artsy.frag",
+            "float specular = x == 0.0 ? 0.0 : pow(x, s);",
+            "float specular = clamp(pow(dot(h, n), s), 0.0, 1.0);",
+        )],
+    );
+    for backend in backends() {
+        let (code, s, _) = run(
+            backend,
+            "undefined",
+            &dir,
+            &["--cases", "10", "--seed", "4"],
+        );
+        assert_eq!(code, Some(1), "{backend}: {s}");
+        let kernel = s["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == "shading-kernel")
+            .unwrap();
+        let message = kernel["message"].as_str().unwrap_or_default();
+        assert!(
+            message.starts_with("artsy.frag: ")
+                && message.contains("a result GLSL leaves undefined (pow of a negative number")
+                && message.contains("is wrong where it is 0.5"),
+            "{backend}: {message}"
+        );
     }
 }

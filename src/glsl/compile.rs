@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::glsl::dialect::{Dialect, Kind};
 use crate::glsl::kernel;
 use crate::glsl::translate::lex::{position, strip_comments};
-use crate::glsl::translate::{translate, Link, Mode, Stage, TranslateError, Translated};
+use crate::glsl::translate::{translate, Link, Mode, Stage, TranslateError, Translated, Undefined};
 use crate::glsl::{program_files, types, GlslFile, GlslSources, GlslWarning};
 use crate::gpu::program::{Precompiled, Program, StageModule, Stopped};
 use crate::gpu::shaders::error_chain;
@@ -683,18 +683,24 @@ impl GlslSources {
             let (v, f) = self.compile_program(program)?;
             programs.push((program, stage(vert, v), stage(frag, f)));
         }
-        let kernel = |frag: GlslFile| -> Result<StageModule> {
+        let kernel = |frag: GlslFile, undefined| -> Result<StageModule> {
             let mode = Mode::Kernel {
                 width: kernel::WIDTH,
+                undefined,
             };
             Ok(stage(
                 frag,
                 compile_stage(self, frag, mode, Link::default())?,
             ))
         };
+        let mut kernels = Vec::new();
+        for undefined in Undefined::ALL {
+            kernels.push(kernel(GlslFile::PhongFrag, undefined)?);
+            kernels.push(kernel(GlslFile::ArtsyFrag, undefined)?);
+        }
         Ok(Precompiled {
             programs,
-            kernels: vec![kernel(GlslFile::PhongFrag)?, kernel(GlslFile::ArtsyFrag)?],
+            kernels,
             warnings: self.warnings().iter().map(ToString::to_string).collect(),
             stopped: Vec::new(),
             dialect: self.dialect.name,

@@ -6,6 +6,7 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::Result;
+use crate::glsl::translate::Undefined;
 use crate::gpu::program::{naga_shader_module, Precompiled, StageModule};
 use crate::gpu::render::{
     ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
@@ -21,12 +22,14 @@ pub const WIDTH: u32 = 256;
 /// Its target format: the colour's f32 bit patterns.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
-/// The student's Phong and artsy fragment stages as shading kernels.
-#[derive(Debug)]
+/// The student's Phong and artsy fragment stages as shading kernels, in which what GLSL leaves
+/// undefined has one value ([`Undefined`]); [`GlslKernel::with_undefined`] gives the other's.
+#[derive(Clone, Debug)]
 pub struct GlslKernel {
     gpu: Gpu,
-    phong: wgpu::RenderPipeline,
-    artsy: wgpu::RenderPipeline,
+    /// The Phong and artsy pipelines, for each value of [`Undefined::ALL`].
+    pipelines: Vec<[wgpu::RenderPipeline; 2]>,
+    undefined: Undefined,
     cases_layout: wgpu::BindGroupLayout,
     ramp_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
@@ -90,21 +93,22 @@ impl GlslKernel {
                 }),
             )
         };
-        let [phong, artsy] = [0, 1].map(|k| {
-            set.kernels
-                .get(k)
-                .ok_or_else(|| crate::error::Error::Shader {
-                    location: "GLSL".into(),
-                    message: "the set has no Phong and artsy shading kernels".into(),
-                })
-        });
-        let phong = pipeline(phong?)?;
-        let artsy = pipeline(artsy?)?;
+        if set.kernels.len() != 2 * Undefined::ALL.len() {
+            return Err(crate::error::Error::Shader {
+                location: "GLSL".into(),
+                message: "the set has no Phong and artsy shading kernels".into(),
+            });
+        }
+        let pipelines = set
+            .kernels
+            .chunks(2)
+            .map(|pair| Ok([pipeline(&pair[0])?, pipeline(&pair[1])?]))
+            .collect::<Result<Vec<_>>>()?;
         gpu.take_error()?;
         Ok(GlslKernel {
             gpu: gpu.clone(),
-            phong,
-            artsy,
+            pipelines,
+            undefined: Undefined::Nan,
             cases_layout,
             ramp_layout,
             sampler: ramp_sampler(device),
@@ -114,6 +118,19 @@ impl GlslKernel {
     /// The device.
     pub fn gpu(&self) -> &Gpu {
         &self.gpu
+    }
+
+    /// The same kernels with what GLSL leaves undefined given `undefined`.
+    pub fn with_undefined(&self, undefined: Undefined) -> GlslKernel {
+        GlslKernel {
+            undefined,
+            ..self.clone()
+        }
+    }
+
+    /// The value these kernels give what GLSL leaves undefined.
+    pub fn undefined(&self) -> Undefined {
+        self.undefined
     }
 
     /// The most cases one draw takes: rows of [`WIDTH`] that fit one storage binding and one
@@ -193,7 +210,11 @@ impl GlslKernel {
             )
         });
         let mut encoder = device.create_command_encoder(&Default::default());
-        for (pipeline, texture) in [&self.phong, &self.artsy].into_iter().zip(&textures) {
+        let k = Undefined::ALL
+            .iter()
+            .position(|u| *u == self.undefined)
+            .unwrap_or(0);
+        for (pipeline, texture) in self.pipelines[k].iter().zip(&textures) {
             let view = texture.create_view(&Default::default());
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("glsl kernel"),

@@ -59,11 +59,68 @@ pub enum Mode {
     /// Fragment only: the student's inputs and uniforms become plain variables that the appended
     /// `main` sets from a buffer of shading cases (group 0, binding 0) at the pixel's index
     /// (`y · width + x`), so a full-screen draw runs the shading on arbitrary inputs. The colour
-    /// goes out as bit patterns to one `Rgba32Uint` target.
+    /// goes out as bit patterns to one `Rgba32Uint` target. What GLSL leaves undefined gets
+    /// the value `undefined` stands for (see [`Undefined`]).
     Kernel {
         /// The width of the target in pixels.
         width: u32,
+        /// The value of what GLSL leaves undefined.
+        undefined: Undefined,
     },
+}
+
+/// The value a shading kernel gives what GLSL leaves undefined: `pow(x, y)` for x < 0, or for
+/// x = 0 and y ≤ 0, and `normalize` of a zero vector. GPUs differ there (NaN on most, the
+/// sampler's edge once a NaN reaches a ramp's coordinate, any value by the specification), so
+/// the shading check runs the student's file with each of these, and a colour that depends on
+/// the choice is wrong on some GPU: it fails on every one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Undefined {
+    /// A quiet NaN, what most GPUs give.
+    Nan,
+    /// 0.5: a number, which a clamp keeps and a ramp reads.
+    Half,
+}
+
+impl Undefined {
+    /// Both, the NaN first.
+    pub const ALL: [Undefined; 2] = [Undefined::Nan, Undefined::Half];
+
+    /// The value as a GLSL expression.
+    fn glsl(self) -> &'static str {
+        match self {
+            Undefined::Nan => "uintBitsToFloat(0x7fc00000u)",
+            Undefined::Half => "0.5",
+        }
+    }
+
+    /// The value in words.
+    pub fn words(self) -> &'static str {
+        match self {
+            Undefined::Nan => "NaN",
+            Undefined::Half => "0.5",
+        }
+    }
+}
+
+/// The prelude of a kernel: `pow` and `normalize` that give `undefined` where GLSL leaves the
+/// result undefined, defined before the names are taken over, one line each.
+fn undefined_prelude(undefined: Undefined) -> Vec<String> {
+    let mut lines = vec![
+        format!("float artrender_undefined() {{ return {}; }}", undefined.glsl()),
+        "float artrender_pow(float x, float y) { return (x < 0.0 || (x == 0.0 && y <= 0.0)) ? artrender_undefined() : pow(x, y); }".to_string(),
+        "vec2 artrender_pow(vec2 x, vec2 y) { return vec2(artrender_pow(x.x, y.x), artrender_pow(x.y, y.y)); }".to_string(),
+        "vec3 artrender_pow(vec3 x, vec3 y) { return vec3(artrender_pow(x.x, y.x), artrender_pow(x.y, y.y), artrender_pow(x.z, y.z)); }".to_string(),
+        "vec4 artrender_pow(vec4 x, vec4 y) { return vec4(artrender_pow(x.xy, y.xy), artrender_pow(x.zw, y.zw)); }".to_string(),
+    ];
+    for n in 2..=4 {
+        lines.push(format!(
+            "vec{n} artrender_normalize(vec{n} v) {{ return dot(v, v) == 0.0 ? vec{n}(artrender_undefined()) : normalize(v); }}"
+        ));
+    }
+    lines.push("#define pow artrender_pow".into());
+    lines.push("#define normalize artrender_normalize".into());
+    lines
 }
 
 /// A construct GL drivers accept that the translation accepts too, but that is deprecated or
@@ -423,6 +480,9 @@ pub fn translate(
     let mut prelude: Vec<String> = Vec::new();
     if wrap {
         prelude.push("#define main artrender_student_main".into());
+    }
+    if let Mode::Kernel { undefined, .. } = mode {
+        prelude.extend(undefined_prelude(undefined));
     }
     let mut replacements: Vec<(usize, usize, String)> = Vec::new();
     let mut uniforms: Vec<Uniform> = Vec::new();
@@ -810,7 +870,7 @@ fn appended_main(
              \x20   artrender_results[gl_VertexIndex].clip = gl_Position;\n\
              }\n"
             .to_string(),
-        (Stage::Fragment, Mode::Kernel { width }) => {
+        (Stage::Fragment, Mode::Kernel { width, .. }) => {
             let supplied = || {
                 SLOTS
                     .iter()

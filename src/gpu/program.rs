@@ -36,7 +36,8 @@ pub struct Precompiled {
     pub programs: Vec<(Program, StageModule, StageModule)>,
     /// The Phong and the artsy fragment stage, in that order, as shading kernels: their inputs
     /// and uniforms set from a storage buffer of cases (group 0, binding 0) at the pixel's
-    /// index, the colour out as bit patterns to one `Rgba32Uint` target.
+    /// index, the colour out as bit patterns to one `Rgba32Uint` target; the pair once for
+    /// each value of what GLSL leaves undefined (`crate::glsl::translate::Undefined::ALL`).
     pub kernels: Vec<StageModule>,
     /// What the front end accepted with a warning, one `file:line:column: warning: ...` line
     /// each.

@@ -19,6 +19,7 @@ use super::shading::{
     ShadingJudge, ShadingMismatch,
 };
 use super::sub_texel_bits;
+use crate::glsl::translate::Undefined;
 use crate::reference::cases::ShadingCase;
 use crate::reference::counter::{key_of, mix32, Key};
 use crate::reference::ramp::Ramp;
@@ -51,7 +52,27 @@ pub fn streamed_shading_property(
 
 /// [`streamed_shading_property`] for a shader that needs its cases uploaded (a student's
 /// fragment shaders): the same batches made on the CPU, shaded, and judged on every core.
+///
+/// A student's kernels run the batches once for each value of what GLSL leaves undefined
+/// ([`Undefined`]): a colour that is right only for one of them is wrong on some GPU.
 pub fn uploaded_shading_property(
+    runner: ShadingRunner<'_>,
+    cfg: &PropertyConfig,
+) -> Result<u64, PropertyFailure> {
+    let ShadingRunner::Glsl(kernel) = runner else {
+        return uploaded_batches(runner, cfg);
+    };
+    let mut verified = 0;
+    for undefined in Undefined::ALL {
+        let k = kernel.with_undefined(undefined);
+        // The same cases again: counted once.
+        verified = uploaded_batches(ShadingRunner::Glsl(&k), cfg)?;
+    }
+    Ok(verified)
+}
+
+/// [`uploaded_shading_property`] of one runner.
+fn uploaded_batches(
     runner: ShadingRunner<'_>,
     cfg: &PropertyConfig,
 ) -> Result<u64, PropertyFailure> {
@@ -174,8 +195,16 @@ fn record_failure(
             number(f64::from(found.mismatch.gpu)),
         )
     };
+    // A colour right only where what GLSL leaves undefined is a NaN depends on it.
+    let undefined = match runner {
+        ShadingRunner::Glsl(k) if k.undefined() != Undefined::Nan => format!(
+            "; this colour comes from a result GLSL leaves undefined (pow of a negative number, or of 0 with an exponent ≤ 0, or normalize of a zero vector): it was right where that result is NaN and is wrong where it is {}, and GPUs differ there, so clamp or guard the input (pow(max(dot(n, h), 0.0), s))",
+            k.undefined().words()
+        ),
+        _ => String::new(),
+    };
     let message = format!(
-        "{file}: {mismatch}; at {} ({as_found}; case {} of batch {} of seed {})",
+        "{file}: {mismatch}; at {} ({as_found}; case {} of batch {} of seed {}){undefined}",
         describe_case(&minimal),
         found.index,
         found.batch,

@@ -184,7 +184,10 @@ fn capture_and_kernel_modes_wrap_the_students_main() {
     let k = translate(
         frag,
         Stage::Fragment,
-        Mode::Kernel { width: 64 },
+        Mode::Kernel {
+            width: 64,
+            undefined: Undefined::Nan,
+        },
         &COURSE,
         Link::default(),
     )
@@ -304,7 +307,10 @@ fn the_2018_names_mean_the_same() {
     let k = translate(
         &frag,
         Stage::Fragment,
-        Mode::Kernel { width: 64 },
+        Mode::Kernel {
+            width: 64,
+            undefined: Undefined::Nan,
+        },
         &COURSE_2018,
         Link::default(),
     )
