@@ -448,5 +448,14 @@ fn undefined_results_fail_on_every_adapter() {
                 && message.contains("is wrong where it is 0.5"),
             "{backend}: {message}"
         );
+        let d = diagnosis_of(&s, "artsy.frag");
+        assert_eq!(d["verdict"], "fail", "{backend}: {d}");
+        assert!(
+            d["sentence"]
+                .as_str()
+                .unwrap()
+                .contains("a result GLSL leaves undefined"),
+            "{backend}: {d}"
+        );
     }
 }

@@ -388,6 +388,11 @@ pub fn diagnose_shading(
     let (d, s) = diagnostic_ramps();
     let plain: Vec<ShadingCase> = cases.iter().map(|(_, c)| *c).collect();
     let results = shader.run_shading(&plain, &d, &s)?;
+    // What the files give where what GLSL leaves undefined is 0.5 rather than NaN.
+    let half = match shader.with_undefined_half() {
+        Some(k) => Some(k.run_shading(&plain, &d, &s)?),
+        None => None,
+    };
     let correct = bounded(&cases, &d, &s, bits, &[]);
     let mut out = Vec::new();
     for (output, file) in [(Output::Phong, files[0]), (Output::Artsy, files[1])] {
@@ -409,6 +414,29 @@ pub fn diagnose_shading(
             .zip(&gpu)
             .map(|(c, g)| (0..3).all(|k| colour_holds(output.of(c)[k], g[k])))
             .collect();
+        let right_with = |results: &[crate::reference::cases::ShadingResult]| {
+            correct.colours.iter().zip(results).all(|(c, r)| {
+                let g = rgba(r);
+                (0..3).all(|k| colour_holds(output.of(c)[k], g[k]))
+            })
+        };
+        if ok.iter().all(|g| *g)
+            && alpha.is_none()
+            && half.as_deref().is_some_and(|h| !right_with(h))
+        {
+            out.push(FileDiagnosis {
+                file: file.to_string(),
+                verdict: "fail",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!(
+                    "{file}: its colour comes from a result GLSL leaves undefined (pow of a negative number, or of 0 with an exponent ≤ 0, or normalize of a zero vector): right where that result is NaN, wrong where it is 0.5, and GPUs differ there; clamp or guard the input, as in pow(max(dot(n, h), 0.0), s)"
+                ),
+                terms: vec!["right on every diagnostic case where the undefined result is NaN".into()],
+                pictures: None,
+            });
+            continue;
+        }
         if ok.iter().all(|g| *g) && alpha.is_none() {
             out.push(FileDiagnosis {
                 file: file.to_string(),

@@ -170,6 +170,18 @@ impl ShadingRunner<'_> {
         }
     }
 
+    /// A student's kernels with what GLSL leaves undefined 0.5 rather than NaN
+    /// ([`crate::glsl::translate::Undefined`]); `None` for artrender's own kernel, which
+    /// computes nothing undefined.
+    pub fn with_undefined_half(&self) -> Option<GlslKernel> {
+        match self {
+            ShadingRunner::Kernel(_) => None,
+            ShadingRunner::Glsl(k) => {
+                Some(k.with_undefined(crate::glsl::translate::Undefined::Half))
+            }
+        }
+    }
+
     /// The file that computes an output: the WGSL function's, or the course's GLSL file.
     pub(crate) fn file(&self, field: &str) -> &'static str {
         match self {

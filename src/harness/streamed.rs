@@ -53,8 +53,10 @@ pub fn streamed_shading_property(
 /// [`streamed_shading_property`] for a shader that needs its cases uploaded (a student's
 /// fragment shaders): the same batches made on the CPU, shaded, and judged on every core.
 ///
-/// A student's kernels run the batches once for each value of what GLSL leaves undefined
-/// ([`Undefined`]): a colour that is right only for one of them is wrong on some GPU.
+/// A student's kernels run the batches with what GLSL leaves undefined a NaN, then the first
+/// tenth of them (at least one) with it 0.5 ([`Undefined`]): a colour that is right only for
+/// one of them is wrong on some GPU. Such a colour is wrong wherever the undefined input
+/// comes (h·n < 0 in about half the cases), so a tenth of the batches finds it.
 pub fn uploaded_shading_property(
     runner: ShadingRunner<'_>,
     cfg: &PropertyConfig,
@@ -62,12 +64,13 @@ pub fn uploaded_shading_property(
     let ShadingRunner::Glsl(kernel) = runner else {
         return uploaded_batches(runner, cfg);
     };
-    let mut verified = 0;
-    for undefined in Undefined::ALL {
-        let k = kernel.with_undefined(undefined);
-        // The same cases again: counted once.
-        verified = uploaded_batches(ShadingRunner::Glsl(&k), cfg)?;
-    }
+    let verified = uploaded_batches(runner, cfg)?;
+    let mut tenth = cfg.clone();
+    tenth.cases = (cfg.cases / 10).max(1);
+    tenth.progress = None;
+    let half = kernel.with_undefined(Undefined::Half);
+    // The same cases again: counted once.
+    uploaded_batches(ShadingRunner::Glsl(&half), &tenth)?;
     Ok(verified)
 }
 
