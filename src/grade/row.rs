@@ -139,8 +139,10 @@ impl Row {
 
     /// One line per file that is not `pass`: `file: sentence`, what the student must mend
     /// first (a file that does not compile, then a wrong one) before what waits on it (the
-    /// starter, a file not judged).
+    /// starter, a file not judged). A file that fails while the rubric awards every point
+    /// says so, for the grader to review.
     pub fn diagnosis_lines(&self) -> Vec<String> {
+        let full = !self.items.is_empty() && self.items.iter().all(|i| i.awarded == i.points);
         if let Some(p) = &self.problem {
             return vec![p.clone()];
         }
@@ -156,12 +158,57 @@ impl Row {
         files
             .into_iter()
             .map(|f| {
-                if f.sentence.starts_with(&f.file) {
+                let line = if f.sentence.starts_with(&f.file) {
                     f.sentence.clone()
                 } else {
                     format!("{}: {}", f.file, f.sentence)
+                };
+                if full && f.verdict == "fail" {
+                    format!(
+                        "{line} ({} fails, but no rubric row covers it: review)",
+                        f.file
+                    )
+                } else {
+                    line
                 }
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file(name: &str, verdict: &str) -> FileVerdict {
+        FileVerdict {
+            file: name.into(),
+            verdict: verdict.into(),
+            sentence: format!("{name}: the displacement is added in eye space"),
+            slips: Vec::new(),
+            terms: Vec::new(),
+        }
+    }
+
+    /// A failing file beside full marks is flagged for review; with a point withheld it is not.
+    #[test]
+    fn a_failing_file_with_full_marks_asks_for_review() {
+        let mut row = Row::not_graded("alice", "alice", "graded", String::new());
+        row.problem = None;
+        row.files = vec![file("outline.vert", "fail"), file("phong.frag", "pass")];
+        row.items = vec![ItemScore {
+            name: "Outlines are displayed on the mesh".into(),
+            awarded: 5,
+            points: 5,
+            reason: None,
+        }];
+        let lines = row.diagnosis_lines();
+        assert_eq!(lines.len(), 1);
+        assert!(
+            lines[0].ends_with("(outline.vert fails, but no rubric row covers it: review)"),
+            "{lines:?}"
+        );
+        row.items[0].awarded = 0;
+        assert!(!row.diagnosis_lines()[0].contains("review"));
     }
 }
