@@ -509,6 +509,130 @@ fn grade_a_class() {
     assert_eq!(row(&g4, "alice"), row(&g, "alice"));
 }
 
+/// What students send, read as a grader would: a zip made on Windows (backslashes in its
+/// names), a plain `.tar`, a `.tar.bz2` (not read: the row says which formats are), a student's
+/// folder holding only their zip, two identical copies of the six files (one graded, with a
+/// note), and one student's two entries (both graded, each row saying so).
+#[test]
+fn grade_reads_what_students_send() {
+    use std::io::Write;
+    let root = temp_dir("grade-sent");
+    let class = root.join("class");
+    let scratch = root.join("scratch");
+    std::fs::create_dir_all(&class).unwrap();
+    let files = |name: &str| {
+        let dir = scratch.join(name);
+        write_submission(&dir, "course", None);
+        dir
+    };
+    // Windows: `Assignment5\shaders\phong.frag`.
+    let src = files("win");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(class.join("win.zip")).unwrap());
+    for f in [
+        "phong.vert",
+        "phong.frag",
+        "artsy.vert",
+        "artsy.frag",
+        "outline.vert",
+        "outline.frag",
+    ] {
+        zip.start_file(
+            format!("Assignment5\\shaders\\{f}"),
+            zip::write::SimpleFileOptions::default(),
+        )
+        .unwrap();
+        zip.write_all(&std::fs::read(src.join(f)).unwrap()).unwrap();
+    }
+    zip.finish().unwrap();
+    // A plain tar.
+    let src = files("tarred");
+    let mut tar = tar::Builder::new(std::fs::File::create(class.join("tarred.tar")).unwrap());
+    tar.append_dir_all("a5", &src).unwrap();
+    tar.finish().unwrap();
+    // A format not read.
+    std::fs::write(class.join("bz.tar.bz2"), b"BZh91AY&SY").unwrap();
+    // The student's folder holding only the student's zip.
+    let src = files("inner");
+    std::fs::create_dir_all(class.join("inner")).unwrap();
+    zip_folder(&src, &class.join("inner/inner.zip"), "a5");
+    // Two identical copies.
+    let src = files("twice");
+    for at in ["twice/project/shaders", "twice/project/build/shaders"] {
+        std::fs::create_dir_all(class.join(at)).unwrap();
+        for e in std::fs::read_dir(&src).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), class.join(at).join(e.file_name())).unwrap();
+        }
+    }
+    // One student, two entries.
+    let src = files("alice");
+    zip_folder(&src, &class.join("alice.zip"), "a5");
+    write_submission(&class.join("alice"), "course", None);
+
+    let out = root.join("grades");
+    let run = grade(&[
+        class.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--cases",
+        "5",
+        "--seed",
+        "3",
+        "--jobs",
+        "2",
+        "--timeout",
+        TIMEOUT,
+        "--backend",
+        "vulkan",
+        "--json",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let g: Value = serde_json::from_slice(&run.stdout).unwrap();
+    let rows = g["rows"].as_array().unwrap();
+    let row = |entry: &str| {
+        rows.iter()
+            .find(|r| r["entry"] == entry)
+            .unwrap_or_else(|| panic!("no row of {entry}: {g}"))
+    };
+    for entry in [
+        "win.zip",
+        "tarred.tar",
+        "inner",
+        "twice",
+        "alice",
+        "alice.zip",
+    ] {
+        let r = row(entry);
+        assert_eq!(r["status"], "graded", "{entry}: {r}");
+        assert_eq!(r["score"], 30, "{entry}: {r}");
+    }
+    assert_eq!(row("win.zip")["found"], "Assignment5/shaders");
+    assert_eq!(row("inner")["found"], "inner.zip in a5");
+    let twice = row("twice")["found"].as_str().unwrap();
+    assert!(
+        twice.starts_with("project/shaders (")
+            && twice.contains("project/build/shaders holds an identical copy"),
+        "{twice}"
+    );
+    let bz = row("bz.tar.bz2");
+    assert_eq!(bz["status"], "bad input");
+    assert!(
+        bz["problem"].as_str().unwrap().contains("a .tar.bz2 archive, which is not read: grade reads folders, .zip, .tar, .tar.gz and .tgz archives"),
+        "{bz}"
+    );
+    for entry in ["alice", "alice.zip"] {
+        let notes = row(entry)["notes"].to_string();
+        assert!(
+            notes.contains("2 entries for alice: alice and alice.zip"),
+            "{entry}: {notes}"
+        );
+    }
+}
+
 #[test]
 fn bad_options_are_one_line_and_exit_2() {
     let root = temp_dir("grade-options");

@@ -363,7 +363,9 @@ fn edges_checks_a_students_outline_stage() {
     }
 }
 
-/// A shader whose loop runs for minutes stops the run after `--timeout` seconds of GPU work
+/// A shader whose loop runs for minutes (32 dependent sines an iteration, so that lavapipe's cap
+/// of 65,535 iterations a loop still leaves tens of seconds a draw) stops the run after
+/// `--timeout` seconds of GPU work
 /// with one sentence naming the check and the files it draws, exit 2, on every adapter (where
 /// the driver runs the work inside the wait, as llvmpipe's GL does, a watchdog says it).
 #[test]
@@ -376,7 +378,38 @@ fn a_shader_that_runs_too_long_is_stopped_with_a_sentence() {
             "    // A loop that runs far too long, whose result changes nothing.
     float slow = 0.0;
     for (int i = 0; i < int(s) * 10000000; i++) {
-        slow = sin(slow + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
+        slow = sin(slow * 1.0001 + float(i));
     }
     color = vec4(slow > s * 100.0 ? vec3(1.0) : c, 1.0);",
         )],

@@ -19,6 +19,8 @@ pub enum Kind {
     Zip,
     /// A `.tar.gz` or `.tgz` archive.
     TarGz,
+    /// A `.tar` archive.
+    Tar,
     /// Anything else: a row that says so.
     Other,
 }
@@ -55,6 +57,8 @@ pub fn entries(dir: &Path) -> std::io::Result<Vec<Entry>> {
             .or_else(|| strip_suffix_ci(&file_name, &lower, ".tgz"))
         {
             (Kind::TarGz, stem)
+        } else if let Some(stem) = strip_suffix_ci(&file_name, &lower, ".tar") {
+            (Kind::Tar, stem)
         } else {
             (Kind::Other, file_name.clone())
         };
@@ -69,6 +73,37 @@ pub fn entries(dir: &Path) -> std::io::Result<Vec<Entry>> {
     Ok(out)
 }
 
+/// The archive formats `grade` reads, in words.
+pub const READ_FORMATS: &str = "folders, .zip, .tar, .tar.gz and .tgz archives";
+
+/// Archive formats that are not read, by file-name ending.
+const UNREAD_ARCHIVES: [&str; 9] = [
+    ".tar.bz2", ".tbz2", ".tbz", ".tar.xz", ".txz", ".7z", ".rar", ".bz2", ".xz",
+];
+
+/// Why an entry that is neither a folder nor a read archive is not a submission, in one line.
+pub fn not_a_submission(file_name: &str) -> String {
+    let lower = file_name.to_lowercase();
+    match UNREAD_ARCHIVES.iter().find(|ext| lower.ends_with(*ext)) {
+        Some(ext) => format!(
+            "a {ext} archive, which is not read: grade reads {READ_FORMATS}; unpack it into a folder"
+        ),
+        None => format!("not a submission: grade reads {READ_FORMATS}"),
+    }
+}
+
+/// The archives directly in `dir` (a student's folder that holds only their zip).
+pub fn archives_in(dir: &Path) -> Vec<(PathBuf, Kind)> {
+    let mut out: Vec<(PathBuf, Kind)> = entries(dir)
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|e| matches!(e.kind, Kind::Zip | Kind::TarGz | Kind::Tar))
+        .map(|e| (e.path, e.kind))
+        .collect();
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
 fn strip_suffix_ci(name: &str, lower: &str, suffix: &str) -> Option<String> {
     lower
         .ends_with(suffix)
@@ -77,15 +112,54 @@ fn strip_suffix_ci(name: &str, lower: &str, suffix: &str) -> Option<String> {
 
 pub use crate::glsl::find::relative;
 
+/// The folder of a submission's six files, and a note where there was a choice.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Shaders {
+    /// The folder.
+    pub dir: PathBuf,
+    /// What was chosen and why (identical copies elsewhere), in one line.
+    pub note: Option<String>,
+}
+
+/// Whether the six files of folders `a` and `b` hold the same bytes.
+fn same_files(a: &Path, b: &Path) -> bool {
+    crate::glsl::find::file_names().iter().all(|f| {
+        match (std::fs::read(a.join(f)), std::fs::read(b.join(f))) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        }
+    })
+}
+
 /// The folder under `root` that holds the six files, or why there is none, in one line.
 /// Hidden folders and `__MACOSX` are not searched, nor are links followed
-/// ([`crate::glsl::find::search`]).
-pub fn find_shaders(root: &Path) -> Result<PathBuf, String> {
+/// ([`crate::glsl::find::search`]). Identical copies (`shaders/` and `build/shaders/`) are
+/// one set: the copy nearest the top is taken, with a note naming the others.
+pub fn find_shaders(root: &Path) -> Result<Shaders, String> {
     let files = crate::glsl::find::file_names();
     let found = crate::glsl::find::search(root);
     let rel = |p: &Path| relative(root, p);
-    match found.complete().as_slice() {
-        [one] => return Ok(one.to_path_buf()),
+    let mut complete = found.complete();
+    complete.sort_by_key(|p| (p.components().count(), p.to_path_buf()));
+    match complete.as_slice() {
+        [one] => {
+            return Ok(Shaders {
+                dir: one.to_path_buf(),
+                note: None,
+            })
+        }
+        [first, rest @ ..] if rest.iter().all(|p| same_files(first, p)) => {
+            let others: Vec<String> = rest.iter().map(|p| rel(p)).collect();
+            return Ok(Shaders {
+                dir: first.to_path_buf(),
+                note: Some(format!(
+                    "the six files in {} are graded; {} {} an identical copy",
+                    rel(first),
+                    others.join(" and "),
+                    if others.len() == 1 { "holds" } else { "hold" }
+                )),
+            });
+        }
         [] => {}
         complete => {
             let mut names: Vec<String> = complete.iter().map(|p| rel(p)).collect();
@@ -130,7 +204,8 @@ pub fn unpack(archive: &Path, kind: Kind, dest: &Path) -> Result<(), String> {
     std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
     let result = match kind {
         Kind::Zip => unpack_zip(archive, &tmp),
-        Kind::TarGz => unpack_tar_gz(archive, &tmp),
+        Kind::TarGz => unpack_tar(archive, &tmp, true),
+        Kind::Tar => unpack_tar(archive, &tmp, false),
         _ => Err("not an archive".to_string()),
     };
     match result {
@@ -174,6 +249,20 @@ fn safe_path(name: &str) -> Result<PathBuf, String> {
         if name.starts_with('\\') || parts[0].ends_with(':') {
             return Err(format!("archive holds an absolute path: {name}"));
         }
+        // A zip made on Windows (`Assignment5\shaders\phong.frag`): its backslashes are
+        // separators.
+        return Ok(out
+            .components()
+            .flat_map(|c| {
+                c.as_os_str()
+                    .to_string_lossy()
+                    .into_owned()
+                    .split('\\')
+                    .map(str::to_string)
+                    .collect::<Vec<_>>()
+            })
+            .filter(|p| !p.is_empty() && p != ".")
+            .collect());
     }
     Ok(out)
 }
@@ -268,10 +357,16 @@ fn unpack_zip(archive: &Path, dest: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn unpack_tar_gz(archive: &Path, dest: &Path) -> Result<(), String> {
-    let open = || -> Result<tar::Archive<flate2::read::GzDecoder<std::fs::File>>, String> {
+/// Unpacks a `.tar` archive, gzip-compressed where `gz`.
+fn unpack_tar(archive: &Path, dest: &Path, gz: bool) -> Result<(), String> {
+    let open = || -> Result<tar::Archive<Box<dyn Read>>, String> {
         let file = std::fs::File::open(archive).map_err(|e| format!("cannot read: {e}"))?;
-        Ok(tar::Archive::new(flate2::read::GzDecoder::new(file)))
+        let reader: Box<dyn Read> = if gz {
+            Box::new(flate2::read::GzDecoder::new(file))
+        } else {
+            Box::new(file)
+        };
+        Ok(tar::Archive::new(reader))
     };
     let corrupt = |e: std::io::Error| format!("archive is corrupt: {}", words(&e.to_string()));
     // First pass: every member's path and kind (refused archives write nothing); the second

@@ -135,6 +135,7 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
     for e in &entries {
         plan.add(e)?;
     }
+    note_same_student(&mut plan.rows);
     let Plan {
         mut rows,
         mut pending,
@@ -319,22 +320,26 @@ impl<'a> Plan<'a> {
     fn add(&mut self, e: &Entry) -> Result<()> {
         match e.kind {
             Kind::Other => {
-                let row = self.bad(
-                    e,
-                    "not a submission: neither a folder nor a .zip or .tar.gz archive".into(),
-                );
+                let row = self.bad(e, find::not_a_submission(&e.file_name));
                 self.rows.push(row);
             }
-            Kind::Folder => self.add_folder(e),
-            Kind::Zip | Kind::TarGz => self.add_archive(e)?,
+            Kind::Folder => self.add_folder(e)?,
+            Kind::Zip | Kind::TarGz | Kind::Tar => self.add_archive(e, &e.path, e.kind)?,
         }
         Ok(())
     }
 
-    /// A folder: the six files found in it, hashed.
-    fn add_folder(&mut self, e: &Entry) {
+    /// A folder: the six files found in it, hashed; a folder that holds no six files but one
+    /// archive (the student's zip in the student's folder) is that archive.
+    fn add_folder(&mut self, e: &Entry) -> Result<()> {
         let root = &e.path;
-        match find::find_shaders(root) {
+        let found = find::find_shaders(root);
+        if found.is_err() {
+            if let [(archive, kind)] = find::archives_in(root).as_slice() {
+                return self.add_archive(e, archive, *kind);
+            }
+        }
+        match found {
             Err(problem) => {
                 let row = self.bad(e, problem);
                 if self.reuse(&e.file_name, &row.hash).is_some() {
@@ -342,23 +347,24 @@ impl<'a> Plan<'a> {
                 }
                 self.rows.push(row);
             }
-            Ok(dir) => {
-                let hash = cache::of_shaders(&dir, &self.params);
+            Ok(found) => {
+                let hash = cache::of_shaders(&found.dir, &self.params);
                 if let Some(row) = self.reuse(&e.file_name, &hash) {
                     self.rows.push(row);
                     self.unchanged += 1;
-                    return;
+                    return Ok(());
                 }
-                self.grade(e, find::relative(root, &dir), hash, &dir);
+                self.grade(e, where_found(root, &found), hash, &found.dir);
             }
         }
+        Ok(())
     }
 
-    /// An archive: hashed as a file, then unpacked under the output folder and the six files
-    /// found there.
-    fn add_archive(&mut self, e: &Entry) -> Result<()> {
+    /// An archive (the entry, or the one archive in the entry's folder): hashed as a file,
+    /// then unpacked under the output folder and the six files found there.
+    fn add_archive(&mut self, e: &Entry, archive: &Path, kind: Kind) -> Result<()> {
         let out = &self.args.output;
-        let hash = cache::of_file(&e.path, &self.params);
+        let hash = cache::of_file(archive, &self.params);
         if let Some(row) = self.reuse(&e.file_name, &hash) {
             self.rows.push(row);
             self.unchanged += 1;
@@ -366,14 +372,20 @@ impl<'a> Plan<'a> {
         }
         let dest = out.join("unpacked").join(&e.file_name);
         ensure_dir(&out.join("unpacked"))?;
-        let found = find::unpack(&e.path, e.kind, &dest).and_then(|()| find::find_shaders(&dest));
+        let found = find::unpack(archive, kind, &dest).and_then(|()| find::find_shaders(&dest));
         match found {
             Err(problem) => {
                 let mut row = self.bad(e, problem);
                 row.hash = hash;
                 self.rows.push(row);
             }
-            Ok(shaders) => self.grade(e, find::relative(&dest, &shaders), hash, &shaders),
+            Ok(found) => {
+                let mut at = where_found(&dest, &found);
+                if archive != e.path {
+                    at = format!("{} in {at}", find::relative(&e.path, archive));
+                }
+                self.grade(e, at, hash, &found.dir)
+            }
         }
         Ok(())
     }
@@ -397,6 +409,38 @@ impl<'a> Plan<'a> {
             ),
         });
         self.rows.push(row);
+    }
+}
+
+/// Two entries of one student (`alice/` and `alice.zip`): each is graded, and each row says so.
+fn note_same_student(rows: &mut [Row]) {
+    for i in 0..rows.len() {
+        let same: Vec<String> = rows
+            .iter()
+            .filter(|r| r.name == rows[i].name)
+            .map(|r| r.entry.clone())
+            .collect();
+        // A row reused from the previous grading is told again, not twice.
+        rows[i].notes = if same.len() > 1 {
+            vec![format!(
+                "{} entries for {}: {}; each is graded: choose which counts",
+                same.len(),
+                rows[i].name,
+                same.join(" and ")
+            )]
+        } else {
+            Vec::new()
+        };
+    }
+}
+
+/// Where a submission's six files were found, for its row: the folder, and the note on a
+/// choice made between identical copies.
+fn where_found(root: &Path, found: &find::Shaders) -> String {
+    let at = find::relative(root, &found.dir);
+    match &found.note {
+        Some(note) => format!("{at} ({note})"),
+        None => at,
     }
 }
 

@@ -95,6 +95,9 @@ pub struct Row {
     pub hash: String,
     /// The `--timeout` it was graded with, in seconds.
     pub timeout: u64,
+    /// What the grader should know about the entry (another entry of the same student).
+    #[serde(default)]
+    pub notes: Vec<String>,
 }
 
 impl Row {
@@ -126,6 +129,7 @@ impl Row {
             items: Vec::new(),
             hash: String::new(),
             timeout: 0,
+            notes: Vec::new(),
         }
     }
 
@@ -144,7 +148,7 @@ impl Row {
     pub fn diagnosis_lines(&self) -> Vec<String> {
         let full = !self.items.is_empty() && self.items.iter().all(|i| i.awarded == i.points);
         if let Some(p) = &self.problem {
-            return vec![p.clone()];
+            return self.notes.iter().cloned().chain([p.clone()]).collect();
         }
         let first = |verdict: &str| match verdict {
             "does not compile" => 0,
@@ -155,9 +159,9 @@ impl Row {
         let mut files: Vec<&FileVerdict> =
             self.files.iter().filter(|f| f.verdict != "pass").collect();
         files.sort_by_key(|f| first(&f.verdict));
-        files
-            .into_iter()
-            .map(|f| {
+        let notes = self.notes.iter().cloned();
+        notes
+            .chain(files.into_iter().map(|f| {
                 let line = if f.sentence.starts_with(&f.file) {
                     f.sentence.clone()
                 } else {
@@ -171,7 +175,7 @@ impl Row {
                 } else {
                     line
                 }
-            })
+            }))
             .collect()
     }
 }
