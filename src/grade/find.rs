@@ -251,17 +251,9 @@ fn safe_path(name: &str) -> Result<PathBuf, String> {
         }
         // A zip made on Windows (`Assignment5\shaders\phong.frag`): its backslashes are
         // separators.
-        return Ok(out
-            .components()
-            .flat_map(|c| {
-                c.as_os_str()
-                    .to_string_lossy()
-                    .into_owned()
-                    .split('\\')
-                    .map(str::to_string)
-                    .collect::<Vec<_>>()
-            })
-            .filter(|p| !p.is_empty() && p != ".")
+        return Ok(name
+            .split(['\\', '/'])
+            .filter(|p| !p.is_empty() && *p != ".")
             .collect());
     }
     Ok(out)
@@ -415,6 +407,15 @@ fn unpack_tar(archive: &Path, dest: &Path, gz: bool) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn windows_paths_are_read_with_backslashes_as_separators() {
+        assert_eq!(
+            safe_path("Assignment5\\shaders\\phong.frag").unwrap(),
+            PathBuf::from("Assignment5/shaders/phong.frag")
+        );
+        assert!(safe_path("a\\..\\..\\x").is_err());
+    }
 
     #[test]
     fn paths_that_climb_out_or_are_absolute_are_refused() {
