@@ -1,6 +1,6 @@
 //! Builds a class of submissions for `artrender grade` (the README's grading benchmark):
 //! `cargo run --release --example make_class -- DIR [N]` writes N (default 100) entries into
-//! DIR: the exported solution and each wrong variant of `tests/diagnosis.rs` in turn, the two
+//! DIR: the exported solution and each wrong variant of `tests/suite/diagnosis.rs` in turn, the two
 //! namings alternating, a third of them folders nested two levels down
 //! (`student-007/a5-artrender/shaders/`), a third `.zip` and a third `.tar.gz` archives.
 

@@ -1,5 +1,5 @@
 //! Submissions for `artrender grade`: the exported solution or one of its wrong variants, in
-//! either naming, as a folder or packed as a `.zip` or `.tar.gz`. Shared by `tests/grade.rs` and
+//! either naming, as a folder or packed as a `.zip` or `.tar.gz`. Shared by `tests/suite/grade.rs` and
 //! `examples/make_class.rs` (the benchmark's class of 100).
 
 use std::io::Write;

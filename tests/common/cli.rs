@@ -14,9 +14,15 @@ pub fn artrender(args: &[&str]) -> Output {
         .expect("run artrender")
 }
 
-/// A fresh, empty folder under the system's temporary folder.
+/// A fresh, empty folder under the system's temporary folder, its own for each call: the
+/// tests of every file share one process, so the name alone need not be unique.
 pub fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("artrender-verify-{name}-{}", std::process::id()));
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!(
+        "artrender-verify-{name}-{}-{call}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -1,5 +1,5 @@
 //! The GLSL wrong variants of the exported solution, one per slip of the catalogue: shared by
-//! `tests/diagnosis.rs` (each must be diagnosed as its slip), `tests/grade.rs` and the class
+//! `tests/suite/diagnosis.rs` (each must be diagnosed as its slip), `tests/suite/grade.rs` and the class
 //! that `examples/make_class.rs` builds for the grading benchmark.
 
 /// (slip, file, from, to): the exported solution's `file` with `from` replaced by `to`.

@@ -1,7 +1,7 @@
 //! What real submissions of the assignment contain besides the maths, each construct as an edit
 //! of the exported solution, with what `verify --glsl` does with it: accepted (with exactly these
-//! warnings) or refused (with exactly this line). `tests/glsl.rs` runs each through the command
-//! line; `tests/glsl_gl.rs` compiles and links each with Mesa's GL, which must agree.
+//! warnings) or refused (with exactly this line). `tests/suite/glsl.rs` runs each through the command
+//! line; `tests/suite/glsl_gl.rs` compiles and links each with Mesa's GL, which must agree.
 
 #![allow(dead_code, unreachable_pub)]
 

@@ -4,7 +4,8 @@
 //! wrong shaders (one per shading path: Phong, toon ramps, outlines) that must fail the same
 //! check.
 
-mod common;
+use crate::common;
+use crate::gpu_test;
 
 use common::mutant;
 

@@ -2,7 +2,7 @@
 //! seed gives the same summary, a user's wrong shader exits 1 with a report naming the failing
 //! check, a shader that does not compile exits 2 with its file and line.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use std::process::Command;

@@ -7,7 +7,7 @@
 //! adapter fails the test; `ARTRENDER_TEST_BACKENDS` (default `vulkan,gl`) says which
 //! backends must run, as for the other GPU tests.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};

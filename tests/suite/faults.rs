@@ -1,7 +1,7 @@
 //! GPU faults: a device lost in the middle of a run ends it with a clear error, never a panic
 //! (wgpu's buffer helpers panic on a lost device, so it is checked first) or a hang.
 
-mod common;
+use crate::gpu_test;
 
 use artrender::gpu::render::{FrameRequest, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;

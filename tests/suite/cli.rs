@@ -1,7 +1,7 @@
 //! The command line: bad input gives one line naming the file and the problem, exit code 2,
 //! before any GPU work; `stages` writes the five stages on each backend.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Output};

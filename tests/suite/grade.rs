@@ -10,7 +10,7 @@
 //! The children run on Vulkan (lavapipe where there is no GPU): the grading is a driver of
 //! `verify`, whose tests cover both backends, so one is enough here.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

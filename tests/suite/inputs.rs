@@ -4,7 +4,7 @@
 //! WGSL (`--shader`) and through the course's GLSL (`--glsl`), on every adapter. An input that
 //! no check varies would let a shader that ignores it pass.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

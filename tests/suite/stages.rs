@@ -2,7 +2,7 @@
 //! toon colours, the standard ramps reproduce Blinn-Phong, and the outline stage adds a black
 //! rim.
 
-mod common;
+use crate::gpu_test;
 
 use artrender::assets::models::builtin;
 use artrender::gpu::render::Renderer;
@@ -119,7 +119,7 @@ fn check_stages(gpu: &Gpu) {
     }
 
     // Stage 2 against stage 3: the standard ramps reproduce Blinn-Phong. 2/255: each standard
-    // ramp holds its term within 1/255 (see tests/ramp.rs), weighted by kd·Id ≤ 0.7 and
+    // ramp holds its term within 1/255 (see tests/suite/ramp.rs), weighted by kd·Id ≤ 0.7 and
     // ks·Is ≤ 0.6, plus unorm rounding of each image, within ±1 either way.
     for (a, b) in imgs[1].pixels().zip(imgs[2].pixels()) {
         for i in 0..3 {

@@ -2,7 +2,7 @@
 //! reference's (reference/src/counter.rs) make the same case, bit for bit in every field, for
 //! millions of indices on every adapter, and `k_shading_counter` shades exactly those cases.
 
-mod common;
+use crate::gpu_test;
 
 use artrender::assets::ramps::{builtin_ramp, RampRole};
 use artrender::gpu::shaders::ShaderSources;

@@ -3,7 +3,7 @@
 //! only it) for that file, and nothing for the files left correct. The WGSL wrong variants are
 //! diagnosed as their slips too, and the correct shaders get no diagnosis at all.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -98,7 +98,7 @@ fn every_slip_has_a_glsl_variant_diagnosed_as_it() {
     }
 }
 
-/// The WGSL wrong variants of `tests/verify.rs` and `tests/mutants.rs`: (slip, file, from, to,
+/// The WGSL wrong variants of `tests/suite/verify.rs` and `tests/suite/mutants.rs`: (slip, file, from, to,
 /// the diagnosed entry point).
 const WGSL_VARIANTS: &[(&str, &str, &str, &str, &str)] = &[
     ("normal-not-normalised", "blinn_phong.wgsl", "let n = normalize(normal_eye);", "let n = normal_eye;", "fs_phong"),

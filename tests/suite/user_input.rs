@@ -2,7 +2,7 @@
 //! that must not be silently destroyed, and messages in artrender's words. Each test failed
 //! before its fix (issue "No silent passes, no silent damage").
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;

@@ -4,7 +4,7 @@
 //! the check that caught them; a file that does not compile, or is missing, exits 2 naming the
 //! student's file and line.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 
@@ -353,7 +353,7 @@ fn dialect_forces_a_naming_and_says_whose_a_name_is() {
     );
 }
 
-mod glsl_fixtures;
+use crate::glsl_fixtures;
 
 /// Runs `verify --glsl` on `fixture`'s files, plainly and under `--strict`, and checks the
 /// verdict: the exit code, the warnings (on stderr and in the summary), or the one line of a

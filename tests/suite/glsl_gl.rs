@@ -2,13 +2,14 @@
 //! (the surfaceless platform), in a desktop GL 3.3 core context as the course app makes.
 //!
 //! - Every construct of `glsl_fixtures` that artrender accepts, GL compiles and links; every one
-//!   artrender refuses, GL refuses too (the fixtures' exact verdicts are `tests/glsl.rs`'s).
+//!   artrender refuses, GL refuses too (the fixtures' exact verdicts are `tests/suite/glsl.rs`'s).
 //! - The sphere drawn by GL from the course's files and drawn by artrender through the
 //!   translation are the same picture, within the tolerance derived at [`compare`]: the
 //!   translation means what GL means, checked against a GL driver and not only against naga.
 
-mod common;
-mod glsl_fixtures;
+use crate::common;
+use crate::glsl_fixtures;
+use crate::gpu_test;
 
 use std::path::Path;
 
@@ -433,7 +434,7 @@ fn pictures_agree(gpu: &Gpu) {
         }
     }
     // The comparison can fail: the diffuse term without its clamp (a wrong variant of
-    // tests/glsl.rs) drawn through the translation, against GL's drawing of the solution.
+    // tests/suite/glsl.rs) drawn through the translation, against GL's drawing of the solution.
     let (_, dir) = &cases[0];
     let wrong = root.join("unclamped");
     GlslSources::solution().export(&wrong).unwrap();

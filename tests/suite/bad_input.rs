@@ -882,7 +882,7 @@ fn replace_chunk(png: &[u8], kind: &[u8; 4], data: &[u8]) -> Vec<u8> {
 #[test]
 fn ramp_a_palette_of_partial_entries_is_refused() {
     use png::{BitDepth, ColorType};
-    // Found by tests/fuzz.rs: the `png` crate 0.18.1 panics expanding a palette image whose
+    // Found by tests/suite/fuzz.rs: the `png` crate 0.18.1 panics expanding a palette image whose
     // PLTE length is not a multiple of 3 (here 4 bytes: one entry and a third).
     let plte = [255, 0, 0, 0, 255, 0];
     let indexed = encode_png(

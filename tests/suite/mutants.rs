@@ -2,7 +2,8 @@
 //! classic mistake from the handout, and the property that should catch it must fail, with a
 //! failure record naming what was wrong.
 
-mod common;
+use crate::common;
+use crate::gpu_test;
 
 use common::mutant;
 

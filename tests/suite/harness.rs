@@ -1,7 +1,7 @@
 //! The property harness on every adapter: correct shaders pass at least 1,000,000 random
 //! shading samples and 10,000 random views, and the fragment stage passes per pixel.
 
-mod common;
+use crate::gpu_test;
 
 use artrender::gpu::render::Renderer;
 use artrender::gpu::shaders::ShaderSources;
