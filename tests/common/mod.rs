@@ -86,3 +86,26 @@ macro_rules! gpu_test {
         }
     };
 }
+
+/// Defines `$name::vulkan` and `$name::gl`, each running `$check(backend)` with that backend's
+/// name for `--backend` where `ARTRENDER_TEST_BACKENDS` requires it: a command-line test's runs
+/// on the two adapters are two tests, which the harness runs side by side.
+#[macro_export]
+macro_rules! cli_test {
+    ($name:ident, $check:expr) => {
+        mod $name {
+            #[test]
+            fn vulkan() {
+                if $crate::common::required(artrender::gpu::BackendChoice::Vulkan) {
+                    ($check)("vulkan");
+                }
+            }
+            #[test]
+            fn gl() {
+                if $crate::common::required(artrender::gpu::BackendChoice::Gl) {
+                    ($check)("gl");
+                }
+            }
+        }
+    };
+}

@@ -8,6 +8,7 @@ use crate::common;
 use std::collections::BTreeSet;
 use std::path::Path;
 
+use crate::cli_test;
 use artrender::reference::slips::CATALOGUE;
 use common::cli::{artrender, backends, edit_file, temp_dir, verify};
 use common::variants::GLSL_VARIANTS;
@@ -39,8 +40,8 @@ fn run(backend: &str, name: &str, flag: &str, dir: &Path) -> Value {
     s
 }
 
-#[test]
-fn every_slip_has_a_glsl_variant_diagnosed_as_it() {
+/// Every slip has its variant, and on `backend` each variant is diagnosed as its slip.
+fn every_slip_diagnosed(backend: &str) {
     let covered: BTreeSet<&str> = GLSL_VARIANTS.iter().map(|v| v.0).collect();
     for row in CATALOGUE {
         assert!(
@@ -49,54 +50,57 @@ fn every_slip_has_a_glsl_variant_diagnosed_as_it() {
             row.name
         );
     }
-    for backend in backends() {
-        let mut wrong = Vec::new();
-        for (slip, file, from, to) in GLSL_VARIANTS {
-            let dir = temp_dir(&format!("diagnosis-{backend}-{slip}"));
-            assert!(
-                artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
-                    .status
-                    .success()
-            );
-            edit_file(&dir, file, from, to);
-            let s = run(backend, slip, "--glsl", &dir);
-            let d = diagnosis_of(&s, file);
-            let named = d["slips"].clone();
-            eprintln!(
-                "{backend}: {slip} in {file}: {} {named}, alternatives {}",
-                d["verdict"], d["alternatives"]
-            );
-            let expected_verdict = if *slip == "no-vertex-displaced" {
-                "starter"
-            } else {
-                "fail"
-            };
-            if named != serde_json::json!([slip]) || d["verdict"] != expected_verdict {
-                wrong.push(format!("{slip} diagnosed as {named} ({})", d["verdict"]));
-            }
-            for other in [
-                "phong.frag",
-                "artsy.frag",
-                "outline.vert",
-                "phong.vert",
-                "artsy.vert",
-            ] {
-                // A surface vertex stage is judged only beside a right fragment shader.
-                let expected = match (*file, other) {
-                    (f, o) if f == o => continue,
-                    ("phong.frag", "phong.vert") | ("artsy.frag", "artsy.vert") => "unjudged",
-                    _ => "pass",
-                };
-                assert_eq!(
-                    diagnosis_of(&s, other)["verdict"],
-                    expected,
-                    "{slip}: {other}"
-                );
-            }
+    let mut wrong = Vec::new();
+    for (slip, file, from, to) in GLSL_VARIANTS {
+        let dir = temp_dir(&format!("diagnosis-{backend}-{slip}"));
+        assert!(
+            artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+                .status
+                .success()
+        );
+        edit_file(&dir, file, from, to);
+        let s = run(backend, slip, "--glsl", &dir);
+        let d = diagnosis_of(&s, file);
+        let named = d["slips"].clone();
+        eprintln!(
+            "{backend}: {slip} in {file}: {} {named}, alternatives {}",
+            d["verdict"], d["alternatives"]
+        );
+        let expected_verdict = if *slip == "no-vertex-displaced" {
+            "starter"
+        } else {
+            "fail"
+        };
+        if named != serde_json::json!([slip]) || d["verdict"] != expected_verdict {
+            wrong.push(format!("{slip} diagnosed as {named} ({})", d["verdict"]));
         }
-        assert!(wrong.is_empty(), "{backend}: {}", wrong.join("; "));
+        for other in [
+            "phong.frag",
+            "artsy.frag",
+            "outline.vert",
+            "phong.vert",
+            "artsy.vert",
+        ] {
+            // A surface vertex stage is judged only beside a right fragment shader.
+            let expected = match (*file, other) {
+                (f, o) if f == o => continue,
+                ("phong.frag", "phong.vert") | ("artsy.frag", "artsy.vert") => "unjudged",
+                _ => "pass",
+            };
+            assert_eq!(
+                diagnosis_of(&s, other)["verdict"],
+                expected,
+                "{slip}: {other}"
+            );
+        }
     }
+    assert!(wrong.is_empty(), "{backend}: {}", wrong.join("; "));
 }
+
+cli_test!(
+    every_slip_has_a_glsl_variant_diagnosed_as_it,
+    super::every_slip_diagnosed
+);
 
 /// The WGSL wrong variants of `tests/suite/verify.rs` and `tests/suite/mutants.rs`: (slip, file, from, to,
 /// the diagnosed entry point).
@@ -109,24 +113,27 @@ const WGSL_VARIANTS: &[(&str, &str, &str, &str, &str)] = &[
     ("model-view-as-normal-matrix", "silhouette.wgsl", "eye_normal(frame.normal_matrix, left_normal), eye_normal(frame.normal_matrix, right_normal)", "eye_normal(frame.model_view, left_normal), eye_normal(frame.model_view, right_normal)", "vs_outline"),
 ];
 
-#[test]
-fn the_wgsl_wrong_variants_are_diagnosed_as_their_slips() {
-    for backend in backends() {
-        for (slip, file, from, to, entry) in WGSL_VARIANTS {
-            let dir = temp_dir(&format!("diagnosis-wgsl-{backend}-{slip}"));
-            let text = std::fs::read_to_string(Path::new("shaders").join(file)).unwrap();
-            assert!(text.contains(from), "{file} lacks {from:?}");
-            std::fs::write(dir.join(file), text.replace(from, to)).unwrap();
-            let s = run(backend, slip, "--shader", &dir);
-            let d = diagnosis_of(&s, entry);
-            assert_eq!(
-                d["slips"],
-                serde_json::json!([slip]),
-                "{backend}: {slip}: {d}"
-            );
-        }
+/// On `backend`, each WGSL wrong variant is diagnosed as its slip.
+fn wgsl_variants_diagnosed(backend: &str) {
+    for (slip, file, from, to, entry) in WGSL_VARIANTS {
+        let dir = temp_dir(&format!("diagnosis-wgsl-{backend}-{slip}"));
+        let text = std::fs::read_to_string(Path::new("shaders").join(file)).unwrap();
+        assert!(text.contains(from), "{file} lacks {from:?}");
+        std::fs::write(dir.join(file), text.replace(from, to)).unwrap();
+        let s = run(backend, slip, "--shader", &dir);
+        let d = diagnosis_of(&s, entry);
+        assert_eq!(
+            d["slips"],
+            serde_json::json!([slip]),
+            "{backend}: {slip}: {d}"
+        );
     }
 }
+
+cli_test!(
+    the_wgsl_wrong_variants_are_diagnosed_as_their_slips,
+    super::wgsl_variants_diagnosed
+);
 
 #[test]
 fn a_passing_run_has_no_diagnosis() {

@@ -8,6 +8,7 @@ use crate::common;
 
 use std::path::PathBuf;
 
+use crate::cli_test;
 use artrender::glsl::dialect::{Dialect, COURSE, COURSE_2018};
 use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 
@@ -42,40 +43,37 @@ fn planted(name: &str, file: &str, from: &str, to: &str) -> PathBuf {
     dir
 }
 
-/// The exported solution in `dialect` passes `verify --glsl` on every adapter, every check
+/// The exported solution in `dialect` passes `verify --glsl` on `backend`, every check
 /// checking something.
-fn solution_passes(dialect: &Dialect) {
-    let dir = exported_in(&format!("solution-{}", dialect.name), dialect);
-    for backend in backends() {
-        let report = temp_dir(&format!("solution-{}-{backend}", dialect.name));
-        let (out, s) = verify(
-            backend,
-            &report,
-            &["--glsl", dir.to_str().unwrap(), "--seed", "11"],
+fn solution_passes(dialect: &Dialect, backend: &str) {
+    let dir = exported_in(&format!("solution-{}-{backend}", dialect.name), dialect);
+    let report = temp_dir(&format!("solution-{}-{backend}", dialect.name));
+    let (out, s) = verify(
+        backend,
+        &report,
+        &["--glsl", dir.to_str().unwrap(), "--seed", "11"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{backend}: {s}");
+    assert_eq!(s["complete"], true);
+    assert!(s["shaders"].as_str().unwrap().starts_with("GLSL "), "{s}");
+    let checks = s["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 4);
+    for c in checks {
+        assert!(
+            c["checked"].as_u64().unwrap() > 0,
+            "{backend}: {c} checked nothing"
         );
-        assert_eq!(out.status.code(), Some(0), "{backend}: {s}");
-        assert_eq!(s["complete"], true);
-        assert!(s["shaders"].as_str().unwrap().starts_with("GLSL "), "{s}");
-        let checks = s["checks"].as_array().unwrap();
-        assert_eq!(checks.len(), 4);
-        for c in checks {
-            assert!(
-                c["checked"].as_u64().unwrap() > 0,
-                "{backend}: {c} checked nothing"
-            );
-        }
     }
 }
 
-#[test]
-fn the_exported_solution_passes_on_every_adapter_with_default_cases() {
-    solution_passes(&COURSE);
-}
-
-#[test]
-fn the_exported_2018_solution_passes_on_every_adapter_with_default_cases() {
-    solution_passes(&COURSE_2018);
-}
+cli_test!(
+    the_exported_solution_passes_on_every_adapter_with_default_cases,
+    |backend| super::solution_passes(&super::COURSE, backend)
+);
+cli_test!(
+    the_exported_2018_solution_passes_on_every_adapter_with_default_cases,
+    |backend| super::solution_passes(&super::COURSE_2018, backend)
+);
 
 /// The wrong variants, in `dialect` (each written in the course's names and renamed by the
 /// dialect's table, as the solution is), each caught by the check named.

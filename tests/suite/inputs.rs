@@ -9,8 +9,9 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::cli_test;
 use artrender::reference::scene::Scene;
-use common::cli::{artrender, backends, failed_checks, temp_dir, verify};
+use common::cli::{artrender, failed_checks, temp_dir, verify};
 
 /// One variant: `input` read as `to` instead of `from` in `file`.
 struct Variant {
@@ -240,68 +241,63 @@ fn write_variant(v: &Variant, glsl: bool, tag: &str) -> PathBuf {
     dir
 }
 
-/// Runs every variant through `verify` on every adapter; each must exit 1.
-fn every_variant_fails(variants: Vec<Variant>, glsl: bool) {
+/// Runs every variant through `verify` on `backend`; each must exit 1.
+fn every_variant_fails(variants: Vec<Variant>, glsl: bool, backend: &str) {
     let flag = if glsl { "--glsl" } else { "--shader" };
-    for backend in backends() {
-        let mut passed = Vec::new();
-        for (k, v) in variants.iter().enumerate() {
-            let dir = write_variant(v, glsl, &format!("{flag}-{backend}-{k}"));
-            let report = temp_dir(&format!("input-report-{flag}-{backend}-{k}"));
-            let start = Instant::now();
-            // Three models: on the sphere a vertex's position is its normal.
-            let (out, s) = verify(
-                backend,
-                &report,
-                &[
-                    "--cases",
-                    "10",
-                    "--seed",
-                    "5",
-                    "--model",
-                    "sphere",
-                    "--model",
-                    "cube",
-                    "--model",
-                    "torus",
-                    flag,
-                    dir.to_str().unwrap(),
-                ],
-            );
-            let caught = failed_checks(&s);
-            eprintln!(
-                "{backend}: {} in {} read as {}: exit {:?}, caught by {caught:?}, {:.1} s",
-                v.input,
-                v.file,
-                v.to,
-                out.status.code(),
-                start.elapsed().as_secs_f64()
-            );
-            if out.status.code() != Some(1) {
-                assert_eq!(
-                    out.status.code(),
-                    Some(0),
-                    "{}: {}",
-                    v.file,
-                    String::from_utf8_lossy(&out.stderr)
-                );
-                passed.push(format!("{} in {}", v.input, v.file));
-            }
-        }
-        assert!(
-            passed.is_empty(),
-            "{backend}: no check sees these inputs (a variant that ignores them passed): {}",
-            passed.join("; ")
+    let mut passed = Vec::new();
+    for (k, v) in variants.iter().enumerate() {
+        let dir = write_variant(v, glsl, &format!("{flag}-{backend}-{k}"));
+        let report = temp_dir(&format!("input-report-{flag}-{backend}-{k}"));
+        let start = Instant::now();
+        // Three models: on the sphere a vertex's position is its normal.
+        let (out, s) = verify(
+            backend,
+            &report,
+            &[
+                "--cases",
+                "10",
+                "--seed",
+                "5",
+                "--model",
+                "sphere",
+                "--model",
+                "cube",
+                "--model",
+                "torus",
+                flag,
+                dir.to_str().unwrap(),
+            ],
         );
+        let caught = failed_checks(&s);
+        eprintln!(
+            "{backend}: {} in {} read as {}: exit {:?}, caught by {caught:?}, {:.1} s",
+            v.input,
+            v.file,
+            v.to,
+            out.status.code(),
+            start.elapsed().as_secs_f64()
+        );
+        if out.status.code() != Some(1) {
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{}: {}",
+                v.file,
+                String::from_utf8_lossy(&out.stderr)
+            );
+            passed.push(format!("{} in {}", v.input, v.file));
+        }
     }
+    assert!(
+        passed.is_empty(),
+        "{backend}: no check sees these inputs (a variant that ignores them passed): {}",
+        passed.join("; ")
+    );
 }
 
-#[test]
-fn every_wgsl_input_varies_in_some_check() {
-    every_variant_fails(wgsl_variants(), false);
-}
-
-#[test]
-fn every_glsl_input_varies_in_some_check() {
-    every_variant_fails(glsl_variants(), true);
-}
+cli_test!(every_wgsl_input_varies_in_some_check, |backend| {
+    super::every_variant_fails(super::wgsl_variants(), false, backend)
+});
+cli_test!(every_glsl_input_varies_in_some_check, |backend| {
+    super::every_variant_fails(super::glsl_variants(), true, backend)
+});
