@@ -1,4 +1,4 @@
-//! `artrender verify` end to end: correct shaders pass (default and tenfold cases), the same
+//! `artrender verify` end to end: correct shaders pass (default cases), the same
 //! seed gives the same summary, a user's wrong shader exits 1 with a report naming the failing
 //! check, a shader that does not compile exits 2 with its file and line.
 
@@ -7,6 +7,7 @@ use crate::common;
 use std::path::PathBuf;
 use std::process::Command;
 
+use crate::cli_test;
 use common::cli::{artrender, assert_caught, backends, edit_file, temp_dir, verify};
 use serde_json::Value;
 
@@ -18,21 +19,25 @@ fn without_times(mut v: Value) -> Value {
     v
 }
 
-#[test]
-fn correct_shaders_pass_with_default_and_tenfold_cases() {
-    for backend in backends() {
-        for cases in ["100", "1000"] {
-            let report = temp_dir(&format!("pass-{backend}-{cases}"));
-            let (out, s) = verify(backend, &report, &["--cases", cases, "--seed", "7"]);
-            assert_eq!(out.status.code(), Some(0), "{backend} --cases {cases}: {s}");
-            assert_eq!(s["complete"], true);
-            assert_eq!(s["passed"], true);
-            assert_eq!(s["checks"].as_array().unwrap().len(), 4);
-            let html = std::fs::read_to_string(report.join("index.html")).unwrap();
-            assert!(html.contains("PASSED"), "{html}");
-        }
-    }
+/// The correct shaders pass `verify` with the default cases on `backend`. The tenfold run
+/// (`--cases 1000`, ten times as long) is a deep run of the same check, documented in
+/// docs/testing.md, and not part of every test run.
+fn correct_shaders_pass(backend: &str) {
+    let cases = "100";
+    let report = temp_dir(&format!("pass-{backend}-{cases}"));
+    let (out, s) = verify(backend, &report, &["--cases", cases, "--seed", "7"]);
+    assert_eq!(out.status.code(), Some(0), "{backend} --cases {cases}: {s}");
+    assert_eq!(s["complete"], true);
+    assert_eq!(s["passed"], true);
+    assert_eq!(s["checks"].as_array().unwrap().len(), 4);
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(html.contains("PASSED"), "{html}");
 }
+
+cli_test!(
+    correct_shaders_pass_with_default_cases,
+    super::correct_shaders_pass
+);
 
 #[test]
 fn the_same_seed_gives_the_same_summary() {
