@@ -2,7 +2,7 @@
 //! never "passed", and a failure is blamed on the right file and channel. Each test runs
 //! `verify --glsl` on the exported solution edited as a student would, on every adapter.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

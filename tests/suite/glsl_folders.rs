@@ -2,7 +2,7 @@
 //! them is searched as `grade` searches a submission, and where no folder holds them, one line
 //! says what was found instead and what the course names it (exit 2).
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
