@@ -74,7 +74,7 @@ pub struct GradeArgs {
 }
 
 /// `grade`'s default `--cases`: a tenth of `verify`'s, a few seconds a submission on lavapipe.
-/// Every slip of the catalogue is caught and named at this scale (`tests/diagnosis.rs` runs
+/// Every slip of the catalogue is caught and named at this scale (`tests/suite/diagnosis.rs` runs
 /// each variant at `--cases 10`; the diagnostic batch does not scale with it).
 pub const DEFAULT_CASES: u32 = 10;
 

@@ -23,7 +23,7 @@
 //!   earlier stages' radii times the later coefficients' magnitudes, plus 2⁻¹¹⁰ absolute for
 //!   flushed bounds.
 //!
-//! `tests/edge_filter.rs` holds the filter to the full analysis's verdict on more than 10 M
+//! `tests/suite/edge_filter.rs` holds the filter to the full analysis's verdict on more than 10 M
 //! random and adversarial samples (GPU values at, one f32 inside and one outside every
 //! interval end; dot products next to 0; zero displacements).
 
