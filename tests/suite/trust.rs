@@ -46,6 +46,16 @@ fn run(backend: &str, name: &str, dir: &Path, extra: &[&str]) -> (Option<i32>, V
     (out.status.code(), s, report)
 }
 
+/// The shading-kernel check of a summary.
+fn kernel_check(s: &Value) -> &Value {
+    s["checks"]
+        .as_array()
+        .expect("the checks")
+        .iter()
+        .find(|c| c["name"] == "shading-kernel")
+        .unwrap_or_else(|| panic!("no shading-kernel check: {s}"))
+}
+
 /// The diagnosis of `file` in a summary.
 fn diagnosis_of<'a>(s: &'a Value, file: &str) -> &'a Value {
     s["diagnosis"]
@@ -171,12 +181,7 @@ fn a_slip_behind_a_clamp_is_still_caught_and_named() {
 /// found case's distance), and the message and the report show the case as found beside it,
 /// in words, with the record itself folded away.
 fn shrunk_case_is_clear(backend: &str, s: &Value, report: &Path) {
-    let kernel = s["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["name"] == "shading-kernel")
-        .unwrap();
+    let kernel = kernel_check(s);
     let f = &kernel["failure"];
     let gpu = f["gpu"].as_f64().unwrap().clamp(0.0, 1.0);
     let (lo, hi) = (
@@ -277,12 +282,7 @@ fn a_wrong_alpha_is_blamed_on_the_fragment_shader() {
     for backend in backends() {
         let (code, s, _) = run(backend, "alpha", &dir, &["--cases", "10", "--seed", "5"]);
         assert_eq!(code, Some(1), "{backend}: {s}");
-        let kernel = s["checks"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|c| c["name"] == "shading-kernel")
-            .unwrap();
+        let kernel = kernel_check(&s);
         let message = kernel["message"].as_str().unwrap_or_default();
         assert!(
             message.contains("phong.frag") && message.contains("alpha"),
@@ -468,12 +468,7 @@ fn undefined_results_fail_on_every_adapter() {
             &["--cases", "10", "--seed", "4"],
         );
         assert_eq!(code, Some(1), "{backend}: {s}");
-        let kernel = s["checks"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|c| c["name"] == "shading-kernel")
-            .unwrap();
+        let kernel = kernel_check(&s);
         let message = kernel["message"].as_str().unwrap_or_default();
         assert!(
             message.starts_with("artsy.frag: ")
