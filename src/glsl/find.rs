@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::glsl::GlslFile;
+use crate::glsl::file::GlslFile;
 
 /// How deep below the folder given the six files are looked for.
 const MAX_DEPTH: usize = 8;

@@ -152,8 +152,13 @@ fn build_class(root: &Path) -> PathBuf {
     .unwrap();
     std::fs::create_dir_all(class.join("dave/notes")).unwrap();
     std::fs::write(class.join("dave/notes/README.txt"), "I ran out of time\n").unwrap();
+    // Two different sets (identical copies are one set: `grade_reads_what_students_send`).
     write_submission(&class.join("eve/first/shaders"), "course", None);
-    write_submission(&class.join("eve/second"), "course", None);
+    write_submission(
+        &class.join("eve/second"),
+        "course",
+        Some(variant("half-vector-from-one")),
+    );
     write_submission(&scratch.join("frank/shaders"), "course-2018", None);
     zip_folder(
         &scratch.join("frank"),
