@@ -408,21 +408,19 @@ pub fn diagnose_shading(
             })
             .collect();
         let alpha = wrong_alpha(results.iter().map(|r| rgba(r)[3]));
-        let ok: Vec<bool> = correct
-            .colours
-            .iter()
-            .zip(&gpu)
-            .map(|(c, g)| (0..3).all(|k| colour_holds(output.of(c)[k], g[k])))
-            .collect();
-        let right_with = |results: &[crate::reference::cases::ShadingResult]| {
-            correct.colours.iter().zip(results).all(|(c, r)| {
-                let g = rgba(r);
-                (0..3).all(|k| colour_holds(output.of(c)[k], g[k]))
-            })
+        // Each case's colour inside the correct bounds.
+        let right = |results: &[crate::reference::cases::ShadingResult]| -> Vec<bool> {
+            correct
+                .colours
+                .iter()
+                .zip(results)
+                .map(|(c, r)| (0..3).all(|k| colour_holds(output.of(c)[k], rgba(r)[k])))
+                .collect()
         };
+        let ok = right(&results);
         if ok.iter().all(|g| *g)
             && alpha.is_none()
-            && half.as_deref().is_some_and(|h| !right_with(h))
+            && half.as_deref().is_some_and(|h| right(h).contains(&false))
         {
             out.push(FileDiagnosis {
                 file: file.to_string(),

@@ -120,3 +120,13 @@ pub fn artrender_without_display(args: &[&str]) -> Output {
         .output()
         .expect("run artrender")
 }
+
+/// The diagnosis of `file` in a summary.
+pub fn diagnosis_of<'a>(summary: &'a Value, file: &str) -> &'a Value {
+    summary["diagnosis"]
+        .as_array()
+        .expect("a diagnosis")
+        .iter()
+        .find(|d| d["file"] == file)
+        .unwrap_or_else(|| panic!("no diagnosis of {file}: {summary}"))
+}

@@ -10,19 +10,9 @@ use std::path::Path;
 
 use crate::cli_test;
 use artrender::reference::slips::CATALOGUE;
-use common::cli::{artrender, backends, edit_file, temp_dir, verify};
+use common::cli::{artrender, backends, diagnosis_of, edit_file, temp_dir, verify};
 use common::variants::GLSL_VARIANTS;
 use serde_json::Value;
-
-/// The diagnosis of `file` in a summary.
-fn diagnosis_of<'a>(summary: &'a Value, file: &str) -> &'a Value {
-    summary["diagnosis"]
-        .as_array()
-        .expect("a diagnosis")
-        .iter()
-        .find(|d| d["file"] == file)
-        .unwrap_or_else(|| panic!("no diagnosis of {file}: {summary}"))
-}
 
 fn run(backend: &str, name: &str, flag: &str, dir: &Path) -> Value {
     let report = temp_dir(&format!("diagnosis-report-{name}"));

@@ -6,7 +6,7 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
-use common::cli::{artrender, backends, edit_file, temp_dir, verify};
+use common::cli::{artrender, backends, diagnosis_of, edit_file, temp_dir, verify};
 use serde_json::Value;
 
 /// The exported GLSL solution in a fresh folder, with each `(file, from, to)` edit made.
@@ -54,16 +54,6 @@ fn kernel_check(s: &Value) -> &Value {
         .iter()
         .find(|c| c["name"] == "shading-kernel")
         .unwrap_or_else(|| panic!("no shading-kernel check: {s}"))
-}
-
-/// The diagnosis of `file` in a summary.
-fn diagnosis_of<'a>(s: &'a Value, file: &str) -> &'a Value {
-    s["diagnosis"]
-        .as_array()
-        .expect("a diagnosis")
-        .iter()
-        .find(|d| d["file"] == file)
-        .unwrap_or_else(|| panic!("no diagnosis of {file}: {s}"))
 }
 
 /// Correct maths written in other students' styles: the colour clamped (as the RGBA8
