@@ -717,7 +717,18 @@ impl GlslSources {
         let mut stopped = Vec::new();
         loop {
             match sources.compile_with(strict) {
-                Ok((mut set, warnings)) => {
+                Ok((mut set, mut warnings)) => {
+                    // A stand-in's warnings are about the solution's file, not the student's.
+                    let stand_in = |location: &str| {
+                        stopped.iter().any(|s: &Stopped| {
+                            GlslFile::ALL.iter().any(|f| {
+                                f.file_name() == s.file
+                                    && location.starts_with(&format!("{}:", self.origin(*f)))
+                            })
+                        })
+                    };
+                    warnings.retain(|w| !stand_in(&w.location));
+                    set.warnings = warnings.iter().map(ToString::to_string).collect();
                     set.stopped = stopped;
                     return Ok((set, warnings));
                 }

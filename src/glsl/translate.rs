@@ -31,6 +31,7 @@
 //! their file: the student's `main` is renamed by a `#define` and called from a `main` the
 //! translation appends, which then writes what the harness reads (see [`Mode`]).
 
+mod flow;
 pub(crate) mod lex;
 
 use crate::glsl::dialect::{Block, Dialect, Kind, Meaning, Slot, SLOTS};
@@ -502,6 +503,11 @@ pub fn translate(
             .unwrap_or_default()
     };
 
+    let inferred = match stage {
+        Stage::Vertex => infer_varyings(&blanked, &stmts, dialect),
+        Stage::Fragment => Vec::new(),
+    };
+
     for st in &stmts {
         if st.decls.is_empty() {
             continue;
@@ -598,7 +604,17 @@ pub fn translate(
                 (Stage::Fragment, _) => {
                     let mut out = Vec::new();
                     for d in &decls {
-                        let meaning = dialect.slot(&d.name).map(|s| s.meaning);
+                        let written = link.varyings.iter().find(|(n, _)| *n == d.name);
+                        // A renamed varying means what the vertex stage's location for it
+                        // says (see `infer_varyings`).
+                        let meaning = dialect.slot(&d.name).map(|s| s.meaning).or_else(|| {
+                            written.and_then(|(_, l)| {
+                                SLOTS
+                                    .iter()
+                                    .find(|s| s.kind == Kind::Varying { location: *l })
+                                    .map(|s| s.meaning)
+                            })
+                        });
                         let used = used(d);
                         refuse_assignment(
                             &blanked,
@@ -606,7 +622,6 @@ pub fn translate(
                             (st.start, st.end),
                             "an input, which a shader cannot assign to: copy it into a local variable",
                         )?;
-                        let written = link.varyings.iter().find(|(n, _)| *n == d.name);
                         inputs.push(Input {
                             decl: d,
                             meaning,
@@ -615,8 +630,29 @@ pub fn translate(
                         });
                         out.push(match (kernel, written) {
                             (_, None) if used => {
+                                // What the vertex stage writes instead, which this file
+                                // does not read: most often the same varying, named twice.
+                                let declared = |n: &str| {
+                                    stmts.iter().flat_map(|s| &s.decls).any(|d| d.storage == "in" && d.name == n)
+                                };
+                                let instead: Vec<String> = link
+                                    .varyings
+                                    .iter()
+                                    .filter(|(n, _)| !declared(n))
+                                    .map(|(n, _)| format!("`{n}`"))
+                                    .collect();
+                                let instead = match instead.as_slice() {
+                                    [] => String::new(),
+                                    [one] => format!(
+                                        " (it writes {one}, which this file does not declare: GL links a varying by its name, the same in both files)"
+                                    ),
+                                    [some @ .., last] => format!(
+                                        " (it writes {} and {last}, which this file does not declare: GL links a varying by its name, the same in both files)",
+                                        some.join(", ")
+                                    ),
+                                };
                                 warnings.push(d.error(format!(
-                                    "fragment input `{}` is read, but {} does not write it: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero",
+                                    "fragment input `{}` is read, but {} does not write it{instead}: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero",
                                     d.name, link.vertex_file
                                 )));
                                 zeroed(d)
@@ -643,7 +679,15 @@ pub fn translate(
                             Some(Kind::Varying { location }) => Some(location),
                             _ => None,
                         };
-                        let location = match fixed {
+                        let by_meaning = inferred
+                            .iter()
+                            .find(|(n, _)| *n == d.name)
+                            .and_then(|(_, m)| SLOTS.iter().find(|s| s.meaning == *m))
+                            .and_then(|s| match s.kind {
+                                Kind::Varying { location } => Some(location),
+                                _ => None,
+                            });
+                        let location = match fixed.or(by_meaning) {
                             Some(l) => l,
                             None => (fixed_varyings() as u32..)
                                 .find(|l| !outputs.iter().any(|(_, u)| u == l))
@@ -755,6 +799,7 @@ pub fn translate(
         stage,
         mode,
         dialect,
+        link,
         &inputs,
         &uniforms,
         outputs_decl.first().copied(),
@@ -805,6 +850,59 @@ fn fixed_varyings() -> usize {
         .count()
 }
 
+/// The meaning of a vertex input: the course app's attribute at its location (its layout's,
+/// or the one the course's name for it has).
+fn attribute_meaning(d: &Decl, dialect: &Dialect) -> Option<Meaning> {
+    let location = d.location.or_else(|| match dialect.slot(&d.name)?.kind {
+        Kind::Attribute { location } => Some(location),
+        _ => None,
+    })?;
+    SLOTS
+        .iter()
+        .find(|s| s.kind == Kind::Attribute { location })
+        .map(|s| s.meaning)
+}
+
+/// The vertex stage's outputs whose name is not the course's but whose value says what they
+/// are: computed from the position attribute and not the normal, the eye-space position; from
+/// the normal and not the position, the eye-space normal ([`flow`]). One output per meaning,
+/// and none where an output has the course's name for it.
+fn infer_varyings(code: &str, stmts: &[Statement], dialect: &Dialect) -> Vec<(String, Meaning)> {
+    let decls: Vec<&Decl> = stmts.iter().flat_map(|s| &s.decls).collect();
+    let attribute = |m: Meaning| {
+        decls
+            .iter()
+            .find(|d| d.storage == "in" && attribute_meaning(d, dialect) == Some(m))
+            .map(|d| d.name.as_str())
+    };
+    let (Some(vertex), Some(normal)) = (attribute(Meaning::Vertex), attribute(Meaning::Normal))
+    else {
+        return Vec::new();
+    };
+    let ranges: Vec<(usize, usize)> = stmts.iter().map(|s| (s.start, s.end)).collect();
+    let flow = flow::sources(code, &ranges);
+    let mut out: Vec<(String, Meaning)> = Vec::new();
+    for d in decls.iter().filter(|d| d.storage == "out") {
+        if dialect.slot(&d.name).is_some() {
+            continue;
+        }
+        let from = flow.get(&d.name);
+        let reads = |name: &str| from.is_some_and(|f| f.contains(name));
+        let meaning = match (reads(vertex), reads(normal)) {
+            (true, false) => Meaning::EyePosition,
+            (false, true) => Meaning::EyeNormal,
+            _ => continue,
+        };
+        let named = decls.iter().any(|o| {
+            o.storage == "out" && dialect.slot(&o.name).map(|s| s.meaning) == Some(meaning)
+        });
+        if !named && !out.iter().any(|(_, m)| *m == meaning) {
+            out.push((d.name.clone(), meaning));
+        }
+    }
+    out
+}
+
 /// A declaration as a private variable of value zero (an input no stage writes).
 fn zeroed(d: &Decl) -> String {
     format!("{0} {1} = {0}(0);", d.ty, d.name)
@@ -816,6 +914,7 @@ fn appended_main(
     stage: Stage,
     mode: Mode,
     dialect: &Dialect,
+    link: Link<'_>,
     inputs: &[Input],
     uniforms: &[Uniform],
     output: Option<&Decl>,
@@ -831,26 +930,60 @@ fn appended_main(
     Ok(match (stage, mode) {
         (_, Mode::Render) => String::new(),
         (Stage::Fragment, Mode::Capture) => {
-            for name in [position, normal] {
-                match inputs.iter().find(|i| i.decl.name == name) {
-                    Some(i) if i.decl.ty == "vec3" => {}
+            // What the vertex stage delivers as the eye-space position and normal: the inputs
+            // that carry them, under the student's names (a renamed varying means what the
+            // vertex stage computes into it), or where this file reads neither, the varying
+            // itself, declared for the capture.
+            let mut read = Vec::new();
+            let mut declared = String::new();
+            for (meaning, course_name, own) in [
+                (Meaning::EyePosition, position, "artrender_position_in"),
+                (Meaning::EyeNormal, normal, "artrender_normal_in"),
+            ] {
+                let location = SLOTS.iter().find_map(|s| match s.kind {
+                    Kind::Varying { location } if s.meaning == meaning => Some(location),
+                    _ => None,
+                });
+                let delivered = link.varyings.iter().any(|(_, l)| Some(*l) == location);
+                let input = inputs
+                    .iter()
+                    .filter(|i| i.meaning == Some(meaning))
+                    .find(|i| i.written || !delivered);
+                match input {
+                    Some(i) if i.decl.ty == "vec3" => read.push(i.decl.name.clone()),
                     Some(i) => {
                         return Err(i.decl.error(format!(
-                            "`{name}` must be a vec3, as the course declares it"
+                            "`{}` must be a vec3, as the course declares `{course_name}`",
+                            i.decl.name
                         )))
                     }
+                    None if delivered => {
+                        let location = location.unwrap_or(0);
+                        declared.push_str(&format!(
+                            "layout(location = {location}) in vec3 {own};\n"
+                        ));
+                        read.push(own.to_string());
+                    }
                     None => {
+                        let what = if meaning == Meaning::EyePosition {
+                            "position"
+                        } else {
+                            "normal"
+                        };
                         return Err(at(
                             1,
                             format!(
-                                "the fragment check reads the input `{name}`, which this file does not declare"
+                                "the fragment check reads the eye-space {what}, and {} writes no varying that carries it (the course's `{course_name}`)",
+                                link.vertex_file
                             ),
-                        ))
+                        ));
                     }
                 }
             }
+            let (position, normal) = (&read[0], &read[1]);
             format!(
                 "#undef main\n\
+                 {declared}\
                  layout(location = 0) out uvec4 artrender_color;\n\
                  layout(location = 1) out uvec4 artrender_position;\n\
                  layout(location = 2) out uvec4 artrender_normal;\n\

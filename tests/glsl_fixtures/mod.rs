@@ -193,6 +193,46 @@ pub const FIXTURES: &[Fixture] = &[
             "phong.frag:8:9: warning: fragment input `tex_coords` is read, but phong.vert does not write it: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero",
         ]),
     },
+    // GL links a varying by its name: any name, the same in both files.
+    Fixture {
+        name: "renamed-varyings",
+        edits: &[Every(|t| {
+            t.replace("position_in_eye_space", "vPosition")
+                .replace("normal_in_eye_space", "vNormal")
+        })],
+        verdict: Accepted(&[]),
+    },
+    // Renamed, and the position read where the normal belongs: the checks judge the shader.
+    Fixture {
+        name: "renamed-varyings-misused",
+        edits: &[
+            Every(|t| {
+                t.replace("position_in_eye_space", "vPosition")
+                    .replace("normal_in_eye_space", "vNormal")
+            }),
+            Replace(
+                "phong.frag",
+                "vec3 n = normalize(vNormal);",
+                "vec3 n = normalize(vPosition);",
+            ),
+        ],
+        verdict: Failing(&[]),
+    },
+    // Renamed in one file only: GL ES refuses the link, Mesa's GL reads an undefined value.
+    Fixture {
+        name: "varying-renamed-in-one-file",
+        edits: &[
+            Replace("phong.frag", "in vec3 normal_in_eye_space;", "in vec3 vNormal;"),
+            Replace(
+                "phong.frag",
+                "normalize(normal_in_eye_space)",
+                "normalize(vNormal)",
+            ),
+        ],
+        verdict: Failing(&[
+            "phong.frag:7:9: warning: fragment input `vNormal` is read, but phong.vert does not write it (it writes `normal_in_eye_space`, which this file does not declare: GL links a varying by its name, the same in both files): its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero",
+        ]),
+    },
     Fixture {
         name: "no-version",
         edits: &[Replace("phong.vert", "#version 330\n", "\n")],

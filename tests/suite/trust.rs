@@ -477,3 +477,21 @@ fn undefined_results_fail_on_every_adapter() {
         );
     }
 }
+
+// Varyings renamed the same in both files are legal GLSL (GL links them by name): the checks
+// read them by what the vertex stage computes into them, and verify the files on every
+// adapter; the same names with the position read as the normal fail.
+crate::cli_test!(renamed_varyings_are_verified, |backend: &str| {
+    use crate::glsl_fixtures::FIXTURES;
+    let fixture = |name: &str| FIXTURES.iter().find(|f| f.name == name).unwrap();
+    let root = super::temp_dir(&format!("renamed-{backend}"));
+    for (name, expected) in [
+        ("renamed-varyings", Some(0)),
+        ("renamed-varyings-misused", Some(1)),
+    ] {
+        let dir = fixture(name).write(&root);
+        let (code, s, _) = super::run(backend, name, &dir, &["--cases", "25", "--seed", "8"]);
+        assert_eq!(code, expected, "{name} on {backend}: {s}");
+        assert_eq!(s["complete"], true, "{name} on {backend}: {s}");
+    }
+});

@@ -244,7 +244,7 @@ fn an_unread_input_nobody_writes_is_fed_zero_with_a_warning() {
     .unwrap();
     assert_eq!(
         t.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
-        ["2:9: fragment input `tex_coords` is read, but phong.vert does not write it: its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero"]
+        ["2:9: fragment input `tex_coords` is read, but phong.vert does not write it (it writes `position_in_eye_space`, `extra` and `normal_in_eye_space`, which this file does not declare: GL links a varying by its name, the same in both files): its value is undefined in GL (Mesa links it, GL ES refuses it); read as zero"]
     );
 }
 
