@@ -426,10 +426,33 @@ fn diagnose(
             ["vs_surface (Phong)", "vs_surface (artsy)"],
         ),
     };
+    // Whether a file's text was changed from the handout's starter (WGSL has no starter).
+    let edited = |file: &str| match &opts.shaders {
+        ShaderSet::Glsl(p) => Some(!p.starters.iter().any(|s| s == file)),
+        ShaderSet::Wgsl(_) => None,
+    };
     let bits = crate::harness::sub_texel_bits(&gpu.info);
-    let mut found = diagnose_shading(shading, bits, opts.seed, fragments)?;
+    let mut found = diagnose_shading(shading, bits, opts.seed, fragments, fragments.map(edited))?;
     if capture.can_capture_outline() && !models.is_empty() {
-        found.push(diagnose_outline(capture, models, opts.seed, outline)?);
+        found.push(diagnose_outline(
+            capture,
+            models,
+            opts.seed,
+            outline,
+            edited(outline),
+        )?);
+    }
+    // outline.frag on its own pixels, whatever the other files do (WGSL's fs_unlit and
+    // fs_outline are the built-in functions' to judge).
+    if matches!(opts.shaders, ShaderSet::Glsl(_)) && !models.is_empty() {
+        let mut views = crate::harness::diagnose::outline_views(opts.seed ^ 0xB1AC, models.len());
+        views.truncate(3);
+        found.push(crate::harness::outline_colour::diagnose_outline_colour(
+            renderer,
+            models,
+            &views,
+            "outline.frag",
+        )?);
     }
     if !models.is_empty() {
         let fragment_wrong = [0, 1].map(|k| (found[k].verdict != "pass").then_some(fragments[k]));
@@ -451,6 +474,8 @@ fn diagnose(
             1
         } else if d.file == outline {
             4
+        } else if d.file == "outline.frag" {
+            0
         } else {
             3
         };

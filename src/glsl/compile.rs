@@ -703,6 +703,7 @@ impl GlslSources {
             kernels,
             warnings: self.warnings().iter().map(ToString::to_string).collect(),
             stopped: Vec::new(),
+            starters: self.starters(),
             dialect: self.dialect.name,
         })
     }
@@ -730,6 +731,7 @@ impl GlslSources {
                     warnings.retain(|w| !stand_in(&w.location));
                     set.warnings = warnings.iter().map(ToString::to_string).collect();
                     set.stopped = stopped;
+                    set.starters = self.starters();
                     return Ok((set, warnings));
                 }
                 Err(e) => {

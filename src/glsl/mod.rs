@@ -8,6 +8,7 @@ pub mod dialect;
 pub mod file;
 pub mod find;
 pub mod kernel;
+pub mod starter;
 pub mod translate;
 pub mod types;
 
@@ -164,6 +165,16 @@ impl GlslSources {
             .iter()
             .find(|e| e.0 == file)
             .map_or("", |e| e.1.as_str())
+    }
+
+    /// The files students write that are still the handout's starter by their text
+    /// ([`starter::is_starter`]), by name.
+    pub fn starters(&self) -> Vec<String> {
+        GlslFile::ALL
+            .iter()
+            .filter(|f| starter::is_starter(**f, self.source(**f), self.dialect) == Some(true))
+            .map(|f| f.file_name().to_string())
+            .collect()
     }
 
     /// Where a file came from, for messages: the user's path, or `shaders/glsl/NAME` (for

@@ -45,6 +45,9 @@ pub struct Precompiled {
     /// Files that did not compile, each replaced by a stand-in so the pipelines build, and the
     /// checks that need them (which must not run: they would see the stand-in).
     pub stopped: Vec<Stopped>,
+    /// The files students write whose text is still the handout's starter (comments and
+    /// whitespace aside), by name: the rubric's "modified in some way" is about the text.
+    pub starters: Vec<String>,
     /// The name of the naming the files were read in (`course`, `course-2018`), so that what
     /// people read about them uses their names.
     pub dialect: &'static str,

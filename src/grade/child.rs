@@ -324,8 +324,8 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
                     terms: strings(&d["terms"]),
                 };
             }
-            // No diagnosis of the file: a passing run diagnoses nothing, and outline.frag is
-            // judged by whole frames alone.
+            // No diagnosis of the file: a passing run diagnoses nothing; a run whose
+            // diagnosis could not draw outline.frag judges it by the whole frames.
             let (verdict, sentence) = if row.passed || (*f == "outline.frag" && frames_passed) {
                 ("pass", format!("{f}: right on every check"))
             } else if *f == "outline.frag" {

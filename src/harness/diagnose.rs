@@ -244,6 +244,26 @@ fn conclude(file: &str, sets: &[Vec<Slip>]) -> (Vec<&'static str>, Vec<Vec<&'sta
     }
 }
 
+/// The sentence for a file whose text was changed from the starter's while it still does what
+/// the starter does (`does`): that, then what the slips that explain it say, if any.
+fn changed_like_the_starter(
+    file: &str,
+    does: &str,
+    sets: &[Vec<Slip>],
+    sentence: String,
+) -> String {
+    let head = format!(
+        "{file} has been changed from the starter, but it still {does}, as the starter does"
+    );
+    match sets.first() {
+        Some(_) => format!(
+            "{head}: {}",
+            sentence.trim_start_matches(&format!("{file}: "))
+        ),
+        None => head,
+    }
+}
+
 /// Whether two bounds are apart: no value lies in both (a bound that admits every value is
 /// apart from a finite one).
 fn apart(a: Interval, b: Interval) -> bool {
@@ -383,6 +403,7 @@ pub fn diagnose_shading(
     bits: u32,
     seed: u64,
     files: [&str; 2],
+    edited: [Option<bool>; 2],
 ) -> Result<Vec<FileDiagnosis>> {
     let cases = shading_cases(seed);
     let (d, s) = diagnostic_ramps();
@@ -395,7 +416,10 @@ pub fn diagnose_shading(
     };
     let correct = bounded(&cases, &d, &s, bits, &[]);
     let mut out = Vec::new();
-    for (output, file) in [(Output::Phong, files[0]), (Output::Artsy, files[1])] {
+    for (output, file, edited) in [
+        (Output::Phong, files[0], edited[0]),
+        (Output::Artsy, files[1], edited[1]),
+    ] {
         let rgba = |r: &crate::reference::cases::ShadingResult| match output {
             Output::Phong => r.phong,
             Output::Artsy => r.artsy,
@@ -463,7 +487,10 @@ pub fn diagnose_shading(
             });
             continue;
         }
-        if gpu.windows(2).all(|w| w[0] == w[1]) {
+        // One colour whatever the inputs: the starter, unless its text says it was changed
+        // (then a fail of its own, and the slip search goes on).
+        let constant = gpu.windows(2).all(|w| w[0] == w[1]);
+        if constant && edited != Some(true) {
             out.push(FileDiagnosis {
                 file: file.to_string(),
                 verdict: "starter",
@@ -495,6 +522,14 @@ pub fn diagnose_shading(
             None => group_lines(&cases, &ok, &CONDITIONS.map(|(g, _)| g)),
         };
         let (slips, alternatives, mut sentence) = conclude(file, &sets);
+        if constant {
+            sentence = changed_like_the_starter(
+                file,
+                "writes the same colour everywhere, whatever the light and material",
+                &sets,
+                sentence,
+            );
+        }
         if let Some(a) = alpha {
             sentence = format!("{sentence}; and {}", alpha_sentence(a));
         }
@@ -513,7 +548,7 @@ pub fn diagnose_shading(
 
 /// Views of the outline diagnosis: random orbits, distances, fields of view, model transforms
 /// (non-uniform scale, so the normal matrix differs from the model-view matrix) and thicknesses.
-fn outline_views(seed: u64, models: usize) -> Vec<View> {
+pub fn outline_views(seed: u64, models: usize) -> Vec<View> {
     let mut rng = Rng::new(seed ^ 0x0071_11E5);
     let mut r = |lo: f32, hi: f32| lo + (hi - lo) * rng.unit();
     (0..12)
@@ -556,6 +591,7 @@ pub fn diagnose_outline(
     models: &Models,
     seed: u64,
     file: &str,
+    edited: Option<bool>,
 ) -> Result<FileDiagnosis> {
     const W: u32 = 64;
     const H: u32 = 48;
@@ -601,10 +637,15 @@ pub fn diagnose_outline(
     }
     let candidates: Vec<Slip> = slips::slips_of("outline.vert");
     let sets = explaining(&candidates, |set| samples.iter().all(|s| holds_for(set, s)));
-    let starter = sets
+    // Displacing nothing is the starter, unless its text says it was changed.
+    let still = sets
         .first()
         .is_some_and(|s| s == &[Slip::NoVertexDisplaced]);
-    let (slips, alternatives, sentence) = conclude(file, &sets);
+    let starter = still && edited != Some(true);
+    let (slips, alternatives, mut sentence) = conclude(file, &sets);
+    if still && !starter {
+        sentence = changed_like_the_starter(file, "displaces no vertex", &sets, sentence);
+    }
     Ok(FileDiagnosis {
         file: file.to_string(),
         verdict: if starter { "starter" } else { "fail" },

@@ -56,11 +56,9 @@ fn every_slip_diagnosed(backend: &str) {
             "{backend}: {slip} in {file}: {} {named}, alternatives {}",
             d["verdict"], d["alternatives"]
         );
-        let expected_verdict = if *slip == "no-vertex-displaced" {
-            "starter"
-        } else {
-            "fail"
-        };
+        // Every variant is changed from the starter by its text, so none is the starter,
+        // even where it draws what the starter draws (no-vertex-displaced).
+        let expected_verdict = "fail";
         if named != serde_json::json!([slip]) || d["verdict"] != expected_verdict {
             wrong.push(format!("{slip} diagnosed as {named} ({})", d["verdict"]));
         }
@@ -205,15 +203,61 @@ fn a_mistake_outside_the_catalogue_is_said_to_be_one() {
     assert!(!d["terms"].as_array().unwrap().is_empty(), "{d}");
 }
 
+/// Whether a file is the starter is decided from its text: a `main` that only writes one
+/// constant colour (comments aside) is the starter; the solution's `main` writing one constant
+/// colour at its end has been changed, and is a fail of its own, with its own sentence.
 #[test]
-fn an_unmodified_starter_fragment_shader_is_named_as_such() {
-    let d = diagnose_edited(
+fn the_starter_is_told_from_its_text() {
+    let starter = diagnose_edited(
         "starter",
+        "artsy.frag",
+        &[(
+            "void main() {",
+            "void main() {\n    // TODO: toon shading.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}\n\nvoid unused() {",
+        )],
+    );
+    // The edit above leaves the solution's body in a second function: that is a change.
+    assert_eq!(starter["verdict"], "fail", "{starter}");
+    let dir = temp_dir("diagnosis-starter-text");
+    assert!(
+        artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let path = dir.join("artsy.frag");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let at = text.find("void main() {").unwrap();
+    std::fs::write(
+        &path,
+        format!(
+            "{}void main() {{\n    // TODO: toon shading.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}}\n",
+            &text[..at]
+        ),
+    )
+    .unwrap();
+    let s = run(backends()[0], "starter-text", "--glsl", &dir);
+    let d = diagnosis_of(&s, "artsy.frag");
+    assert_eq!(d["verdict"], "starter", "{d}");
+    assert!(
+        d["sentence"]
+            .as_str()
+            .unwrap()
+            .contains("it looks like the unmodified starter file"),
+        "{d}"
+    );
+
+    let changed = diagnose_edited(
+        "changed-like-starter",
         "artsy.frag",
         &[("color = vec4(c, 1.0);", "color = vec4(0.0, 0.0, 0.0, 1.0);")],
     );
-    assert_eq!(d["verdict"], "starter", "{d}");
-    assert!(d["sentence"].as_str().unwrap().contains("starter"), "{d}");
+    assert_eq!(changed["verdict"], "fail", "{changed}");
+    assert!(
+        changed["sentence"].as_str().unwrap().starts_with(
+            "artsy.frag has been changed from the starter, but it still writes the same colour everywhere, whatever the light and material, as the starter does"
+        ),
+        "{changed}"
+    );
 }
 
 #[test]

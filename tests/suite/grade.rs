@@ -178,12 +178,38 @@ fn build_class(root: &Path) -> PathBuf {
     std::fs::write(scratch.join("jack/phong.frag"), vec![0u8; 65 << 20]).unwrap();
     zip_folder(&scratch.join("jack"), &class.join("jack.zip"), "shaders");
     std::fs::remove_dir_all(scratch.join("jack")).unwrap();
-    write_submission(
-        &class.join("kim"),
-        "course",
-        Some(variant("no-vertex-displaced")),
-    );
+    // The starter's outline.vert, by its text: it only transforms the vertex.
+    write_submission(&class.join("kim"), "course", None);
+    edit_outline(&class.join("kim"), |text| {
+        let at = text.find("void main() {").unwrap();
+        format!(
+                "{}void main() {{\n    // TODO: displace silhouette vertices.\n    gl_Position = proj_matrix * model_view_matrix * vec4(vertex, 1.0);\n}}\n",
+                &text[..at]
+            )
+    });
+    // Changed from the starter, yet displacing nothing: the face normals moved with w = 1 and
+    // the model-view matrix, whose translation swamps them, so no edge looks like a silhouette.
+    write_submission(&class.join("lena"), "course", None);
+    edit_outline(&class.join("lena"), |text| {
+        text.replace(
+            "(normal_matrix * vec4(left_normal, 0.0))",
+            "(model_view_matrix * vec4(left_normal, 1.0))",
+        )
+        .replace(
+            "(normal_matrix * vec4(right_normal, 0.0))",
+            "(model_view_matrix * vec4(right_normal, 1.0))",
+        )
+    });
     class
+}
+
+/// Rewrites `dir/outline.vert` through `edit`, which must change it.
+fn edit_outline(dir: &Path, edit: impl Fn(&str) -> String) {
+    let path = dir.join("outline.vert");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let edited = edit(&text);
+    assert_ne!(edited, text, "the edit changes outline.vert");
+    std::fs::write(&path, edited).unwrap();
 }
 
 fn row<'a>(class: &'a Value, name: &str) -> &'a Value {
@@ -317,9 +343,9 @@ fn grade_a_class() {
     assert_eq!(g["max_score"], 30);
     assert_eq!(
         (g["graded"].as_u64(), g["unchanged"].as_u64()),
-        (Some(12), Some(0))
+        (Some(13), Some(0))
     );
-    assert!(stderr.contains("grading 6 submissions"), "{stderr}");
+    assert!(stderr.contains("grading 7 submissions"), "{stderr}");
     let names: Vec<&str> = g["rows"]
         .as_array()
         .unwrap()
@@ -330,7 +356,7 @@ fn grade_a_class() {
         names,
         [
             "alice", "bob", "carol", "dave", "eve", "frank", "gina", "hank", "henry", "ivan",
-            "jack", "kim"
+            "jack", "kim", "lena"
         ],
         "sorted by name"
     );
@@ -392,6 +418,8 @@ fn grade_a_class() {
 
     let kim = row(&g, "kim");
     assert_eq!(file(kim, "outline.vert")["verdict"], "starter");
+    // Judged on its own pixels beside the starter's outline.vert.
+    assert_eq!(file(kim, "outline.frag")["verdict"], "pass", "{kim}");
     for name in [
         "outline.vert has been modified in some way",
         "Outlines are displayed on the mesh",
@@ -400,6 +428,29 @@ fn grade_a_class() {
         assert_eq!(item(kim, name)["awarded"], 0, "{name}");
     }
     assert_eq!(kim["score"], 20);
+
+    // Modified by its text, though it draws what the starter draws: a fail of its own.
+    let lena = row(&g, "lena");
+    let outline = file(lena, "outline.vert");
+    assert_eq!(outline["verdict"], "fail", "{lena}");
+    assert!(
+        outline["sentence"]
+            .as_str()
+            .unwrap()
+            .starts_with("outline.vert has been changed from the starter, but it still displaces no vertex, as the starter does"),
+        "{outline}"
+    );
+    assert_eq!(
+        item(lena, "outline.vert has been modified in some way")["awarded"],
+        3
+    );
+    for name in [
+        "Outlines are displayed on the mesh",
+        "Only silhouette edges are outlined",
+    ] {
+        assert_eq!(item(lena, name)["awarded"], 0, "{name}");
+    }
+    assert_eq!(lena["score"], 23);
 
     let hank = row(&g, "hank");
     assert_eq!(hank["status"], "timed out", "{hank}");
@@ -434,12 +485,12 @@ fn grade_a_class() {
 
     let summary = g["summary"].as_str().unwrap();
     assert!(
-        summary.starts_with("12 submissions, 2 passing every check; 6 bad input, 1 timed out; passing: phong.vert 4, phong.frag 3, artsy.vert 5, artsy.frag 5, outline.vert 4, outline.frag 2; checks passed: shading-kernel 3, fragments 3, edges 4, frames 2;"),
+        summary.starts_with("13 submissions, 2 passing every check; 6 bad input, 1 timed out; passing: phong.vert 5, phong.frag 4, artsy.vert 6, artsy.frag 6, outline.vert 4, outline.frag 6; checks passed: shading-kernel 4, fragments 4, edges 4, frames 2;"),
         "{summary}"
     );
     assert!(summary.contains("half-vector-from-one (1)"), "{summary}");
     let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 13, "{csv}");
+    assert_eq!(csv.lines().count(), 14, "{csv}");
     // For spreadsheets: a byte order mark, short headers with the rubric's wording in a
     // legend, and the reason beside every item not awarded.
     let csv = csv
@@ -474,22 +525,22 @@ fn grade_a_class() {
 
     // The class report in a browser: every row, the diagnosis, the links.
     let dom = dom_of(&out.join("index.html"), &root.join("profile"));
-    assert!(dom.contains("data-rows=\"12\""), "{dom}");
+    assert!(dom.contains("data-rows=\"13\""), "{dom}");
     assert!(dom.contains("the half vector adds 1 where it should add l"));
     assert!(dom.contains("href=\"reports/alice/index.html\""));
     assert!(dom.contains("timed out after 45 s"));
-    assert!(dom.contains("12 submissions, 2 passing every check"));
+    assert!(dom.contains("13 submissions, 2 passing every check"));
 
     // Again, without the seed: the previous grading's is taken, and nothing changed.
     let again = grade_in(&root, &[&[c][..], &common[..]].concat());
     let g2 = parse(&again);
     assert_eq!(
         (g2["graded"].as_u64(), g2["unchanged"].as_u64()),
-        (Some(0), Some(12))
+        (Some(0), Some(13))
     );
     assert_eq!(g2["seed"], 7);
     assert_eq!(g2["rows"], g["rows"]);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("0 graded, 12 unchanged"));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("0 graded, 13 unchanged"));
 
     // Another rubric scores the same rows again, without grading.
     let rubric = root.join("rubric.toml");
@@ -508,7 +559,7 @@ fn grade_a_class() {
     let g4 = parse(&grade_in(&root, &[&[c][..], &common[..]].concat()));
     assert_eq!(
         (g4["graded"].as_u64(), g4["unchanged"].as_u64()),
-        (Some(1), Some(11))
+        (Some(1), Some(12))
     );
     all_pass(row(&g4, "bob"));
     assert_eq!(row(&g4, "alice"), row(&g, "alice"));

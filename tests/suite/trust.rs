@@ -495,3 +495,44 @@ crate::cli_test!(renamed_varyings_are_verified, |backend: &str| {
         assert_eq!(s["complete"], true, "{name} on {backend}: {s}");
     }
 });
+
+// outline.frag is judged on its own pixels: right beside a wrong phong.frag (not left
+// "unjudged"), and a colour that is not opaque black fails, named as the framebuffer stores it.
+crate::cli_test!(
+    outline_frag_is_judged_beside_a_wrong_file,
+    |backend: &str| {
+        let normal = (
+            "phong.frag",
+            "vec3 n = normalize(normal_in_eye_space);",
+            "vec3 n = normal_in_eye_space;",
+        );
+        let beside = super::edited(&format!("outline-frag-beside-{backend}"), &[normal]);
+        let (code, s, _) = super::run(backend, "outline-frag-beside", &beside, &["--cases", "10"]);
+        assert_eq!(code, Some(1), "{backend}: {s}");
+        let d = super::diagnosis_of(&s, "outline.frag");
+        assert_eq!(d["verdict"], "pass", "{backend}: {d}");
+
+        let red = super::edited(
+            &format!("outline-frag-red-{backend}"),
+            &[
+                normal,
+                (
+                    "outline.frag",
+                    "vec4(0.0, 0.0, 0.0, 1.0)",
+                    "vec4(0.2, 0.0, 0.0, 1.0)",
+                ),
+            ],
+        );
+        let (code, s, _) = super::run(backend, "outline-frag-red", &red, &["--cases", "10"]);
+        assert_eq!(code, Some(1), "{backend}: {s}");
+        let d = super::diagnosis_of(&s, "outline.frag");
+        assert_eq!(d["verdict"], "fail", "{backend}: {d}");
+        assert!(
+        d["sentence"]
+            .as_str()
+            .unwrap()
+            .starts_with("outline.frag writes (51, 0, 0, 255) where the course's outline colour is opaque black"),
+        "{backend}: {d}"
+    );
+    }
+);
