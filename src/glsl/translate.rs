@@ -32,6 +32,7 @@
 //! translation appends, which then writes what the harness reads (see [`Mode`]).
 
 mod flow;
+mod instrument;
 pub(crate) mod lex;
 
 use crate::glsl::dialect::{Block, Dialect, Kind, Meaning, Slot, SLOTS};
@@ -70,8 +71,12 @@ pub enum Mode {
     },
 }
 
+/// What a shading kernel gives the value of [`Undefined`], in a student's words.
+pub const UNDEFINED_RESULTS: &str = "pow of a negative number or of 0 with an exponent ≤ 0, normalize of a zero vector, a division by zero, or a texture coordinate that is NaN";
+
 /// The value a shading kernel gives what GLSL leaves undefined: `pow(x, y)` for x < 0, or for
-/// x = 0 and y ≤ 0, and `normalize` of a zero vector. GPUs differ there (NaN on most, the
+/// x = 0 and y ≤ 0, `normalize` of a zero vector, a lookup at a NaN texture coordinate, and
+/// (as NaN, or as a quotient of 0 where this is a number) a division by zero. GPUs differ there (NaN on most, the
 /// sampler's edge once a NaN reaches a ramp's coordinate, any value by the specification), so
 /// the shading check runs the student's file with each of these, and a colour that depends on
 /// the choice is wrong on some GPU: it fails on every one.
@@ -99,7 +104,7 @@ impl Undefined {
     pub fn words(self) -> &'static str {
         match self {
             Undefined::Nan => "NaN",
-            Undefined::Half => "0.5",
+            Undefined::Half => "a number (0.5, or a quotient of 0 for a division by zero)",
         }
     }
 }
@@ -119,6 +124,28 @@ fn undefined_prelude(undefined: Undefined) -> Vec<String> {
             "vec{n} artrender_normalize(vec{n} v) {{ return dot(v, v) == 0.0 ? vec{n}(artrender_undefined()) : normalize(v); }}"
         ));
     }
+    // A division by zero: NaN, or where the undefined value is a number, a quotient of 0 (the
+    // divisor infinite); integer divisions are left as they are.
+    let zero_divisor = match undefined {
+        Undefined::Nan => "uintBitsToFloat(0x7fc00000u)",
+        Undefined::Half => "uintBitsToFloat(0x7f800000u)",
+    };
+    lines.push(format!(
+        "float artrender_divisor(float y) {{ return y == 0.0 ? {zero_divisor} : y; }}"
+    ));
+    lines.push("vec2 artrender_divisor(vec2 y) { return vec2(artrender_divisor(y.x), artrender_divisor(y.y)); }".into());
+    lines.push("vec3 artrender_divisor(vec3 y) { return vec3(artrender_divisor(y.x), artrender_divisor(y.y), artrender_divisor(y.z)); }".into());
+    lines.push("vec4 artrender_divisor(vec4 y) { return vec4(artrender_divisor(y.xy), artrender_divisor(y.zw)); }".into());
+    for t in [
+        "int", "ivec2", "ivec3", "ivec4", "uint", "uvec2", "uvec3", "uvec4",
+    ] {
+        lines.push(format!("{t} artrender_divisor({t} y) {{ return y; }}"));
+    }
+    // A lookup at a NaN texture coordinate: whatever the sampler gives, its result is the
+    // undefined value (the coordinate raises a flag that the lookup's result reads).
+    lines.push("bool artrender_nan_coordinate = false;".into());
+    lines.push("vec2 artrender_coordinate(vec2 uv) { if (isnan(uv.x) || isnan(uv.y)) { artrender_nan_coordinate = true; } return uv; }".into());
+    lines.push("vec4 artrender_sampled(vec4 v) { bool nan = artrender_nan_coordinate; artrender_nan_coordinate = false; return nan ? vec4(artrender_undefined()) : v; }".into());
     lines.push("#define pow artrender_pow".into());
     lines.push("#define normalize artrender_normalize".into());
     lines
@@ -804,6 +831,16 @@ pub fn translate(
         &uniforms,
         outputs_decl.first().copied(),
     )?;
+
+    // A kernel's divisions and lookups, instrumented where they stand (see `instrument`):
+    // insertions inside function bodies, which no declaration's replacement overlaps.
+    if kernel {
+        for (at, text) in instrument::insertions(&blanked) {
+            replacements.push((at, at, text.to_string()));
+        }
+        // In the order of the text; where two insertions meet, a closing bracket first.
+        replacements.sort_by_key(|(s, e, r)| (*s, *e, r != ")"));
+    }
 
     // Apply: the #version line rewritten and the prelude after it, statements replaced in
     // place, the appended main at the end.

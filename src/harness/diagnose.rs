@@ -452,7 +452,9 @@ pub fn diagnose_shading(
                 slips: Vec::new(),
                 alternatives: Vec::new(),
                 sentence: format!(
-                    "{file}: its colour comes from a result GLSL leaves undefined (pow of a negative number, or of 0 with an exponent ≤ 0, or normalize of a zero vector): right where that result is NaN, wrong where it is 0.5, and GPUs differ there; clamp or guard the input, as in pow(max(dot(n, h), 0.0), s)"
+                    "{file}: its colour comes from a result GLSL leaves undefined ({}): right where that result is NaN, wrong where it is {}, and GPUs differ there; clamp or guard the input, as in pow(max(dot(n, h), 0.0), s)",
+                    crate::glsl::translate::UNDEFINED_RESULTS,
+                    crate::glsl::translate::Undefined::Half.words()
                 ),
                 terms: vec!["right on every diagnostic case where the undefined result is NaN".into()],
                 pictures: None,
@@ -522,6 +524,16 @@ pub fn diagnose_shading(
             None => group_lines(&cases, &ok, &CONDITIONS.map(|(g, _)| g)),
         };
         let (slips, alternatives, mut sentence) = conclude(file, &sets);
+        // Unexplained, and NaN: what GLSL leaves undefined reaches the colour (the kernels give
+        // it a NaN).
+        let nan = gpu.iter().filter(|c| c.iter().any(|x| x.is_nan())).count();
+        if sets.is_empty() && nan > 0 {
+            sentence = format!(
+                "{file}: its colour is NaN on {nan} of {} diagnostic cases: a result GLSL leaves undefined ({}) reaches it, which GPUs give differently, so guard the input (a division by zero, pow of a negative number)",
+                gpu.len(),
+                crate::glsl::translate::UNDEFINED_RESULTS
+            );
+        }
         if constant {
             sentence = changed_like_the_starter(
                 file,

@@ -67,7 +67,10 @@ pub fn diagnose_outline_colour(
             "unjudged",
             format!("{file} is not judged: the pictures drawn with it show none of its pixels (phong.vert and outline.vert put nothing on the screen)"),
         ),
-        (_, None) => ("pass", format!("{file}: opaque black on every pixel it draws")),
+        (_, None) => (
+            "pass",
+            format!("{file}: opaque black on each of the {drawn} pixels it draws"),
+        ),
         (_, Some([r, g, b, a])) => (
             "fail",
             format!("{file} writes ({r}, {g}, {b}, {a}) where the course's outline colour is opaque black, (0, 0, 0, 255) as the framebuffer stores it: write color = vec4(0.0, 0.0, 0.0, 1.0)"),
@@ -79,10 +82,13 @@ pub fn diagnose_outline_colour(
         slips: Vec::new(),
         alternatives: Vec::new(),
         sentence,
-        terms: vec![format!(
-            "{drawn} pixels drawn by {file} in {} views of stage 1's unlit surface and its outline",
-            views.len()
-        )],
+        terms: match verdict {
+            "pass" => Vec::new(),
+            _ => vec![format!(
+                "{drawn} pixels drawn by {file} in {} views of stage 1's unlit surface and its outline",
+                views.len()
+            )],
+        },
         pictures: None,
     })
 }

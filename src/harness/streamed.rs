@@ -201,8 +201,14 @@ fn record_failure(
     // A colour right only where what GLSL leaves undefined is a NaN depends on it.
     let undefined = match runner {
         ShadingRunner::Glsl(k) if k.undefined() != Undefined::Nan => format!(
-            "; this colour comes from a result GLSL leaves undefined (pow of a negative number, or of 0 with an exponent ≤ 0, or normalize of a zero vector): it was right where that result is NaN and is wrong where it is {}, and GPUs differ there, so clamp or guard the input (pow(max(dot(n, h), 0.0), s))",
+            "; this colour comes from a result GLSL leaves undefined ({}): it was right where that result is NaN and is wrong where it is {}, and GPUs differ there, so clamp or guard the input (pow(max(dot(n, h), 0.0), s))",
+            crate::glsl::translate::UNDEFINED_RESULTS,
             k.undefined().words()
+        ),
+        // The kernel gives what GLSL leaves undefined a NaN: a NaN colour is one reaching it.
+        ShadingRunner::Glsl(_) if mismatch.gpu.is_nan() => format!(
+            "; the colour is NaN: a result GLSL leaves undefined ({}) reaches it, which GPUs give differently (a quotient by zero is infinite on some, NaN on others), so guard the input",
+            crate::glsl::translate::UNDEFINED_RESULTS
         ),
         _ => String::new(),
     };

@@ -463,7 +463,7 @@ fn undefined_results_fail_on_every_adapter() {
         assert!(
             message.starts_with("artsy.frag: ")
                 && message.contains("a result GLSL leaves undefined (pow of a negative number")
-                && message.contains("is wrong where it is 0.5"),
+                && message.contains("is wrong where it is a number (0.5, or a quotient of 0 for a division by zero)"),
             "{backend}: {message}"
         );
         let d = diagnosis_of(&s, "artsy.frag");
@@ -534,5 +534,44 @@ crate::cli_test!(
             .starts_with("outline.frag writes (51, 0, 0, 255) where the course's outline colour is opaque black"),
         "{backend}: {d}"
     );
+    }
+);
+
+// A division by zero and a NaN texture coordinate, each right by luck where the real pipeline
+// gives IEEE's infinity or the sampler's edge: the kernels instrument every divisor and every
+// lookup, so both fail the shading check on every adapter, saying why.
+crate::cli_test!(
+    divisions_by_zero_and_nan_coordinates_fail_on_every_adapter,
+    |backend: &str| {
+        let specular = "float specular = x == 0.0 ? 0.0 : pow(x, s);";
+        for (name, file, to) in [
+            // pow(x, s) underflows to 0 for small x: 1 / 0 is infinite, and 1 / infinity is 0.
+            (
+                "division-by-zero",
+                "phong.frag",
+                "float specular = 1.0 / (1.0 / pow(x, s));",
+            ),
+            // 0 / 0 where h·n ≤ 0: the specular ramp's coordinate is NaN there.
+            (
+                "nan-coordinate",
+                "artsy.frag",
+                "float specular = x * (pow(x, s) / x);",
+            ),
+        ] {
+            let dir = super::edited(&format!("{name}-{backend}"), &[(file, specular, to)]);
+            let (code, s, _) = super::run(backend, name, &dir, &["--cases", "10", "--seed", "6"]);
+            assert_eq!(code, Some(1), "{name} on {backend}: {s}");
+            let message = super::kernel_check(&s)["message"]
+                .as_str()
+                .unwrap_or_default();
+            assert!(
+                message.starts_with(&format!("{file}: "))
+                    && message.contains("the colour is NaN: a result GLSL leaves undefined")
+                    && message.contains("a division by zero, or a texture coordinate that is NaN"),
+                "{name} on {backend}: {message}"
+            );
+            let d = super::diagnosis_of(&s, file);
+            assert_eq!(d["verdict"], "fail", "{name} on {backend}: {d}");
+        }
     }
 );
