@@ -203,62 +203,67 @@ fn a_mistake_outside_the_catalogue_is_said_to_be_one() {
     assert!(!d["terms"].as_array().unwrap().is_empty(), "{d}");
 }
 
-/// Whether a file is the starter is decided from its text: a `main` that only writes one
-/// constant colour (comments aside) is the starter; the solution's `main` writing one constant
-/// colour at its end has been changed, and is a fail of its own, with its own sentence.
-#[test]
-fn the_starter_is_told_from_its_text() {
-    let starter = diagnose_edited(
-        "starter",
-        "artsy.frag",
-        &[(
-            "void main() {",
-            "void main() {\n    // TODO: toon shading.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}\n\nvoid unused() {",
-        )],
-    );
-    // The edit above leaves the solution's body in a second function: that is a change.
-    assert_eq!(starter["verdict"], "fail", "{starter}");
-    let dir = temp_dir("diagnosis-starter-text");
+/// Whether a file is the starter is decided from its text, on `backend`: a `main` that only
+/// writes one constant colour (comments aside) is the starter; the same `main` beside a
+/// function of the student's own, or the solution's `main` writing one constant colour at its
+/// end, has been changed, and is a fail of its own, with its own sentence.
+fn starter_told_from_text(backend: &str) {
+    let starter_main =
+        "void main() {\n    // TODO: toon shading.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}\n";
+    let diagnose = |name: &str, edit: &dyn Fn(&str) -> String| {
+        let dir = temp_dir(&format!("diagnosis-{name}-{backend}"));
+        assert!(
+            artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
+                .status
+                .success()
+        );
+        let path = dir.join("artsy.frag");
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, edit(&text)).unwrap();
+        let s = run(backend, &format!("{name}-{backend}"), "--glsl", &dir);
+        diagnosis_of(&s, "artsy.frag").clone()
+    };
+    let main_at = |text: &str| text.find("void main() {").unwrap();
+    let starter = diagnose("starter-text", &|text| {
+        format!("{}{starter_main}", &text[..main_at(text)])
+    });
+    assert_eq!(starter["verdict"], "starter", "{backend}: {starter}");
     assert!(
-        artrender(&["shaders", "export", "--glsl", dir.to_str().unwrap()])
-            .status
-            .success()
-    );
-    let path = dir.join("artsy.frag");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let at = text.find("void main() {").unwrap();
-    std::fs::write(
-        &path,
-        format!(
-            "{}void main() {{\n    // TODO: toon shading.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}}\n",
-            &text[..at]
-        ),
-    )
-    .unwrap();
-    let s = run(backends()[0], "starter-text", "--glsl", &dir);
-    let d = diagnosis_of(&s, "artsy.frag");
-    assert_eq!(d["verdict"], "starter", "{d}");
-    assert!(
-        d["sentence"]
+        starter["sentence"]
             .as_str()
             .unwrap()
             .contains("it looks like the unmodified starter file"),
-        "{d}"
+        "{backend}: {starter}"
     );
-
-    let changed = diagnose_edited(
-        "changed-like-starter",
-        "artsy.frag",
-        &[("color = vec4(c, 1.0);", "color = vec4(0.0, 0.0, 0.0, 1.0);")],
-    );
-    assert_eq!(changed["verdict"], "fail", "{changed}");
+    // The starter's main, and the solution's body kept in a function of the student's own.
+    let helper = diagnose("starter-and-helper", &|text| {
+        text.replacen(
+            "void main() {",
+            &format!("{starter_main}\nvoid unused() {{"),
+            1,
+        )
+    });
+    assert_eq!(helper["verdict"], "fail", "{backend}: {helper}");
+    let changed = diagnose("changed-like-starter", &|text| {
+        text.replacen(
+            "color = vec4(c, 1.0);",
+            "color = vec4(0.0, 0.0, 0.0, 1.0);",
+            1,
+        )
+    });
+    assert_eq!(changed["verdict"], "fail", "{backend}: {changed}");
     assert!(
         changed["sentence"].as_str().unwrap().starts_with(
             "artsy.frag has been changed from the starter, but it still writes the same colour everywhere, whatever the light and material, as the starter does"
         ),
-        "{changed}"
+        "{backend}: {changed}"
     );
 }
+
+cli_test!(
+    the_starter_is_told_from_its_text,
+    super::starter_told_from_text
+);
 
 #[test]
 fn the_diagnosis_docs_list_every_slip_of_the_catalogue() {
