@@ -139,8 +139,12 @@ struct ShaderArgs {
     glsl: Option<PathBuf>,
     /// With `--glsl`: read the files in this naming (course, course-2018) instead of the one
     /// their declarations name.
-    #[arg(long, requires = "glsl")]
+    #[arg(long, requires = "glsl", conflicts_with = "course")]
     dialect: Option<String>,
+    /// With `--glsl`: read the files as this term's (course, course-2018, spring-2022, ...)
+    /// instead of the one their files and declarations show.
+    #[arg(long, value_name = "TERM", requires = "glsl")]
+    course: Option<String>,
     /// With `--glsl`: a construct accepted with a warning (deprecated or unportable) is an
     /// error instead (exit 2).
     #[arg(long, requires = "glsl")]
@@ -158,6 +162,28 @@ impl ShaderArgs {
     /// only the checks that need it: its error is printed, and the set records what it stops.
     fn load_for(&self, partial: bool) -> Result<(ShaderSet, String)> {
         if let Some(given) = &self.glsl {
+            use artrender::glsl::terms;
+            let course = self
+                .course
+                .as_deref()
+                .map(terms::by_name)
+                .transpose()
+                .map_err(Error::Usage)?;
+            // A term of the WebGL2 course, chosen or shown by the files: said, not misread.
+            match course {
+                Some(t) if !t.verified => {
+                    return Err(Error::Usage(terms::not_verified(t, "chosen with --course")))
+                }
+                Some(_) => {}
+                None => {
+                    if let Some((dir, t, why)) = terms::find_webgl(given) {
+                        return Err(Error::Shader {
+                            location: dir.display().to_string(),
+                            message: terms::not_verified(t, &why),
+                        });
+                    }
+                }
+            }
             // The folder given, or the one below it that holds the six files.
             let dir = &artrender::glsl::find::locate(given)?;
             if dir != given {
@@ -166,8 +192,20 @@ impl ShaderArgs {
                     dir.display()
                 );
             }
-            let dialect = self.dialect.as_deref().map(Dialect::by_name).transpose();
+            let named = self
+                .dialect
+                .as_deref()
+                .or(course.and_then(|t| t.dialect));
+            let dialect = named.map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
+            if partial {
+                let chosen = match (&self.dialect, &self.course) {
+                    (Some(_), _) => Some("--dialect"),
+                    (_, Some(_)) => Some("--course"),
+                    _ => None,
+                };
+                eprintln!("course: {}", glsl.term_line(chosen));
+            }
             // Under --strict the first error or warning stops the run, as before any GPU work.
             let (set, warnings) = if partial && !self.strict {
                 let (set, warnings) = glsl.compile_partial(self.strict)?;

@@ -9,6 +9,7 @@ pub mod file;
 pub mod find;
 pub mod kernel;
 pub mod starter;
+pub mod terms;
 pub mod translate;
 pub mod types;
 
@@ -94,6 +95,13 @@ impl GlslSources {
     /// are an error naming one declaration of each. A file that cannot be read this far is
     /// left to the translation, which says why.
     fn detect(files: &[(GlslFile, String, Option<PathBuf>)]) -> Result<&'static Dialect> {
+        GlslSources::detect_why(files).map(|(d, _)| d)
+    }
+
+    /// [`GlslSources::detect`], and why in words: the first declaration that told.
+    fn detect_why(
+        files: &[(GlslFile, String, Option<PathBuf>)],
+    ) -> Result<(&'static Dialect, String)> {
         let mut first: Option<(&'static Dialect, String, String)> = None;
         for (file, text, path) in files {
             let origin = origin_of(*file, path.as_deref(), &COURSE);
@@ -117,7 +125,13 @@ impl GlslSources {
                 }
             }
         }
-        Ok(first.map_or(&COURSE, |f| f.0))
+        Ok(match first {
+            Some((d, here, name)) => (d, format!("{here} declares `{name}`")),
+            None => (
+                &COURSE,
+                "no declaration names another naming".to_string(),
+            ),
+        })
     }
 
     /// The six files from `dir`, or from the one folder below it that holds them
@@ -145,6 +159,19 @@ impl GlslSources {
             None => GlslSources::detect(&files)?,
         };
         Ok(GlslSources { files, dialect })
+    }
+
+    /// The course term these files are read as, in one line: which, and why (`chosen`: the
+    /// option that chose it, where one did).
+    pub fn term_line(&self, chosen: Option<&str>) -> String {
+        let term = terms::of_dialect(self.dialect);
+        let why = match chosen {
+            Some(option) => format!("chosen with {option}"),
+            None => GlslSources::detect_why(&self.files)
+                .map(|(_, why)| why)
+                .unwrap_or_default(),
+        };
+        format!("{} ({}): {why}", term.title, term.name)
     }
 
     /// These sources with `file` replaced by `text` (a variant under test).
