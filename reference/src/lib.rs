@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | [`blinn_phong`] | `shaders/blinn_phong.wgsl` | per-pixel Blinn-Phong with the half vector |
 //! | [`ramp`] | `shaders/ramp.wgsl` | toon ramp coordinates, filtered lookup, the artsy colour |
-//! | [`lights`] | (the course's `phong.frag`, `toon.frag` since 2022) | world-space Phong and toon with several point and directional lights |
+//! | [`lights`], [`lights_bounds`] | (the course's `phong.frag`, `toon.frag` since 2022) | world-space Phong and toon with several point and directional lights |
 //! | [`silhouette`] | `shaders/silhouette.wgsl` | Card & Mitchell silhouette test and displacement |
 //! | [`camera`] | (uniforms) | look-at, perspective, normal matrix, orbit |
 //! | [`mesh`], [`edge_mesh`] | (vertex buffers) | triangle meshes and their edge quads |
@@ -27,6 +27,7 @@ pub mod filter;
 pub mod interval;
 mod lanes;
 pub mod lights;
+pub mod lights_bounds;
 pub mod mesh;
 pub mod ramp;
 pub mod raster;
