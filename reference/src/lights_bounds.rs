@@ -215,3 +215,219 @@ pub fn toon(
     );
     fragment_colour(illumination, fragment.colour, texture)
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+    use proptest::prelude::*;
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+
+    use super::*;
+    use crate::bounds::stored_holds;
+    use crate::lights::testing::{case, Case};
+    use crate::lights::{self, MAX_LIGHTS};
+
+    /// The sub-texel precisions the tests take: Vulkan's minimum and most drivers'.
+    const SUB_TEXEL_BITS: [u32; 2] = [4, 8];
+
+    fn holds<const N: usize>(b: [Interval; N], v: [f32; N]) -> bool {
+        (0..N).all(|i| b[i].contains(v[i]))
+    }
+
+    fn texture_bounds(c: &Case) -> Option<[Interval; 4]> {
+        c.texture.map(iv::vec)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(5000))]
+
+        /// The scalar reference is one evaluation the WGSL rules allow, so every value it
+        /// computes, from the vectors to the colours, lies inside its bound.
+        #[test]
+        fn the_scalar_reference_lies_within_its_bounds(c in case()) {
+            let lighting = c.lighting();
+            let f = &c.fragment;
+            let (p, pb) = (Vec3::from(f.position), iv::vec(f.position));
+            let n = Vec3::from(f.normal).normalize();
+            let nb = iv::normalize(iv::vec(f.normal));
+            let e = lights::eye_vector(Vec3::from(c.eye_position), p);
+            let eb = eye_vector(c.eye_position, pb);
+            prop_assert!(holds(nb, n.into()) && holds(eb, e.into()));
+            let s = c.material.shininess;
+            for light in lighting.active() {
+                let (l, lb) = (lights::light_vector(light, p), light_vector(light, pb));
+                prop_assert!(holds(lb, l.into()), "{:?} {:?}", lb, l);
+                let r = lights::reflect(-l, n);
+                prop_assert!(holds(reflect(lb.map(Interval::neg), nb), r.into()));
+                for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
+                    let t = lights::light_terms(model, n, l, e);
+                    let tb = light_terms(model, nb, lb, eb);
+                    prop_assert!(tb.n_dot_l.contains(t.n_dot_l));
+                    prop_assert!(tb.specular_base.contains(t.specular_base), "{:?} {:?}", tb, t);
+                    let spec = lights::specular_intensity(t.specular_base, s);
+                    prop_assert!(specular_intensity(tb.specular_base, s).contains(spec));
+                }
+            }
+            let colour = lights::phong(&lighting, f, c.texture);
+            let bound = phong(&lighting, f, texture_bounds(&c));
+            prop_assert!(holds(bound, colour.into()), "{:?} {:?}", bound, colour);
+            let (d, sr) = (&c.diffuse_ramp, &c.specular_ramp);
+            let colour = lights::toon(&lighting, f, d, sr, c.texture);
+            for bits in SUB_TEXEL_BITS {
+                let bound = toon(&lighting, f, d, sr, bits, texture_bounds(&c));
+                prop_assert!(holds(bound, colour.into()), "{:?} {:?}", bound, colour);
+            }
+        }
+    }
+
+    /// `n` cases drawn from [`case`] with proptest's fixed seed: the same cases on every run.
+    fn fixed_cases(n: usize) -> Vec<Case> {
+        let mut runner = TestRunner::deterministic();
+        let strategy = case();
+        (0..n)
+            .map(|_| strategy.new_tree(&mut runner).unwrap().current())
+            .collect()
+    }
+
+    /// A known slip, made by changing the inputs of the correct reference so that it
+    /// computes exactly what the slipped shader computes; `None` where the slip changes
+    /// nothing in the case.
+    type Slip = fn(&Case) -> Option<Case>;
+
+    /// l = normalize(lightPos − p) for every light: a directional light's direction taken as
+    /// a point light's position.
+    fn directional_as_point(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        let mut changed = false;
+        for l in &mut s.lights[..c.count] {
+            changed |= l.kind == LightKind::Directional;
+            l.kind = LightKind::Point;
+        }
+        changed.then_some(s)
+    }
+
+    /// kAmbient·Ia added once (of the first light), not per light.
+    fn ambient_once(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        for l in &mut s.lights[1..c.count] {
+            l.ambient = [0.0; 3];
+        }
+        (c.count > 1).then_some(s)
+    }
+
+    /// fragColor = vec4(illumination, 1.0), the vertex colour dropped.
+    fn vertex_colour_dropped(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        s.fragment.colour = [1.0; 4];
+        Some(s)
+    }
+
+    /// The whole array summed, not the first numLights.
+    fn count_ignored(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        s.count = MAX_LIGHTS;
+        (c.count < MAX_LIGHTS).then_some(s)
+    }
+
+    /// e = normalize(p − eyePosition): the eye at the point's mirror image gives exactly the
+    /// reversed direction.
+    fn eye_vector_reversed(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        let p = c.fragment.position;
+        s.eye_position = std::array::from_fn(|i| 2.0 * p[i] - c.eye_position[i]);
+        Some(s)
+    }
+
+    /// The texture not applied though `useTexture` is on.
+    fn texture_ignored(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        s.texture = None;
+        c.texture.is_some().then_some(s)
+    }
+
+    /// Not a slip (the course accepts both), but the bound must tell the two models apart:
+    /// a judge of a student's file tries each.
+    fn other_specular_model(c: &Case) -> Option<Case> {
+        let mut s = c.clone();
+        s.specular_model = match c.specular_model {
+            SpecularModel::Reflection => SpecularModel::HalfVector,
+            SpecularModel::HalfVector => SpecularModel::Reflection,
+        };
+        Some(s)
+    }
+
+    const SLIPS: [(&str, Slip); 7] = [
+        ("directional as point", directional_as_point),
+        ("ambient once", ambient_once),
+        ("vertex colour dropped", vertex_colour_dropped),
+        ("count ignored", count_ignored),
+        ("eye vector reversed", eye_vector_reversed),
+        ("texture ignored", texture_ignored),
+        ("other specular model", other_specular_model),
+    ];
+
+    /// Whether both colours of `shaded` (the scalar reference on possibly slipped inputs), as
+    /// the framebuffer stores them, lie inside the correct bounds of `c`.
+    fn stored_within(c: &Case, shaded: &Case) -> bool {
+        let (d, s) = (&c.diffuse_ramp, &c.specular_ramp);
+        let phong_bound = phong(&c.lighting(), &c.fragment, texture_bounds(c));
+        let toon_bound = toon(&c.lighting(), &c.fragment, d, s, 8, texture_bounds(c));
+        let l = shaded.lighting();
+        let phong_colour = lights::phong(&l, &shaded.fragment, shaded.texture);
+        let toon_colour = lights::toon(&l, &shaded.fragment, d, s, shaded.texture);
+        (0..4).all(|i| {
+            stored_holds(phong_bound[i], phong_colour[i])
+                && stored_holds(toon_bound[i], toon_colour[i])
+        })
+    }
+
+    #[test]
+    fn each_slip_falls_outside_the_bounds() {
+        let cases = fixed_cases(4000);
+        assert!(cases.iter().all(|c| stored_within(c, c)));
+        for (name, slip) in SLIPS {
+            let (mut made, mut caught) = (0, 0);
+            for c in &cases {
+                if let Some(s) = slip(c) {
+                    made += 1;
+                    caught += usize::from(!stored_within(c, &s));
+                }
+            }
+            // On these fixed cases every slip is caught in 40 % or more of the cases it
+            // changes; a quarter leaves room for a change of the generator.
+            assert!(made > 0 && caught * 4 >= made, "{name}: {caught} of {made}");
+        }
+    }
+
+    /// The value at quantile `q` of `v`.
+    fn quantile(v: &mut [f64], q: f64) -> f64 {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * q) as usize]
+    }
+
+    /// The bounds are tight where it matters: the Phong colour's median width is a few ULP
+    /// (under 2⁻²⁰), its 99th percentile under 2⁻¹⁴ (the exponent multiplies log2's error),
+    /// both far below the framebuffer's step of 1/255; the toon colour's median width is
+    /// under one ramp lookup's colour threshold.
+    #[test]
+    fn the_bounds_are_narrow() {
+        let (mut phong_widths, mut toon_widths) = (Vec::new(), Vec::new());
+        for c in fixed_cases(4000) {
+            let (d, s) = (&c.diffuse_ramp, &c.specular_ramp);
+            let p = phong(&c.lighting(), &c.fragment, texture_bounds(&c));
+            let t = toon(&c.lighting(), &c.fragment, d, s, 8, texture_bounds(&c));
+            phong_widths.extend(p[..3].iter().map(|i| i.width()));
+            toon_widths.extend(t[..3].iter().map(|i| i.width()));
+        }
+        let median = quantile(&mut phong_widths, 0.5);
+        assert!(median <= (-20f64).exp2(), "{median}");
+        let p99 = quantile(&mut phong_widths, 0.99);
+        assert!(p99 <= (-14f64).exp2(), "{p99}");
+        let toon_median = quantile(&mut toon_widths, 0.5);
+        assert!(
+            toon_median <= bounds::UNORM8_FILTER_THRESHOLD,
+            "{toon_median}"
+        );
+    }
+}
