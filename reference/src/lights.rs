@@ -20,9 +20,10 @@ use glam::{Vec3, Vec4};
 use crate::blinn_phong;
 use crate::ramp::{diffuse_ramp_coord, sample_ramp, specular_ramp_coord, Ramp};
 
-/// The course's light array size until November 2022 (`const int MAX_LIGHTS = 16`).
+/// The course's light array size in Spring and Fall 2022 (`const int MAX_LIGHTS = 16`).
 pub const MAX_LIGHTS_2022: usize = 16;
-/// The course's light array size from November 2022 on (`const int MAX_LIGHTS = 8`).
+/// The course's light array size from Spring 2023 on, in GopherGfx's `phong.frag` after
+/// November 2022 (`const int MAX_LIGHTS = 8`).
 pub const MAX_LIGHTS: usize = 8;
 
 /// How a light's position is read (GopherGfx's `LightType`: `POINT = 0`, `DIRECTIONAL = 1`).

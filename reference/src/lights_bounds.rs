@@ -226,7 +226,7 @@ mod tests {
     use super::*;
     use crate::bounds::stored_holds;
     use crate::lights::testing::{case, Case};
-    use crate::lights::{self, MAX_LIGHTS};
+    use crate::lights::{self, MAX_LIGHTS, MAX_LIGHTS_2022};
 
     /// The sub-texel precisions the tests take: Vulkan's minimum and most drivers'.
     const SUB_TEXEL_BITS: [u32; 2] = [4, 8];
@@ -278,6 +278,12 @@ mod tests {
                 let bound = toon(&lighting, f, d, sr, bits, texture_bounds(&c));
                 prop_assert!(holds(bound, colour.into()), "{:?} {:?}", bound, colour);
             }
+            // The 2022 arrays, all 16 lights summed (the case's lights twice over).
+            let twice: Vec<Light> = c.lights.iter().chain(&c.lights).copied().collect();
+            let all = Lighting { lights: &twice, count: MAX_LIGHTS_2022, ..lighting };
+            let colour = lights::phong(&all, f, c.texture);
+            let bound = phong(&all, f, texture_bounds(&c));
+            prop_assert!(holds(bound, colour.into()), "{:?} {:?}", bound, colour);
         }
     }
 
