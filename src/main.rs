@@ -192,20 +192,10 @@ impl ShaderArgs {
                     dir.display()
                 );
             }
-            let named = self
-                .dialect
-                .as_deref()
-                .or(course.and_then(|t| t.dialect));
+            let named = self.dialect.as_deref().or(course.and_then(|t| t.dialect));
             let dialect = named.map(Dialect::by_name).transpose();
             let glsl = GlslSources::from_dir_in(dir, dialect.map_err(Error::Usage)?)?;
-            if partial {
-                let chosen = match (&self.dialect, &self.course) {
-                    (Some(_), _) => Some("--dialect"),
-                    (_, Some(_)) => Some("--course"),
-                    _ => None,
-                };
-                eprintln!("course: {}", glsl.term_line(chosen));
-            }
+
             // Under --strict the first error or warning stops the run, as before any GPU work.
             let (set, warnings) = if partial && !self.strict {
                 let (set, warnings) = glsl.compile_partial(self.strict)?;
@@ -230,6 +220,15 @@ impl ShaderArgs {
             };
             for warning in warnings {
                 eprintln!("{warning}");
+            }
+            // Which term the files were read as, and why, once they compile.
+            if partial {
+                let chosen = match (&self.dialect, &self.course) {
+                    (Some(_), _) => Some("--dialect"),
+                    (_, Some(_)) => Some("--course"),
+                    _ => None,
+                };
+                eprintln!("course: {}", glsl.term_line(chosen));
             }
 
             let origin = format!("GLSL {} ({} naming)", dir.display(), set.dialect);

@@ -127,10 +127,7 @@ impl GlslSources {
         }
         Ok(match first {
             Some((d, here, name)) => (d, format!("{here} declares `{name}`")),
-            None => (
-                &COURSE,
-                "no declaration names another naming".to_string(),
-            ),
+            None => (&COURSE, "no declaration names another naming".to_string()),
         })
     }
 

@@ -160,40 +160,150 @@ const LIGHTING: &[Entry] = &[
 
 /// The surface vertex stage's inputs of the WebGL2 era.
 const SURFACE_VERTEX: &[Entry] = &[
-    entry("modelMatrix", Storage::Uniform, "mat4", "object to world space"),
-    entry("viewMatrix", Storage::Uniform, "mat4", "world to view space"),
-    entry("projectionMatrix", Storage::Uniform, "mat4", "view to clip space"),
-    entry("normalMatrix", Storage::Uniform, "mat4", "the inverse transpose of the model matrix (object to world space for normals)"),
-    entry("position", Storage::Attribute, "vec3", "the vertex position, object space"),
-    entry("normal", Storage::Attribute, "vec3", "the vertex normal, object space"),
-    entry("color", Storage::Attribute, "vec4", "the vertex colour, RGBA"),
+    entry(
+        "modelMatrix",
+        Storage::Uniform,
+        "mat4",
+        "object to world space",
+    ),
+    entry(
+        "viewMatrix",
+        Storage::Uniform,
+        "mat4",
+        "world to view space",
+    ),
+    entry(
+        "projectionMatrix",
+        Storage::Uniform,
+        "mat4",
+        "view to clip space",
+    ),
+    entry(
+        "normalMatrix",
+        Storage::Uniform,
+        "mat4",
+        "the inverse transpose of the model matrix (object to world space for normals)",
+    ),
+    entry(
+        "position",
+        Storage::Attribute,
+        "vec3",
+        "the vertex position, object space",
+    ),
+    entry(
+        "normal",
+        Storage::Attribute,
+        "vec3",
+        "the vertex normal, object space",
+    ),
+    entry(
+        "color",
+        Storage::Attribute,
+        "vec4",
+        "the vertex colour, RGBA",
+    ),
 ];
 
 /// The toon shader's ramps.
 const RAMPS: &[Entry] = &[
-    entry("diffuseRamp", Storage::Uniform, "sampler2D", "the diffuse ramp, read at u = 0.5 (n·l) + 0.5"),
-    entry("specularRamp", Storage::Uniform, "sampler2D", "the specular ramp, read at u = the clamped, exponentiated specular intensity"),
+    entry(
+        "diffuseRamp",
+        Storage::Uniform,
+        "sampler2D",
+        "the diffuse ramp, read at u = 0.5 (n·l) + 0.5",
+    ),
+    entry(
+        "specularRamp",
+        Storage::Uniform,
+        "sampler2D",
+        "the specular ramp, read at u = the clamped, exponentiated specular intensity",
+    ),
 ];
 
 /// The texture of Fall 2022 on.
 const TEXTURE: &[Entry] = &[
-    entry("texCoord", Storage::Attribute, "vec2", "the texture coordinate"),
-    entry("uv", Storage::Varying, "vec2", "the texture coordinate, interpolated"),
-    entry("useTexture", Storage::Uniform, "int", "whether the texture is on (non-zero): the colour is then multiplied by it"),
-    entry("textureImage", Storage::Uniform, "sampler2D", "the surface texture, RGBA"),
+    entry(
+        "texCoord",
+        Storage::Attribute,
+        "vec2",
+        "the texture coordinate",
+    ),
+    entry(
+        "uv",
+        Storage::Varying,
+        "vec2",
+        "the texture coordinate, interpolated",
+    ),
+    entry(
+        "useTexture",
+        Storage::Uniform,
+        "int",
+        "whether the texture is on (non-zero): the colour is then multiplied by it",
+    ),
+    entry(
+        "textureImage",
+        Storage::Uniform,
+        "sampler2D",
+        "the surface texture, RGBA",
+    ),
 ];
 
 /// Spring 2022's edge-mesh outline (Card and Mitchell, as the C++ course).
 const EDGE_OUTLINE: &[Entry] = &[
-    entry("modelViewMatrix", Storage::Uniform, "mat4", "object to view space (V · M)"),
-    entry("projectionMatrix", Storage::Uniform, "mat4", "view to clip space"),
-    entry("normalMatrix", Storage::Uniform, "mat4", "the inverse transpose of the model-view matrix"),
-    entry("thickness", Storage::Uniform, "float", "the outline's width, object space"),
-    entry("position", Storage::Attribute, "vec3", "the edge-quad vertex, object space"),
-    entry("normal", Storage::Attribute, "vec3", "the direction a silhouette vertex moves, object space"),
-    entry("leftNormal", Storage::Attribute, "vec3", "the normal of the face on one side of the edge, object space"),
-    entry("rightNormal", Storage::Attribute, "vec3", "the normal of the face on the other side, object space"),
-    entry("color", Storage::Uniform, "vec3", "outline.frag: the outline's colour"),
+    entry(
+        "modelViewMatrix",
+        Storage::Uniform,
+        "mat4",
+        "object to view space (V · M)",
+    ),
+    entry(
+        "projectionMatrix",
+        Storage::Uniform,
+        "mat4",
+        "view to clip space",
+    ),
+    entry(
+        "normalMatrix",
+        Storage::Uniform,
+        "mat4",
+        "the inverse transpose of the model-view matrix",
+    ),
+    entry(
+        "thickness",
+        Storage::Uniform,
+        "float",
+        "the outline's width, object space",
+    ),
+    entry(
+        "position",
+        Storage::Attribute,
+        "vec3",
+        "the edge-quad vertex, object space",
+    ),
+    entry(
+        "normal",
+        Storage::Attribute,
+        "vec3",
+        "the direction a silhouette vertex moves, object space",
+    ),
+    entry(
+        "leftNormal",
+        Storage::Attribute,
+        "vec3",
+        "the normal of the face on one side of the edge, object space",
+    ),
+    entry(
+        "rightNormal",
+        Storage::Attribute,
+        "vec3",
+        "the normal of the face on the other side, object space",
+    ),
+    entry(
+        "color",
+        Storage::Uniform,
+        "vec3",
+        "outline.frag: the outline's colour",
+    ),
 ];
 
 /// The inflated outline of Fall 2022 on.
@@ -210,52 +320,207 @@ const INFLATED_OUTLINE: &[Entry] = &[
 
 /// Normal mapping (Fall 2022 on).
 const NORMAL_MAP: &[Entry] = &[
-    entry("tangent", Storage::Attribute, "vec3", "the vertex tangent, object space"),
-    entry("tangentVertPosition", Storage::Varying, "vec3", "the position, tangent space"),
-    entry("tangentEyePosition", Storage::Varying, "vec3", "the camera's position, tangent space"),
-    entry("tangentLightPositions", Storage::Varying, "vec3[MAX_LIGHTS]", "the lights' positions (directions for directional lights), tangent space"),
-    entry("useNormalMap", Storage::Uniform, "int", "whether the normal map is on: off, the normal is (0, 0, 1)"),
-    entry("normalMap", Storage::Uniform, "sampler2D", "the normal map, each texel mapped from [0, 1] to [−1, 1]"),
+    entry(
+        "tangent",
+        Storage::Attribute,
+        "vec3",
+        "the vertex tangent, object space",
+    ),
+    entry(
+        "tangentVertPosition",
+        Storage::Varying,
+        "vec3",
+        "the position, tangent space",
+    ),
+    entry(
+        "tangentEyePosition",
+        Storage::Varying,
+        "vec3",
+        "the camera's position, tangent space",
+    ),
+    entry(
+        "tangentLightPositions",
+        Storage::Varying,
+        "vec3[MAX_LIGHTS]",
+        "the lights' positions (directions for directional lights), tangent space",
+    ),
+    entry(
+        "useNormalMap",
+        Storage::Uniform,
+        "int",
+        "whether the normal map is on: off, the normal is (0, 0, 1)",
+    ),
+    entry(
+        "normalMap",
+        Storage::Uniform,
+        "sampler2D",
+        "the normal map, each texel mapped from [0, 1] to [−1, 1]",
+    ),
 ];
 
 /// Fall 2023's own Phong pair: the names that differ from the library's.
 const MYPHONG_2023: &[Entry] = &[
-    entry("normalModelMatrix", Storage::Uniform, "mat4", "myphong.vert: the inverse transpose of the model matrix"),
-    entry("eyePositionWorld", Storage::Uniform, "vec3", "myphong.frag: the camera's position, world space"),
-    entry("lightPositionsWorld", Storage::Uniform, "vec3[MAX_LIGHTS]", "myphong.frag: the lights' positions (directions towards directional lights), world space"),
-    entry("vertPositionWorld", Storage::Varying, "vec3", "myphong: the position, world space"),
-    entry("vertNormalWorld", Storage::Varying, "vec3", "myphong: the normal, world space"),
+    entry(
+        "normalModelMatrix",
+        Storage::Uniform,
+        "mat4",
+        "myphong.vert: the inverse transpose of the model matrix",
+    ),
+    entry(
+        "eyePositionWorld",
+        Storage::Uniform,
+        "vec3",
+        "myphong.frag: the camera's position, world space",
+    ),
+    entry(
+        "lightPositionsWorld",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "myphong.frag: the lights' positions (directions towards directional lights), world space",
+    ),
+    entry(
+        "vertPositionWorld",
+        Storage::Varying,
+        "vec3",
+        "myphong: the position, world space",
+    ),
+    entry(
+        "vertNormalWorld",
+        Storage::Varying,
+        "vec3",
+        "myphong: the normal, world space",
+    ),
 ];
 
 /// Spring 2024's own Phong pair: as Fall 2023's, with the library's `normalMatrix`.
 const MYPHONG_2024: &[Entry] = &[
-    entry("normalMatrix", Storage::Uniform, "mat4", "myphong.vert: the inverse transpose of the model matrix"),
-    entry("eyePositionWorld", Storage::Uniform, "vec3", "the camera's position, world space"),
-    entry("lightPositionsWorld", Storage::Uniform, "vec3[MAX_LIGHTS]", "the lights' positions (directions towards directional lights), world space"),
-    entry("vertPositionWorld", Storage::Varying, "vec3", "the position, world space"),
-    entry("vertNormalWorld", Storage::Varying, "vec3", "the normal, world space"),
+    entry(
+        "normalMatrix",
+        Storage::Uniform,
+        "mat4",
+        "myphong.vert: the inverse transpose of the model matrix",
+    ),
+    entry(
+        "eyePositionWorld",
+        Storage::Uniform,
+        "vec3",
+        "the camera's position, world space",
+    ),
+    entry(
+        "lightPositionsWorld",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "the lights' positions (directions towards directional lights), world space",
+    ),
+    entry(
+        "vertPositionWorld",
+        Storage::Varying,
+        "vec3",
+        "the position, world space",
+    ),
+    entry(
+        "vertNormalWorld",
+        Storage::Varying,
+        "vec3",
+        "the normal, world space",
+    ),
 ];
 
 /// Fall 2024's names, which differ throughout.
 const NAMES_2024: &[Entry] = &[
-    entry("positionModel", Storage::Attribute, "vec3", "the vertex position, object space"),
-    entry("normalModel", Storage::Attribute, "vec3", "the vertex normal, object space"),
-    entry("color", Storage::Attribute, "vec4", "the vertex colour, RGBA"),
-    entry("texCoords", Storage::Attribute, "vec2", "the texture coordinate"),
-    entry("interpPositionWorld", Storage::Varying, "vec3", "the position, world space"),
-    entry("interpNormalWorld", Storage::Varying, "vec3", "the normal, world space"),
+    entry(
+        "positionModel",
+        Storage::Attribute,
+        "vec3",
+        "the vertex position, object space",
+    ),
+    entry(
+        "normalModel",
+        Storage::Attribute,
+        "vec3",
+        "the vertex normal, object space",
+    ),
+    entry(
+        "color",
+        Storage::Attribute,
+        "vec4",
+        "the vertex colour, RGBA",
+    ),
+    entry(
+        "texCoords",
+        Storage::Attribute,
+        "vec2",
+        "the texture coordinate",
+    ),
+    entry(
+        "interpPositionWorld",
+        Storage::Varying,
+        "vec3",
+        "the position, world space",
+    ),
+    entry(
+        "interpNormalWorld",
+        Storage::Varying,
+        "vec3",
+        "the normal, world space",
+    ),
     entry("interpColor", Storage::Varying, "vec4", "the vertex colour"),
-    entry("interpTexCoords", Storage::Varying, "vec2", "the texture coordinate"),
-    entry("eyePositionWorld", Storage::Uniform, "vec3", "the camera's position, world space"),
-    entry("lightPositionsWorld", Storage::Uniform, "vec3[MAX_LIGHTS]", "the lights' positions (directions towards directional lights), world space"),
-    entry("lightAmbientIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's ambient intensity, RGB"),
-    entry("lightDiffuseIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's diffuse intensity, RGB"),
-    entry("lightSpecularIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's specular intensity, RGB"),
-    entry("surfaceTexture", Storage::Uniform, "sampler2D", "the surface texture, RGBA"),
-    entry("outlineThickness", Storage::Uniform, "float", "how far the outline's mesh is inflated, view space"),
+    entry(
+        "interpTexCoords",
+        Storage::Varying,
+        "vec2",
+        "the texture coordinate",
+    ),
+    entry(
+        "eyePositionWorld",
+        Storage::Uniform,
+        "vec3",
+        "the camera's position, world space",
+    ),
+    entry(
+        "lightPositionsWorld",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "the lights' positions (directions towards directional lights), world space",
+    ),
+    entry(
+        "lightAmbientIntensities",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "each light's ambient intensity, RGB",
+    ),
+    entry(
+        "lightDiffuseIntensities",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "each light's diffuse intensity, RGB",
+    ),
+    entry(
+        "lightSpecularIntensities",
+        Storage::Uniform,
+        "vec3[MAX_LIGHTS]",
+        "each light's specular intensity, RGB",
+    ),
+    entry(
+        "surfaceTexture",
+        Storage::Uniform,
+        "sampler2D",
+        "the surface texture, RGBA",
+    ),
+    entry(
+        "outlineThickness",
+        Storage::Uniform,
+        "float",
+        "how far the outline's mesh is inflated, view space",
+    ),
 ];
 
-const fn entry(name: &'static str, storage: Storage, ty: &'static str, meaning: &'static str) -> Entry {
+const fn entry(
+    name: &'static str,
+    storage: Storage,
+    ty: &'static str,
+    meaning: &'static str,
+) -> Entry {
     Entry {
         name,
         storage,
@@ -547,7 +812,13 @@ impl Folder {
 fn declared(text: &str) -> Vec<String> {
     let code: String = strip_comments(text)
         .lines()
-        .map(|l| if l.trim_start().starts_with('#') { "" } else { l })
+        .map(|l| {
+            if l.trim_start().starts_with('#') {
+                ""
+            } else {
+                l
+            }
+        })
         .collect::<Vec<_>>()
         .join("\n");
     statements(&code)
@@ -642,7 +913,10 @@ pub fn find_webgl(dir: &Path) -> Option<(PathBuf, &'static Term, String)> {
 pub fn by_name(name: &str) -> Result<&'static Term, String> {
     TERMS.iter().find(|t| t.name == name).ok_or_else(|| {
         let names: Vec<&str> = TERMS.iter().map(|t| t.name).collect();
-        format!("unknown course term `{name}`: the terms are {}", names.join(", "))
+        format!(
+            "unknown course term `{name}`: the terms are {}",
+            names.join(", ")
+        )
     })
 }
 
@@ -683,12 +957,56 @@ mod tests {
     #[test]
     fn each_webgl_term_is_told_by_its_evidence() {
         let cases: [(&str, Folder); 6] = [
-            ("spring-2022", folder(&[("toon.frag", &[]), ("outline.vert", &["leftNormal"])], Some(16))),
-            ("fall-2022", folder(&[("toon.frag", &[]), ("normal.frag", &[]), ("outline.vert", &["position"])], Some(16))),
-            ("spring-2023", folder(&[("toon.frag", &[]), ("normal.frag", &[])], Some(8))),
-            ("fall-2023", folder(&[("toon.frag", &[]), ("myphong.frag", &[]), ("myphong.vert", &["normalModelMatrix"])], Some(8))),
-            ("spring-2024", folder(&[("myphong.frag", &["eyePositionWorld"]), ("myphong.vert", &["normalMatrix"])], Some(8))),
-            ("fall-2024", folder(&[("myphong.frag", &[]), ("myphong.vert", &["positionModel"])], Some(8))),
+            (
+                "spring-2022",
+                folder(
+                    &[("toon.frag", &[]), ("outline.vert", &["leftNormal"])],
+                    Some(16),
+                ),
+            ),
+            (
+                "fall-2022",
+                folder(
+                    &[
+                        ("toon.frag", &[]),
+                        ("normal.frag", &[]),
+                        ("outline.vert", &["position"]),
+                    ],
+                    Some(16),
+                ),
+            ),
+            (
+                "spring-2023",
+                folder(&[("toon.frag", &[]), ("normal.frag", &[])], Some(8)),
+            ),
+            (
+                "fall-2023",
+                folder(
+                    &[
+                        ("toon.frag", &[]),
+                        ("myphong.frag", &[]),
+                        ("myphong.vert", &["normalModelMatrix"]),
+                    ],
+                    Some(8),
+                ),
+            ),
+            (
+                "spring-2024",
+                folder(
+                    &[
+                        ("myphong.frag", &["eyePositionWorld"]),
+                        ("myphong.vert", &["normalMatrix"]),
+                    ],
+                    Some(8),
+                ),
+            ),
+            (
+                "fall-2024",
+                folder(
+                    &[("myphong.frag", &[]), ("myphong.vert", &["positionModel"])],
+                    Some(8),
+                ),
+            ),
         ];
         for (name, f) in cases {
             let (term, why) = recognise_webgl(&f).unwrap_or_else(|| panic!("{name}: none"));

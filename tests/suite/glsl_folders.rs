@@ -151,3 +151,91 @@ fn a_file_missing_below_is_named_where_the_others_are() {
         )
     );
 }
+
+/// A WebGL2 term's shader of our own: `#version 300 es`, with these declarations.
+fn es_shader(dir: &Path, file: &str, declarations: &str) {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(
+        dir.join(file),
+        format!("#version 300 es\nprecision mediump float;\n{declarations}\nvoid main() {{}}\n"),
+    )
+    .unwrap();
+}
+
+/// A folder of the WebGL2 course is told by its files and declarations, in one line that names
+/// the term, why, and that it is not verified (exit 2), also inside a student's repository,
+/// whose packages are not read; `--course` chooses a term and takes an unknown one as a usage
+/// error; a C++ folder's term is named, with why, before the checks.
+#[test]
+fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
+    let root = temp_dir("folders-webgl2");
+    let repo = root.join("student-repo");
+    let shaders = repo.join("src").join("shaders");
+    es_shader(
+        &shaders,
+        "toon.frag",
+        "const int MAX_LIGHTS = 16;\nuniform vec3 lightPositions[MAX_LIGHTS];\nout vec4 fragColor;",
+    );
+    es_shader(
+        &shaders,
+        "outline.vert",
+        "in vec3 position;\nin vec3 leftNormal;\nin vec3 rightNormal;",
+    );
+    // A package of the repository's own with a later term's files: never read.
+    let package = repo.join("node_modules").join("a-package");
+    es_shader(&package, "myphong.frag", "uniform vec3 eyePositionWorld;");
+    es_shader(&package, "myphong.vert", "in vec3 positionModel;");
+    let line = one_line(&refused(&repo)).to_string();
+    assert_eq!(
+        line,
+        format!(
+            "artrender: {}: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there, outline.vert declares `leftNormal`, no normal.frag; verify --glsl checks only the C++ course's six files (2017 to 2021), so these are not verified",
+            shaders.display()
+        )
+    );
+    // Spring 2023: normal mapping, eight lights.
+    let later = root.join("spring-2023");
+    es_shader(
+        &later,
+        "toon.frag",
+        "const int MAX_LIGHTS = 8;\nout vec4 fragColor;",
+    );
+    es_shader(&later, "normal.frag", "uniform int useNormalMap;");
+    assert!(one_line(&refused(&later)).contains("the Spring 2023 (WebGL2) course's files"));
+
+    // A C++ folder: the term and why, then the checks; --course chooses one.
+    let cpp = root.join("cpp");
+    export_glsl(&cpp);
+    let report = temp_dir("folders-webgl2-report");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["verify", "--cases", "2", "--glsl", cpp.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--report", report.to_str().unwrap()]);
+        let out = artrender(&args);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, stderr) = run(&[]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(
+        stderr.lines().next().unwrap_or_default(),
+        format!(
+            "course: the C++ course of fall 2018 to fall 2020 (the handout's names) (course): {}:9:14 declares `model_view_matrix`",
+            cpp.join("phong.vert").display()
+        )
+    );
+    let (code, stderr) = run(&["--course", "spring-2022"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        one_line(&stderr).contains("chosen with --course"),
+        "{stderr}"
+    );
+    let (code, stderr) = run(&["--course", "autumn-1999"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        one_line(&stderr).starts_with("artrender: unknown course term `autumn-1999`: the terms are course-2018, course, spring-2022,"),
+        "{stderr}"
+    );
+}
