@@ -555,6 +555,56 @@ const FALL_2022_SCENE: SceneFacts = SceneFacts {
     read_from: None,
 };
 
+/// Fall 2022's and Spring 2023's files: normal mapping, Phong given as library code.
+const NORMAL_MAP_FILES: &[&str] = &[
+    "toon.vert",
+    "toon.frag",
+    "outline.vert",
+    "outline.frag",
+    "normal.vert",
+    "normal.frag",
+];
+
+/// What students write of them.
+const NORMAL_MAP_WRITES: &[&str] = &["toon.frag", "outline.vert", "normal.vert", "normal.frag"];
+
+/// From Fall 2023: the students' own Phong and Gouraud pairs beside them.
+const OWN_PHONG_FILES: &[&str] = &[
+    "myphong.vert",
+    "myphong.frag",
+    "mygouraud.vert",
+    "mygouraud.frag",
+    "toon.vert",
+    "toon.frag",
+    "outline.vert",
+    "outline.frag",
+    "normal.vert",
+    "normal.frag",
+];
+
+/// What students write from Spring 2024: every file but outline.frag.
+const OWN_PHONG_FILES_BUT_OUTLINE_FRAG: &[&str] = &[
+    "myphong.vert",
+    "myphong.frag",
+    "mygouraud.vert",
+    "mygouraud.frag",
+    "toon.vert",
+    "toon.frag",
+    "outline.vert",
+    "normal.vert",
+    "normal.frag",
+];
+
+/// The scene from Fall 2023, whose apps are not public: Spring 2023's, said so.
+const LATER_SCENE: SceneFacts = SceneFacts {
+    read_from: Some("spring-2023"),
+    ..FALL_2022_SCENE
+};
+
+/// The rubric from Fall 2023, not public: the closest known, said so.
+const LATER_RUBRIC: &[&str] =
+    &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"];
+
 /// Every term, in the order they were taught.
 pub const TERMS: &[Term] = &[
     Term {
@@ -615,8 +665,8 @@ pub const TERMS: &[Term] = &[
         title: "Fall 2022 (WebGL2)",
         era: Era::WebGl2,
         version: "#version 300 es",
-        files: &["toon.vert", "toon.frag", "outline.vert", "outline.frag", "normal.vert", "normal.frag"],
-        writes: &["toon.frag", "outline.vert", "normal.vert", "normal.frag"],
+        files: NORMAL_MAP_FILES,
+        writes: NORMAL_MAP_WRITES,
         max_lights: 16,
         dialect: None,
         evidence: &[
@@ -639,8 +689,8 @@ pub const TERMS: &[Term] = &[
         title: "Spring 2023 (WebGL2)",
         era: Era::WebGl2,
         version: "#version 300 es",
-        files: &["toon.vert", "toon.frag", "outline.vert", "outline.frag", "normal.vert", "normal.frag"],
-        writes: &["toon.frag", "outline.vert", "normal.vert", "normal.frag"],
+        files: NORMAL_MAP_FILES,
+        writes: NORMAL_MAP_WRITES,
         max_lights: 8,
         dialect: None,
         evidence: &[
@@ -663,10 +713,7 @@ pub const TERMS: &[Term] = &[
         title: "Fall 2023 (WebGL2)",
         era: Era::WebGl2,
         version: "#version 300 es",
-        files: &[
-            "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.vert",
-            "toon.frag", "outline.vert", "outline.frag", "normal.vert", "normal.frag",
-        ],
+        files: OWN_PHONG_FILES,
         writes: &[
             "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.frag",
             "outline.vert", "normal.vert", "normal.frag",
@@ -678,11 +725,8 @@ pub const TERMS: &[Term] = &[
             Evidence::Declares("myphong.vert", "normalModelMatrix"),
         ],
         interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2023],
-        scene: Some(SceneFacts {
-            read_from: Some("spring-2023"),
-            ..FALL_2022_SCENE
-        }),
-        rubric: &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"],
+        scene: Some(LATER_SCENE),
+        rubric: LATER_RUBRIC,
         verified: false,
     },
     Term {
@@ -690,14 +734,8 @@ pub const TERMS: &[Term] = &[
         title: "Spring 2024 (WebGL2)",
         era: Era::WebGl2,
         version: "#version 300 es",
-        files: &[
-            "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.vert",
-            "toon.frag", "outline.vert", "outline.frag", "normal.vert", "normal.frag",
-        ],
-        writes: &[
-            "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.vert",
-            "toon.frag", "outline.vert", "normal.vert", "normal.frag",
-        ],
+        files: OWN_PHONG_FILES,
+        writes: OWN_PHONG_FILES_BUT_OUTLINE_FRAG,
         max_lights: 8,
         dialect: None,
         evidence: &[
@@ -706,11 +744,8 @@ pub const TERMS: &[Term] = &[
             Evidence::Declares("myphong.frag", "eyePositionWorld"),
         ],
         interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2024],
-        scene: Some(SceneFacts {
-            read_from: Some("spring-2023"),
-            ..FALL_2022_SCENE
-        }),
-        rubric: &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"],
+        scene: Some(LATER_SCENE),
+        rubric: LATER_RUBRIC,
         verified: false,
     },
     Term {
@@ -718,14 +753,8 @@ pub const TERMS: &[Term] = &[
         title: "Fall 2024 and Fall 2025 (WebGL2)",
         era: Era::WebGl2,
         version: "#version 300 es",
-        files: &[
-            "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.vert",
-            "toon.frag", "outline.vert", "outline.frag", "normal.vert", "normal.frag",
-        ],
-        writes: &[
-            "myphong.vert", "myphong.frag", "mygouraud.vert", "mygouraud.frag", "toon.vert",
-            "toon.frag", "outline.vert", "normal.vert", "normal.frag",
-        ],
+        files: OWN_PHONG_FILES,
+        writes: OWN_PHONG_FILES_BUT_OUTLINE_FRAG,
         max_lights: 8,
         dialect: None,
         evidence: &[
@@ -733,11 +762,8 @@ pub const TERMS: &[Term] = &[
             Evidence::Declares("myphong.vert", "positionModel"),
         ],
         interface: &[NAMES_2024, RAMPS, INFLATED_OUTLINE, NORMAL_MAP],
-        scene: Some(SceneFacts {
-            read_from: Some("spring-2023"),
-            ..FALL_2022_SCENE
-        }),
-        rubric: &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"],
+        scene: Some(LATER_SCENE),
+        rubric: LATER_RUBRIC,
         verified: false,
     },
 ];
