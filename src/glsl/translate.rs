@@ -76,10 +76,10 @@ pub const UNDEFINED_RESULTS: &str = "pow of a negative number or of 0 with an ex
 
 /// The value a shading kernel gives what GLSL leaves undefined: `pow(x, y)` for x < 0, or for
 /// x = 0 and y ≤ 0, `normalize` of a zero vector, a lookup at a NaN texture coordinate, and
-/// (as NaN, or as a quotient of 0 where this is a number) a division by zero. GPUs differ there (NaN on most, the
-/// sampler's edge once a NaN reaches a ramp's coordinate, any value by the specification), so
-/// the shading check runs the student's file with each of these, and a colour that depends on
-/// the choice is wrong on some GPU: it fails on every one.
+/// (as NaN, or as a quotient of 0 where this is a number) a division by zero. GPUs differ
+/// there (NaN on most, the sampler's edge once a NaN reaches a ramp's coordinate, any value by
+/// the specification), so the shading check runs the student's file with each of these, and a
+/// colour that depends on the choice is wrong on some GPU: it fails on every one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Undefined {
     /// A quiet NaN, what most GPUs give.
