@@ -10,10 +10,10 @@
 //! built-in function), or a function of the student's own, makes it modified, whatever it draws.
 
 use crate::glsl::dialect::{Dialect, Meaning};
+use crate::glsl::file::GlslFile;
 use crate::glsl::translate::lex::{
     blank_directives, parse_statement, statements, strip_comments, tokens,
 };
-use crate::glsl::GlslFile;
 
 /// The constructors and type names a starter's `main` may use.
 const CONSTRUCTORS: [&str; 6] = ["float", "vec2", "vec3", "vec4", "mat4", "const"];
@@ -86,7 +86,6 @@ pub fn is_starter(file: GlslFile, text: &str, dialect: &Dialect) -> Option<bool>
 mod tests {
     use super::*;
     use crate::glsl::dialect::COURSE;
-    use crate::glsl::GlslSources;
 
     const STARTER_FRAG: &str = "#version 330\n\nin vec3 position_in_eye_space;\nin vec3 normal_in_eye_space;\n\nout vec4 color;\n\nuniform vec3 light_in_eye_space;\nuniform vec4 Ia, Id, Is;\nuniform vec4 ka, kd, ks;\nuniform float s;\n\nvoid main() {\n    // TODO: Blinn-Phong here.\n    color = vec4(0.0, 0.0, 0.0, 1.0);\n}\n";
 
@@ -131,23 +130,19 @@ mod tests {
 
     #[test]
     fn the_solution_is_modified_and_the_given_files_have_no_starter_question() {
-        let solution = GlslSources::solution();
         for file in [
             GlslFile::PhongFrag,
             GlslFile::ArtsyFrag,
             GlslFile::OutlineVert,
         ] {
-            assert_eq!(
-                is_starter(file, solution.source(file), &COURSE),
-                Some(false)
-            );
+            assert_eq!(is_starter(file, file.solution(), &COURSE), Some(false));
         }
         for file in [
             GlslFile::PhongVert,
             GlslFile::ArtsyVert,
             GlslFile::OutlineFrag,
         ] {
-            assert_eq!(is_starter(file, solution.source(file), &COURSE), None);
+            assert_eq!(is_starter(file, file.solution(), &COURSE), None);
         }
     }
 }
