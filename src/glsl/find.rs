@@ -46,8 +46,8 @@ pub fn file_names() -> [&'static str; 6] {
     GlslFile::ALL.map(GlslFile::file_name)
 }
 
-/// Walks `root` (to a depth of 8): hidden folders and `__MACOSX` are not searched, nor are
-/// links followed.
+/// Walks `root` (to a depth of 8): hidden folders, `__MACOSX` and `node_modules` (a
+/// repository's packages) are not searched, nor are links followed.
 pub fn search(root: &Path) -> Found {
     let names = file_names();
     let mut found = Found::default();
@@ -61,7 +61,11 @@ pub fn search(root: &Path) -> Found {
             let name = e.file_name().to_string_lossy().into_owned();
             let Ok(t) = e.file_type() else { continue };
             if t.is_dir() {
-                if depth < MAX_DEPTH && !name.starts_with('.') && name != "__MACOSX" {
+                if depth < MAX_DEPTH
+                    && !name.starts_with('.')
+                    && name != "__MACOSX"
+                    && name != "node_modules"
+                {
                     stack.push((e.path(), depth + 1));
                 }
             } else if t.is_file() {

@@ -958,7 +958,7 @@ pub fn of_dialect(dialect: &Dialect) -> &'static Term {
 /// is, why, and what is checked.
 pub fn not_verified(term: &Term, why: &str) -> String {
     format!(
-        "the {} course's files ({}; students write {}), as {why}; verify --glsl checks only the C++ course's six files (2017 to 2021), so these are not verified",
+        "the {} course's files ({}; students write {}), as {why}; artrender checks only the C++ course's six files (2017 to 2021), so these are not verified",
         term.title,
         term.version,
         term.writes.join(", ")

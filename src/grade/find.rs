@@ -171,6 +171,14 @@ pub fn find_shaders(root: &Path) -> Result<Shaders, String> {
             ));
         }
     }
+    // A repository of the WebGL2 course: named as its term, not as six files missing.
+    if let Some((dir, term, why)) = crate::glsl::terms::find_webgl(root) {
+        return Err(format!(
+            "{}: {}",
+            rel(&dir),
+            crate::glsl::terms::not_verified(term, &why)
+        ));
+    }
     let Some((dir, held)) = found.fullest() else {
         return Err(format!(
             "none of the six files ({}) is in it",

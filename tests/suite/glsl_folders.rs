@@ -189,7 +189,7 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     assert_eq!(
         line,
         format!(
-            "artrender: {}: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there, outline.vert declares `leftNormal`, no normal.frag; verify --glsl checks only the C++ course's six files (2017 to 2021), so these are not verified",
+            "artrender: {}: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there, outline.vert declares `leftNormal`, no normal.frag; artrender checks only the C++ course's six files (2017 to 2021), so these are not verified",
             shaders.display()
         )
     );

@@ -620,6 +620,20 @@ fn grade_reads_what_students_send() {
             std::fs::copy(e.path(), class.join(at).join(e.file_name())).unwrap();
         }
     }
+    // A repository of the WebGL2 course (files of our own), its packages not read.
+    let shaders = class.join("webgl-repo/src/shaders");
+    std::fs::create_dir_all(&shaders).unwrap();
+    std::fs::write(
+        shaders.join("toon.frag"),
+        "#version 300 es\nout vec4 fragColor;\nvoid main() {}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        shaders.join("outline.vert"),
+        "#version 300 es\nin vec3 leftNormal;\nvoid main() {}\n",
+    )
+    .unwrap();
+    write_submission(&class.join("webgl-repo/node_modules/pkg"), "course", None);
     // One student, two entries.
     let src = files("alice");
     zip_folder(&src, &class.join("alice.zip"), "a5");
@@ -679,6 +693,12 @@ fn grade_reads_what_students_send() {
     assert!(
         bz["problem"].as_str().unwrap().contains("a .tar.bz2 archive, which is not read: grade reads folders, .zip, .tar, .tar.gz and .tgz archives"),
         "{bz}"
+    );
+    let webgl = row("webgl-repo");
+    assert_eq!(webgl["status"], "bad input", "{webgl}");
+    assert!(
+        webgl["problem"].as_str().unwrap().starts_with("src/shaders: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there"),
+        "{webgl}"
     );
     for entry in ["alice", "alice.zip"] {
         let notes = row(entry)["notes"].to_string();
