@@ -40,11 +40,16 @@ pub enum ShaderFile {
     Counter,
     /// Test kernels `k_shading`, `k_shading_counter`, `k_counter_cases`, `k_outline`.
     Kernels,
+    /// The WebGL2 course's lighting: `light_vector`, `eye_vector`, `specular_base`,
+    /// `diffuse_intensity`, `illumination`, `fragment_colour`.
+    Lights,
+    /// Test kernel `k_lights`.
+    LightsKernel,
 }
 
 impl ShaderFile {
     /// Every file, in concatenation order.
-    pub const ALL: [ShaderFile; 13] = [
+    pub const ALL: [ShaderFile; 15] = [
         ShaderFile::Common,
         ShaderFile::BlinnPhong,
         ShaderFile::Ramp,
@@ -58,6 +63,8 @@ impl ShaderFile {
         ShaderFile::OutlineCapture,
         ShaderFile::Counter,
         ShaderFile::Kernels,
+        ShaderFile::Lights,
+        ShaderFile::LightsKernel,
     ];
 
     /// The file name under `shaders/`.
@@ -76,6 +83,8 @@ impl ShaderFile {
             ShaderFile::OutlineCapture => "outline_capture.wgsl",
             ShaderFile::Counter => "counter.wgsl",
             ShaderFile::Kernels => "kernels.wgsl",
+            ShaderFile::Lights => "lights.wgsl",
+            ShaderFile::LightsKernel => "lights_kernel.wgsl",
         }
     }
 
@@ -95,6 +104,8 @@ impl ShaderFile {
             ShaderFile::OutlineCapture => include_str!("../../shaders/outline_capture.wgsl"),
             ShaderFile::Counter => include_str!("../../shaders/counter.wgsl"),
             ShaderFile::Kernels => include_str!("../../shaders/kernels.wgsl"),
+            ShaderFile::Lights => include_str!("../../shaders/lights.wgsl"),
+            ShaderFile::LightsKernel => include_str!("../../shaders/lights_kernel.wgsl"),
         }
     }
 }
@@ -116,11 +127,13 @@ pub enum Module {
     OutlineCapture,
     /// The compute kernels (tests).
     Kernels,
+    /// The WebGL2 course's lighting as a compute kernel (tests).
+    LightsKernel,
 }
 
 impl Module {
     /// Every module.
-    pub const ALL: [Module; 7] = [
+    pub const ALL: [Module; 8] = [
         Module::Unlit,
         Module::Phong,
         Module::Artsy,
@@ -128,6 +141,7 @@ impl Module {
         Module::Capture,
         Module::OutlineCapture,
         Module::Kernels,
+        Module::LightsKernel,
     ];
 
     /// The files this module is made of, in order.
@@ -141,6 +155,7 @@ impl Module {
             Module::Capture => &[Common, BlinnPhong, Ramp, Surface, Phong, Artsy, Capture],
             Module::OutlineCapture => &[Common, Silhouette, Outline, OutlineCapture],
             Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
+            Module::LightsKernel => &[Common, BlinnPhong, Lights, LightsKernel],
         }
     }
 }
@@ -161,6 +176,7 @@ impl Module {
                 "k_counter_cases",
                 "k_outline",
             ],
+            Module::LightsKernel => &["k_lights"],
         }
     }
 }

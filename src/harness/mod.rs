@@ -13,6 +13,7 @@ pub mod failures;
 pub mod fragments;
 pub mod frames;
 pub mod kernels;
+pub mod lights;
 pub mod outline_colour;
 pub mod properties;
 pub mod run;

@@ -26,6 +26,7 @@ mod grade;
 mod harness;
 mod inputs;
 mod layers;
+mod lights;
 mod mutants;
 mod ramp;
 mod report_browser;

@@ -1,0 +1,322 @@
+//! The WebGL2 course's lighting on the GPU against the reference: `k_lights`
+//! (`shaders/lights_kernel.wgsl`) runs `shaders/lights.wgsl` on a buffer of random cases, and
+//! each colour is held against the bounds of `reference/src/lights_bounds.rs`.
+//!
+//! The cases vary every input the lighting reads: 1 to 8 lights of an array of 8 (the rest
+//! must be ignored), point and directional, some hidden (zero intensities), their positions
+//! and RGB intensities, the material, the camera's position, the specular model (reflection
+//! or half vector), the fragment's position, normal (not unit) and vertex colour, and a
+//! texture colour on or off. Inputs the lighting leaves undefined are kept out, as the
+//! reference's preconditions say: no zero normal, no light or eye at the point, no l + e = 0.
+
+use glam::Vec3;
+
+use crate::error::Result;
+use crate::gpu::program::compile;
+use crate::gpu::readback::read_buffer;
+use crate::gpu::shaders::{Module, ShaderSources};
+use crate::gpu::Gpu;
+use crate::harness::shading::Rng;
+use crate::reference::interval::Interval;
+use crate::reference::lights::{
+    Fragment, Light, LightKind, Lighting, Material, SpecularModel, MAX_LIGHTS,
+};
+use crate::reference::lights_bounds;
+use crate::reference::slips::holds;
+
+/// One case: the uniforms, the fragment's interpolated inputs and the texture's colour there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightsCase {
+    /// The light arrays (of [`MAX_LIGHTS`]).
+    pub lights: [Light; MAX_LIGHTS],
+    /// `numLights`.
+    pub count: usize,
+    /// The material.
+    pub material: Material,
+    /// The camera's world-space position.
+    pub eye_position: [f32; 3],
+    /// The specular model.
+    pub specular_model: SpecularModel,
+    /// The fragment.
+    pub fragment: Fragment,
+    /// The texture's colour, where a texture is on.
+    pub texture: Option<[f32; 4]>,
+}
+
+/// The size of one case in `shaders/lights_kernel.wgsl`'s layout, in 32-bit words.
+const CASE_WORDS: usize = 164;
+
+impl LightsCase {
+    /// The case as the reference reads it.
+    pub fn lighting(&self) -> Lighting<'_> {
+        Lighting {
+            lights: &self.lights,
+            count: self.count,
+            material: self.material,
+            eye_position: self.eye_position,
+            specular_model: self.specular_model,
+        }
+    }
+
+    /// The case in the kernel's layout (`LightsCase` of `shaders/lights_kernel.wgsl`: each
+    /// `vec3f` padded to 16 bytes, with the `u32` or `f32` that follows it in the padding).
+    fn words(&self) -> [u32; CASE_WORDS] {
+        let mut w = [0u32; CASE_WORDS];
+        let mut put3 = |at: usize, v: [f32; 3]| {
+            for k in 0..3 {
+                w[at + k] = v[k].to_bits();
+            }
+        };
+        for (i, l) in self.lights.iter().enumerate() {
+            put3(16 * i, l.position);
+            put3(16 * i + 4, l.ambient);
+            put3(16 * i + 8, l.diffuse);
+            put3(16 * i + 12, l.specular);
+        }
+        let m = &self.material;
+        put3(128, m.ambient);
+        put3(132, m.diffuse);
+        put3(136, m.specular);
+        put3(140, self.eye_position);
+        put3(148, self.fragment.position);
+        put3(152, self.fragment.normal);
+        for (i, l) in self.lights.iter().enumerate() {
+            w[16 * i + 3] = u32::from(l.kind == LightKind::Directional);
+        }
+        w[131] = self.count as u32;
+        w[135] = m.shininess.to_bits();
+        w[139] = u32::from(self.specular_model == SpecularModel::HalfVector);
+        w[144] = u32::from(self.texture.is_some());
+        for k in 0..4 {
+            w[156 + k] = self.fragment.colour[k].to_bits();
+            w[160 + k] = self.texture.unwrap_or([1.0; 4])[k].to_bits();
+        }
+        w
+    }
+
+    /// The reference's bounds of the colour, per channel (RGBA).
+    pub fn bounds(&self) -> [Interval; 4] {
+        let texture = self.texture.map(|t| t.map(Interval::point));
+        lights_bounds::phong(&self.lighting(), &self.fragment, texture)
+    }
+
+    /// The case in words, for a failure.
+    pub fn describe(&self) -> String {
+        let v = |a: [f32; 3]| format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2]);
+        let lights: Vec<String> = self.lights[..self.count]
+            .iter()
+            .map(|l| {
+                format!(
+                    "{} {} with ambient {}, diffuse {}, specular {}",
+                    match l.kind {
+                        LightKind::Point => "point light at",
+                        LightKind::Directional => "directional light towards",
+                    },
+                    v(l.position),
+                    v(l.ambient),
+                    v(l.diffuse),
+                    v(l.specular)
+                )
+            })
+            .collect();
+        format!(
+            "{} lights: {}; ka {}, kd {}, ks {}, shininess {:.3}; eye at {}; {}; the fragment at {}, normal {}, colour ({:.4}, {:.4}, {:.4}, {:.4}); {}",
+            self.count,
+            lights.join("; "),
+            v(self.material.ambient),
+            v(self.material.diffuse),
+            v(self.material.specular),
+            self.material.shininess,
+            v(self.eye_position),
+            match self.specular_model {
+                SpecularModel::Reflection => "specular by the reflection vector",
+                SpecularModel::HalfVector => "specular by the half vector",
+            },
+            v(self.fragment.position),
+            v(self.fragment.normal),
+            self.fragment.colour[0],
+            self.fragment.colour[1],
+            self.fragment.colour[2],
+            self.fragment.colour[3],
+            match self.texture {
+                Some(t) => format!("texture ({:.4}, {:.4}, {:.4}, {:.4})", t[0], t[1], t[2], t[3]),
+                None => "no texture".into(),
+            },
+        )
+    }
+}
+
+/// `n` random cases from `seed` (see the module's comment for what varies).
+pub fn random_cases(seed: u64, n: usize) -> Vec<LightsCase> {
+    let mut rng = Rng::new(seed ^ 0x11_6475);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let mut u = || rng.unit();
+        let mut r = |lo: f32, hi: f32| lo + (hi - lo) * u();
+        let position = [r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)];
+        let mut lights = [Light::ambient([0.0; 3]); MAX_LIGHTS];
+        for light in &mut lights {
+            let at = [r(-4.0, 4.0), r(-4.0, 4.0), r(-4.0, 4.0)];
+            let mut l = if r(0.0, 1.0) < 0.5 {
+                Light::point(at, [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)])
+            } else {
+                Light::directional(at, [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)])
+            };
+            l.ambient = [r(0.0, 0.3), r(0.0, 0.3), r(0.0, 0.3)];
+            if r(0.0, 1.0) < 0.15 {
+                l = l.hidden();
+            }
+            *light = l;
+        }
+        let count = 1 + (r(0.0, 1.0) * MAX_LIGHTS as f32) as usize % MAX_LIGHTS;
+        let case = LightsCase {
+            lights,
+            count,
+            material: Material {
+                ambient: [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)],
+                diffuse: [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)],
+                specular: [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)],
+                shininess: r(1.0, 100.0),
+            },
+            eye_position: [r(-5.0, 5.0), r(-5.0, 5.0), r(2.0, 6.0)],
+            specular_model: if r(0.0, 1.0) < 0.5 {
+                SpecularModel::Reflection
+            } else {
+                SpecularModel::HalfVector
+            },
+            fragment: Fragment {
+                position,
+                normal: [r(-1.5, 1.5), r(-1.5, 1.5), r(-1.5, 1.5)],
+                colour: [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0), r(0.5, 1.0)],
+            },
+            texture: (r(0.0, 1.0) < 0.5)
+                .then(|| [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0), r(0.5, 1.0)]),
+        };
+        if well_defined(&case) {
+            out.push(case);
+        }
+    }
+    out
+}
+
+/// The reference's preconditions, with room: the normal, each light vector, the eye vector and
+/// each l + e far from zero.
+fn well_defined(c: &LightsCase) -> bool {
+    let p = Vec3::from(c.fragment.position);
+    let e = Vec3::from(c.eye_position) - p;
+    if Vec3::from(c.fragment.normal).length() < 0.1 || e.length() < 0.1 {
+        return false;
+    }
+    c.lights[..c.count].iter().all(|l| {
+        let to = match l.kind {
+            LightKind::Point => Vec3::from(l.position) - p,
+            LightKind::Directional => Vec3::from(l.position),
+        };
+        to.length() > 0.1 && (to.normalize() + e.normalize()).length() > 0.01
+    })
+}
+
+/// Runs `k_lights` of `sources` on `cases`: one RGBA colour each.
+pub fn run_lights(
+    gpu: &Gpu,
+    sources: &ShaderSources,
+    cases: &[LightsCase],
+) -> Result<Vec<[f32; 4]>> {
+    use wgpu::util::DeviceExt;
+    let device = &gpu.device;
+    let module = compile(gpu, sources, Module::LightsKernel)?;
+    let words: Vec<u32> = cases.iter().flat_map(|c| c.words()).collect();
+    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("lights cases"),
+        contents: bytemuck::cast_slice(&words),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let size = (cases.len() * 16) as u64;
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("lights results"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("k_lights"),
+        layout: None,
+        module: &module,
+        entry_point: Some("k_lights"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("k_lights"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: input.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: output.as_entire_binding(),
+            },
+        ],
+    });
+    let read = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("lights readback"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.dispatch_workgroups(cases.len().div_ceil(64) as u32, 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &read, 0, size);
+    gpu.submit([encoder.finish()]);
+    let bytes = read_buffer(gpu, &read)?;
+    Ok(bytemuck::cast_slice::<u8, f32>(&bytes)
+        .chunks_exact(4)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect())
+}
+
+/// What one run of the check found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightsOutcome {
+    /// Cases judged.
+    pub checked: usize,
+    /// The failing cases, each in words (channel, GPU value, bounds, the case).
+    pub failures: Vec<String>,
+}
+
+/// Runs `n` random cases of `seed` through `k_lights` and judges each channel against the
+/// reference's bounds.
+pub fn check_lights(
+    gpu: &Gpu,
+    sources: &ShaderSources,
+    seed: u64,
+    n: usize,
+) -> Result<LightsOutcome> {
+    let cases = random_cases(seed, n);
+    let results = run_lights(gpu, sources, &cases)?;
+    let mut failures = Vec::new();
+    for (case, gpu_colour) in cases.iter().zip(&results) {
+        let bounds = case.bounds();
+        if let Some(k) = (0..4).find(|&k| !holds(bounds[k], gpu_colour[k])) {
+            failures.push(format!(
+                "the colour's {} channel: the GPU gave {}, allowed {} to {}; at {}",
+                ["red", "green", "blue", "alpha"][k],
+                gpu_colour[k],
+                bounds[k].lo,
+                bounds[k].hi,
+                case.describe()
+            ));
+        }
+    }
+    Ok(LightsOutcome {
+        checked: cases.len(),
+        failures,
+    })
+}
