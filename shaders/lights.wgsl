@@ -57,6 +57,11 @@ fn diffuse_intensity(n_dot_l: f32) -> f32 {
     return max(n_dot_l, 0.0);
 }
 
+// One light's share of the illumination, its diffuse and specular factors given.
+fn light_share(lighting: Lighting, light: Light, diffuse: vec3f, specular: vec3f) -> vec3f {
+    return lighting.ka * light.ambient + diffuse * lighting.kd * light.diffuse + specular * lighting.ks * light.specular;
+}
+
 // The Phong illumination of the first `count` lights at a world-space point with an
 // interpolated normal (normalised again); specular_intensity is blinn_phong.wgsl's.
 fn illumination(lighting: Lighting, position: vec3f, normal: vec3f) -> vec3f {
@@ -68,9 +73,24 @@ fn illumination(lighting: Lighting, position: vec3f, normal: vec3f) -> vec3f {
         let l = light_vector(light, position);
         let diffuse = diffuse_intensity(dot(n, l));
         let specular = specular_intensity(specular_base(lighting.specular_model, n, l, e), lighting.shininess);
-        sum += lighting.ka * light.ambient;
-        sum += diffuse * lighting.kd * light.diffuse;
-        sum += specular * lighting.ks * light.specular;
+        sum += light_share(lighting, light, vec3f(diffuse), vec3f(specular));
+    }
+    return sum;
+}
+
+// The toon illumination: the diffuse ramp's colour at 0.5·(n·l) + 0.5 and the specular ramp's
+// at the specular intensity in place of the two intensities (ramp.wgsl's lookups).
+fn toon_illumination(lighting: Lighting, position: vec3f, normal: vec3f, diffuse_ramp: texture_2d<f32>, specular_ramp: texture_2d<f32>, ramp_sampler: sampler) -> vec3f {
+    let n = normalize(normal);
+    let e = eye_vector(lighting.eye_position, position);
+    var sum = vec3f(0.0);
+    for (var i = 0u; i < min(lighting.count, MAX_LIGHTS); i++) {
+        let light = lighting.lights[i];
+        let l = light_vector(light, position);
+        let diffuse = sample_ramp(diffuse_ramp, ramp_sampler, diffuse_ramp_coord(dot(n, l)));
+        let base = specular_base(lighting.specular_model, n, l, e);
+        let specular = sample_ramp(specular_ramp, ramp_sampler, specular_ramp_coord(base, lighting.shininess));
+        sum += light_share(lighting, light, diffuse, specular);
     }
     return sum;
 }

@@ -41,7 +41,8 @@ pub enum ShaderFile {
     /// Test kernels `k_shading`, `k_shading_counter`, `k_counter_cases`, `k_outline`.
     Kernels,
     /// The WebGL2 course's lighting: `light_vector`, `eye_vector`, `specular_base`,
-    /// `diffuse_intensity`, `illumination`, `fragment_colour`.
+    /// `diffuse_intensity`, `light_share`, `illumination`, `toon_illumination`,
+    /// `fragment_colour`.
     Lights,
     /// Test kernel `k_lights`.
     LightsKernel,
@@ -155,7 +156,7 @@ impl Module {
             Module::Capture => &[Common, BlinnPhong, Ramp, Surface, Phong, Artsy, Capture],
             Module::OutlineCapture => &[Common, Silhouette, Outline, OutlineCapture],
             Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
-            Module::LightsKernel => &[Common, BlinnPhong, Lights, LightsKernel],
+            Module::LightsKernel => &[Common, BlinnPhong, Ramp, Lights, LightsKernel],
         }
     }
 }

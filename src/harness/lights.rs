@@ -1,6 +1,7 @@
 //! The WebGL2 course's lighting on the GPU against the reference: `k_lights`
 //! (`shaders/lights_kernel.wgsl`) runs `shaders/lights.wgsl` on a buffer of random cases, and
-//! each colour is held against the bounds of `reference/src/lights_bounds.rs`.
+//! each case's Phong and toon colours are held against the bounds of
+//! `reference/src/lights_bounds.rs`.
 //!
 //! The cases vary every input the lighting reads: 1 to 8 lights of an array of 8 (the rest
 //! must be ignored), point and directional, some hidden (zero intensities), their positions
@@ -22,6 +23,7 @@ use crate::reference::lights::{
     Fragment, Light, LightKind, Lighting, Material, SpecularModel, MAX_LIGHTS,
 };
 use crate::reference::lights_bounds;
+use crate::reference::ramp::Ramp;
 use crate::reference::slips::holds;
 
 /// One case: the uniforms, the fragment's interpolated inputs and the texture's colour there.
@@ -94,10 +96,27 @@ impl LightsCase {
         w
     }
 
-    /// The reference's bounds of the colour, per channel (RGBA).
+    /// The texture's colour as the bounds take it.
+    fn texture_bounds(&self) -> Option<[Interval; 4]> {
+        self.texture.map(|t| t.map(Interval::point))
+    }
+
+    /// The reference's bounds of the Phong colour, per channel (RGBA).
     pub fn bounds(&self) -> [Interval; 4] {
-        let texture = self.texture.map(|t| t.map(Interval::point));
-        lights_bounds::phong(&self.lighting(), &self.fragment, texture)
+        lights_bounds::phong(&self.lighting(), &self.fragment, self.texture_bounds())
+    }
+
+    /// The reference's bounds of the toon colour, per channel (RGBA), on a sampler with
+    /// `sub_texel_bits`.
+    pub fn toon_bounds(&self, ramps: (&Ramp, &Ramp), sub_texel_bits: u32) -> [Interval; 4] {
+        lights_bounds::toon(
+            &self.lighting(),
+            &self.fragment,
+            ramps.0,
+            ramps.1,
+            sub_texel_bits,
+            self.texture_bounds(),
+        )
     }
 
     /// The case in words, for a failure.
@@ -216,12 +235,15 @@ fn well_defined(c: &LightsCase) -> bool {
     })
 }
 
-/// Runs `k_lights` of `sources` on `cases`: one RGBA colour each.
+/// Runs `k_lights` of `sources` on `cases` with the ramps `(diffuse, specular)`: each case's
+/// Phong and toon colours (RGBA).
 pub fn run_lights(
     gpu: &Gpu,
     sources: &ShaderSources,
+    ramps: (&Ramp, &Ramp),
     cases: &[LightsCase],
-) -> Result<Vec<[f32; 4]>> {
+) -> Result<Vec<([f32; 4], [f32; 4])>> {
+    use crate::gpu::resources::{ramp_bind_group, ramp_sampler, ramp_texture};
     use wgpu::util::DeviceExt;
     let device = &gpu.device;
     let module = compile(gpu, sources, Module::LightsKernel)?;
@@ -231,7 +253,7 @@ pub fn run_lights(
         contents: bytemuck::cast_slice(&words),
         usage: wgpu::BufferUsages::STORAGE,
     });
-    let size = (cases.len() * 16) as u64;
+    let size = (cases.len() * 32) as u64;
     let output = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("lights results"),
         size,
@@ -260,6 +282,14 @@ pub fn run_lights(
             },
         ],
     });
+    let (diffuse, specular) = (ramp_texture(gpu, ramps.0), ramp_texture(gpu, ramps.1));
+    let ramps = ramp_bind_group(
+        device,
+        &pipeline.get_bind_group_layout(1),
+        &diffuse,
+        &specular,
+        &ramp_sampler(device),
+    );
     let read = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("lights readback"),
         size,
@@ -271,14 +301,15 @@ pub fn run_lights(
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
+        pass.set_bind_group(1, &ramps, &[]);
         pass.dispatch_workgroups(cases.len().div_ceil(64) as u32, 1, 1);
     }
     encoder.copy_buffer_to_buffer(&output, 0, &read, 0, size);
     gpu.submit([encoder.finish()]);
     let bytes = read_buffer(gpu, &read)?;
     Ok(bytemuck::cast_slice::<u8, f32>(&bytes)
-        .chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
+        .chunks_exact(8)
+        .map(|c| ([c[0], c[1], c[2], c[3]], [c[4], c[5], c[6], c[7]]))
         .collect())
 }
 
@@ -291,28 +322,34 @@ pub struct LightsOutcome {
     pub failures: Vec<String>,
 }
 
-/// Runs `n` random cases of `seed` through `k_lights` and judges each channel against the
-/// reference's bounds.
+/// Runs `n` random cases of `seed` through `k_lights` with the ramps `(diffuse, specular)`
+/// and judges each channel of both colours against the reference's bounds.
 pub fn check_lights(
     gpu: &Gpu,
     sources: &ShaderSources,
+    ramps: (&Ramp, &Ramp),
     seed: u64,
     n: usize,
 ) -> Result<LightsOutcome> {
+    let bits = crate::harness::sub_texel_bits(&gpu.info);
     let cases = random_cases(seed, n);
-    let results = run_lights(gpu, sources, &cases)?;
+    let results = run_lights(gpu, sources, ramps, &cases)?;
     let mut failures = Vec::new();
-    for (case, gpu_colour) in cases.iter().zip(&results) {
-        let bounds = case.bounds();
-        if let Some(k) = (0..4).find(|&k| !holds(bounds[k], gpu_colour[k])) {
-            failures.push(format!(
-                "the colour's {} channel: the GPU gave {}, allowed {} to {}; at {}",
-                ["red", "green", "blue", "alpha"][k],
-                gpu_colour[k],
-                bounds[k].lo,
-                bounds[k].hi,
-                case.describe()
-            ));
+    for (case, (phong, toon)) in cases.iter().zip(&results) {
+        for (colour, gpu_colour, bounds) in [
+            ("Phong", phong, case.bounds()),
+            ("toon", toon, case.toon_bounds(ramps, bits)),
+        ] {
+            if let Some(k) = (0..4).find(|&k| !holds(bounds[k], gpu_colour[k])) {
+                failures.push(format!(
+                    "the {colour} colour's {} channel: the GPU gave {}, allowed {} to {}; at {}",
+                    ["red", "green", "blue", "alpha"][k],
+                    gpu_colour[k],
+                    bounds[k].lo,
+                    bounds[k].hi,
+                    case.describe()
+                ));
+            }
         }
     }
     Ok(LightsOutcome {

@@ -4,7 +4,15 @@
 
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
-use artrender::harness::lights::check_lights;
+use artrender::harness::diagnose::diagnostic_ramps;
+use artrender::harness::lights::{check_lights, LightsOutcome};
+
+/// `check_lights` with the diagnosis's ramps (smooth, strictly increasing, different), so a
+/// coordinate mistake or exchanged ramps moves the colour.
+fn check(gpu: &Gpu, sources: &ShaderSources, seed: u64, n: usize) -> LightsOutcome {
+    let (d, s) = diagnostic_ramps();
+    check_lights(gpu, sources, (&d, &s), seed, n).expect("k_lights")
+}
 
 use crate::gpu_test;
 
@@ -13,7 +21,20 @@ use crate::gpu_test;
 const CASES: usize = 200_000;
 
 fn correct_lighting_passes(gpu: &Gpu) {
-    let outcome = check_lights(gpu, &ShaderSources::builtin(), 7, CASES).expect("k_lights");
+    // The course's own toon ramps too: hard steps, where the bounds of a lookup near a step
+    // hold both sides.
+    use artrender::assets::ramps::{resolve_ramp, RampRole};
+    let d = resolve_ramp(RampRole::Diffuse, "toon").expect("the toon ramps");
+    let s = resolve_ramp(RampRole::Specular, "toon").expect("the toon ramps");
+    let toon = check_lights(gpu, &ShaderSources::builtin(), (&d, &s), 9, 50_000).expect("k_lights");
+    assert!(
+        toon.failures.is_empty(),
+        "with the toon ramps, {} of {} cases fail; the first: {}",
+        toon.failures.len(),
+        toon.checked,
+        toon.failures[0]
+    );
+    let outcome = check(gpu, &ShaderSources::builtin(), 7, CASES);
     assert_eq!(outcome.checked, CASES);
     assert!(
         outcome.failures.is_empty(),
@@ -33,8 +54,18 @@ const WRONG: &[(&str, &str, &str)] = &[
     ),
     (
         "the ambient term counted once, not per light",
-        "sum += lighting.ka * light.ambient;",
-        "sum += lighting.ka * light.ambient * f32(i == 0u);",
+        "sum += light_share(lighting, light, vec3f(diffuse), vec3f(specular));",
+        "sum += light_share(lighting, light, vec3f(diffuse), vec3f(specular)) - lighting.ka * light.ambient * f32(i != 0u);",
+    ),
+    (
+        "the toon's diffuse ramp coordinate not rescaled",
+        "sample_ramp(diffuse_ramp, ramp_sampler, diffuse_ramp_coord(dot(n, l)))",
+        "sample_ramp(diffuse_ramp, ramp_sampler, dot(n, l))",
+    ),
+    (
+        "the toon's ramps exchanged",
+        "let diffuse = sample_ramp(diffuse_ramp, ramp_sampler,",
+        "let diffuse = sample_ramp(specular_ramp, ramp_sampler,",
     ),
     (
         "the loop over MAX_LIGHTS instead of the light count",
@@ -64,7 +95,7 @@ fn wrong_lighting_fails(gpu: &Gpu) {
     for (slip, from, to) in WRONG {
         assert!(text.contains(from), "lights.wgsl lacks {from:?}");
         let sources = ShaderSources::builtin().with(ShaderFile::Lights, text.replacen(from, to, 1));
-        let outcome = check_lights(gpu, &sources, 7, 20_000).expect("k_lights");
+        let outcome = check(gpu, &sources, 7, 20_000);
         assert!(
             !outcome.failures.is_empty(),
             "{slip}: all {} cases pass",
@@ -93,9 +124,9 @@ const ANOTHER_WAY: &[(&str, &str, &str)] = &[
         "return dot(2.0 * dot(n, l) * n - l, e);",
     ),
     (
-        "one light's terms summed in one expression",
-        "sum += lighting.ka * light.ambient;\n        sum += diffuse * lighting.kd * light.diffuse;\n        sum += specular * lighting.ks * light.specular;",
-        "sum += light.ambient * lighting.ka + lighting.kd * light.diffuse * diffuse + light.specular * (lighting.ks * specular);",
+        "one light's terms in another order",
+        "return lighting.ka * light.ambient + diffuse * lighting.kd * light.diffuse + specular * lighting.ks * light.specular;",
+        "return light.specular * (lighting.ks * specular) + light.ambient * lighting.ka + lighting.kd * light.diffuse * diffuse;",
     ),
 ];
 
@@ -104,7 +135,7 @@ fn lighting_written_another_way_passes(gpu: &Gpu) {
     for (way, from, to) in ANOTHER_WAY {
         assert!(text.contains(from), "lights.wgsl lacks {from:?}");
         let sources = ShaderSources::builtin().with(ShaderFile::Lights, text.replacen(from, to, 1));
-        let outcome = check_lights(gpu, &sources, 8, 50_000).expect("k_lights");
+        let outcome = check(gpu, &sources, 8, 50_000);
         assert!(
             outcome.failures.is_empty(),
             "{way}: {} of {} cases fail; the first: {}",
