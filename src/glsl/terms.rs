@@ -605,6 +605,32 @@ const LATER_SCENE: SceneFacts = SceneFacts {
 const LATER_RUBRIC: &[&str] =
     &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"];
 
+/// Fall 2022: normal mapping, the inflated outline, 16 lights.
+const FALL_2022: Term = Term {
+    name: "fall-2022",
+    title: "Fall 2022 (WebGL2)",
+    era: Era::WebGl2,
+    version: "#version 300 es",
+    files: NORMAL_MAP_FILES,
+    writes: NORMAL_MAP_WRITES,
+    max_lights: 16,
+    dialect: None,
+    evidence: &[
+        Evidence::File("toon.frag"),
+        Evidence::File("normal.frag"),
+        Evidence::NoFile("myphong.frag"),
+        Evidence::MaxLights(16),
+    ],
+    interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
+    scene: Some(FALL_2022_SCENE),
+    rubric: &[
+        "Toon shading (the closest rubric known: Spring 2022's)",
+        "Outline: the vertex position and normal in view space; displaced by the right direction and distance (as Spring 2023's)",
+        "Normal mapping",
+    ],
+    verified: false,
+};
+
 /// Every term, in the order they were taught.
 pub const TERMS: &[Term] = &[
     Term {
@@ -660,53 +686,23 @@ pub const TERMS: &[Term] = &[
         ],
         verified: false,
     },
-    Term {
-        name: "fall-2022",
-        title: "Fall 2022 (WebGL2)",
-        era: Era::WebGl2,
-        version: "#version 300 es",
-        files: NORMAL_MAP_FILES,
-        writes: NORMAL_MAP_WRITES,
-        max_lights: 16,
-        dialect: None,
-        evidence: &[
-            Evidence::File("toon.frag"),
-            Evidence::File("normal.frag"),
-            Evidence::NoFile("myphong.frag"),
-            Evidence::MaxLights(16),
-        ],
-        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
-        scene: Some(FALL_2022_SCENE),
-        rubric: &[
-            "Toon shading (the closest rubric known: Spring 2022's)",
-            "Outline: the vertex position and normal in view space; displaced by the right direction and distance (as Spring 2023's)",
-            "Normal mapping",
-        ],
-        verified: false,
-    },
+    FALL_2022,
     Term {
         name: "spring-2023",
         title: "Spring 2023 (WebGL2)",
-        era: Era::WebGl2,
-        version: "#version 300 es",
-        files: NORMAL_MAP_FILES,
-        writes: NORMAL_MAP_WRITES,
         max_lights: 8,
-        dialect: None,
         evidence: &[
             Evidence::File("toon.frag"),
             Evidence::File("normal.frag"),
             Evidence::NoFile("myphong.frag"),
             Evidence::MaxLights(8),
         ],
-        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
-        scene: Some(FALL_2022_SCENE),
         rubric: &[
             "Toon shading (the closest rubric known: Spring 2022's)",
             "Outline: calculate the vertex position and normal in view space (2); displace the view space position by the correct direction and distance (2)",
             "Normal mapping",
         ],
-        verified: false,
+        ..FALL_2022
     },
     Term {
         name: "fall-2023",
@@ -1063,6 +1059,8 @@ mod tests {
             assert_eq!(t.era == Era::Cpp, t.max_lights == 0, "{}", t.name);
             assert!(by_name(t.name).is_ok());
         }
+        // The C++ terms' files are the six the GLSL front end reads.
+        assert_eq!(CPP_FILES, crate::glsl::find::file_names());
         for d in crate::glsl::dialect::DIALECTS {
             assert_eq!(of_dialect(d).dialect, Some(d.name));
         }
