@@ -142,10 +142,14 @@ fn previous_token(code: &str, offset: usize) -> Option<(usize, usize)> {
 }
 
 /// naga's message in words about the student's code: no Rust names of tokens or errors.
-fn describe(kind: &naga::front::glsl::ErrorKind, dialect: &Dialect, span_text: &str) -> String {
+fn describe(
+    kind: &naga::front::glsl::ErrorKind,
+    dialect: Option<&Dialect>,
+    span_text: &str,
+) -> String {
     use naga::front::glsl::{ErrorKind as K, ExpectedToken};
     match kind {
-        K::UnknownVariable(name) => match dialect.slot(name).map(|s| s.kind) {
+        K::UnknownVariable(name) => match dialect.and_then(|d| d.slot(name)).map(|s| s.kind) {
             Some(Kind::Uniform { types, .. }) => format!(
                 "`{name}` is not declared (the course app sets a uniform of that name: declare `uniform {} {name};`)",
                 types[0]
@@ -611,7 +615,23 @@ pub fn compile_stage(
         location: format!("{origin}:{}:{}", e.line, e.column),
         message: e.message,
     })?;
-    let stage = match file.stage() {
+    let module = parse_translated(&origin, &t, file.stage(), Some(sources.dialect()))?;
+    Ok(CompiledStage {
+        module,
+        outputs: t.outputs,
+    })
+}
+
+/// Parses and validates a translated stage with naga, every error at the student's
+/// `origin:line:column`; `dialect` names the C++ course's declarations in messages.
+pub(crate) fn parse_translated(
+    origin: &str,
+    t: &Translated,
+    stage: Stage,
+    dialect: Option<&Dialect>,
+) -> Result<naga::Module> {
+    let origin = origin.to_string();
+    let stage = match stage {
         Stage::Vertex => naga::ShaderStage::Vertex,
         Stage::Fragment => naga::ShaderStage::Fragment,
     };
@@ -625,17 +645,17 @@ pub fn compile_stage(
                 };
             };
             let location = first.location(&t.text);
-            if let Some(missing) = location.and_then(|l| missing_semicolon(&first.kind, &t, l)) {
+            if let Some(missing) = location.and_then(|l| missing_semicolon(&first.kind, t, l)) {
                 return Error::Shader {
                     location: format!("{origin}:{}:{}", missing.line, missing.column),
                     message: missing.message,
                 };
             }
             Error::Shader {
-                location: locate(&origin, &t, location),
+                location: locate(&origin, t, location),
                 message: describe(
                     &first.kind,
-                    sources.dialect(),
+                    dialect,
                     first
                         .meta
                         .to_range()
@@ -650,13 +670,10 @@ pub fn compile_stage(
     )
     .validate(&module)
     .map_err(|e| Error::Shader {
-        location: locate(&origin, &t, innermost(&e, &module, &t.text)),
+        location: locate(&origin, t, innermost(&e, &module, &t.text)),
         message: validation_words(e.as_inner(), &module),
     })?;
-    Ok(CompiledStage {
-        module,
-        outputs: t.outputs,
-    })
+    Ok(module)
 }
 
 /// Compiling the six files: every program's stages and the shading kernels, with the

@@ -5,6 +5,7 @@
 
 pub mod compile;
 pub mod dialect;
+pub mod es;
 pub mod file;
 pub mod find;
 pub mod kernel;

@@ -34,6 +34,92 @@ pub enum Storage {
     Output,
 }
 
+/// What a name of a term's interface is to the harness: the value it feeds a uniform, attribute
+/// or varying, or what it reads from an output. Names differ between terms; roles do not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// The material's ambient reflectance (RGB).
+    AmbientReflectance,
+    /// The material's diffuse reflectance (RGB).
+    DiffuseReflectance,
+    /// The material's specular reflectance (RGB).
+    SpecularReflectance,
+    /// The specular exponent.
+    Shininess,
+    /// How many entries of the light arrays are lights.
+    LightCount,
+    /// Each light's type: 0 point, 1 directional.
+    LightTypes,
+    /// Each light's world-space position, or for a directional light the direction towards it.
+    LightPositions,
+    /// Each light's ambient intensity (RGB).
+    LightAmbient,
+    /// Each light's diffuse intensity (RGB).
+    LightDiffuse,
+    /// Each light's specular intensity (RGB).
+    LightSpecular,
+    /// The camera's world-space position.
+    EyePosition,
+    /// The fragment's interpolated world-space position.
+    WorldPosition,
+    /// The fragment's interpolated world-space normal.
+    WorldNormal,
+    /// The interpolated vertex colour (RGBA).
+    VertexColour,
+    /// The interpolated texture coordinate.
+    TexCoord,
+    /// Whether the surface texture is on (an `int`).
+    UseTexture,
+    /// The surface texture.
+    SurfaceTexture,
+    /// The toon shader's diffuse ramp.
+    DiffuseRamp,
+    /// The toon shader's specular ramp.
+    SpecularRamp,
+    /// The fragment colour.
+    FragmentColour,
+    /// Object to world space.
+    ModelMatrix,
+    /// World to view space.
+    ViewMatrix,
+    /// View to clip space.
+    ProjectionMatrix,
+    /// The model matrix's inverse transpose.
+    NormalMatrix,
+    /// Object to view space (the edge mesh's).
+    ModelViewMatrix,
+    /// The model-view matrix's inverse transpose (the edge mesh's).
+    ModelViewNormalMatrix,
+    /// The outline's thickness.
+    Thickness,
+    /// The outline's colour.
+    OutlineColour,
+    /// The vertex position attribute, object space.
+    PositionAttribute,
+    /// The vertex normal attribute, object space.
+    NormalAttribute,
+    /// The vertex colour attribute.
+    ColourAttribute,
+    /// The texture coordinate attribute.
+    TexCoordAttribute,
+    /// The edge mesh's left face normal.
+    LeftNormal,
+    /// The edge mesh's right face normal.
+    RightNormal,
+    /// The vertex tangent attribute, object space.
+    TangentAttribute,
+    /// The position in tangent space (normal mapping's varying).
+    TangentPosition,
+    /// The eye in tangent space.
+    TangentEyePosition,
+    /// The lights in tangent space.
+    TangentLightPositions,
+    /// Whether the normal map is on.
+    UseNormalMap,
+    /// The normal map.
+    NormalMap,
+}
+
 /// One name of a term's shader interface.
 #[derive(Clone, Copy, Debug)]
 pub struct Entry {
@@ -43,6 +129,8 @@ pub struct Entry {
     pub storage: Storage,
     /// Its GLSL type (`vec3`, `int[MAX_LIGHTS]`).
     pub ty: &'static str,
+    /// What the harness feeds it or reads from it.
+    pub role: Role,
     /// What it means: space, units, which light type.
     pub meaning: &'static str,
 }
@@ -114,6 +202,40 @@ pub struct Term {
     pub rubric: &'static [&'static str],
     /// Whether `verify --glsl` checks this term's files.
     pub verified: bool,
+    /// What the course's build does to a shader before the browser compiles it.
+    pub build: ShaderBuild,
+}
+
+/// What the course's build does to a shader's text before WebGL2 compiles it (facts: the
+/// course's `package-lock.json` of each term and `vite-plugin-glsl`'s source).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShaderBuild {
+    /// Nothing: the C++ app reads the file as written.
+    AsWritten,
+    /// `vite-plugin-glsl` 0.1.2 (Spring 2022): every line cut at its first `//`, then the text
+    /// trimmed and runs of three or more line breaks made two. Block comments stay.
+    VitePluginGlsl012,
+    /// `vite-plugin-glsl` 0.3.0 (Fall 2022 on): as 0.1.2, after removing the first `/* … */`.
+    VitePluginGlsl030,
+}
+
+impl Term {
+    /// The interface entry of `name`: the first of the term's groups that has it.
+    pub fn entry(&self, name: &str) -> Option<&'static Entry> {
+        self.interface
+            .iter()
+            .flat_map(|g| g.iter())
+            .find(|e| e.name == name)
+    }
+
+    /// The term's name for `role` (the first group's that has one).
+    pub fn name_of(&self, role: Role) -> Option<&'static str> {
+        self.interface
+            .iter()
+            .flat_map(|g| g.iter())
+            .find(|e| e.role == role)
+            .map(|e| e.name)
+    }
 }
 
 /// The C++ course's six files.
@@ -141,21 +263,21 @@ const CPP_RUBRIC: &[&str] = &[
 
 /// The lights and material of the WebGL2 era's Phong and toon fragment shaders.
 const LIGHTING: &[Entry] = &[
-    entry("kAmbient", Storage::Uniform, "vec3", "the ambient reflectance, RGB"),
-    entry("kDiffuse", Storage::Uniform, "vec3", "the diffuse reflectance, RGB"),
-    entry("kSpecular", Storage::Uniform, "vec3", "the specular reflectance, RGB"),
-    entry("shininess", Storage::Uniform, "float", "the specular exponent"),
-    entry("numLights", Storage::Uniform, "int", "how many entries of the light arrays are lights (3 in the app: ambient, point, directional)"),
-    entry("lightTypes", Storage::Uniform, "int[MAX_LIGHTS]", "each light's type: 0 a point light (the ambient light is one, with zero diffuse and specular), 1 a directional light"),
-    entry("lightPositions", Storage::Uniform, "vec3[MAX_LIGHTS]", "world space: a point light's position; for a directional light the direction towards the light"),
-    entry("ambientIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's ambient intensity, RGB (zero for a hidden light)"),
-    entry("diffuseIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's diffuse intensity, RGB (zero for a hidden light)"),
-    entry("specularIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", "each light's specular intensity, RGB (zero for a hidden light)"),
-    entry("eyePosition", Storage::Uniform, "vec3", "the camera's position, world space"),
-    entry("vertPosition", Storage::Varying, "vec3", "the position, world space"),
-    entry("vertNormal", Storage::Varying, "vec3", "the normal through the normal matrix (the model matrix's inverse transpose), world space, interpolated"),
-    entry("vertColor", Storage::Varying, "vec4", "the vertex colour, RGBA (white where the model has none)"),
-    entry("fragColor", Storage::Output, "vec4", "the colour: the vertex colour with its RGB times the illumination (times the texture where one is on)"),
+    entry("kAmbient", Storage::Uniform, "vec3", Role::AmbientReflectance, "the ambient reflectance, RGB"),
+    entry("kDiffuse", Storage::Uniform, "vec3", Role::DiffuseReflectance, "the diffuse reflectance, RGB"),
+    entry("kSpecular", Storage::Uniform, "vec3", Role::SpecularReflectance, "the specular reflectance, RGB"),
+    entry("shininess", Storage::Uniform, "float", Role::Shininess, "the specular exponent"),
+    entry("numLights", Storage::Uniform, "int", Role::LightCount, "how many entries of the light arrays are lights (3 in the app: ambient, point, directional)"),
+    entry("lightTypes", Storage::Uniform, "int[MAX_LIGHTS]", Role::LightTypes, "each light's type: 0 a point light (the ambient light is one, with zero diffuse and specular), 1 a directional light"),
+    entry("lightPositions", Storage::Uniform, "vec3[MAX_LIGHTS]", Role::LightPositions, "world space: a point light's position; for a directional light the direction towards the light"),
+    entry("ambientIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", Role::LightAmbient, "each light's ambient intensity, RGB (zero for a hidden light)"),
+    entry("diffuseIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", Role::LightDiffuse, "each light's diffuse intensity, RGB (zero for a hidden light)"),
+    entry("specularIntensities", Storage::Uniform, "vec3[MAX_LIGHTS]", Role::LightSpecular, "each light's specular intensity, RGB (zero for a hidden light)"),
+    entry("eyePosition", Storage::Uniform, "vec3", Role::EyePosition, "the camera's position, world space"),
+    entry("vertPosition", Storage::Varying, "vec3", Role::WorldPosition, "the position, world space"),
+    entry("vertNormal", Storage::Varying, "vec3", Role::WorldNormal, "the normal through the normal matrix (the model matrix's inverse transpose), world space, interpolated"),
+    entry("vertColor", Storage::Varying, "vec4", Role::VertexColour, "the vertex colour, RGBA (white where the model has none)"),
+    entry("fragColor", Storage::Output, "vec4", Role::FragmentColour, "the colour: the vertex colour with its RGB times the illumination (times the texture where one is on)"),
 ];
 
 /// The surface vertex stage's inputs of the WebGL2 era.
@@ -164,42 +286,49 @@ const SURFACE_VERTEX: &[Entry] = &[
         "modelMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ModelMatrix,
         "object to world space",
     ),
     entry(
         "viewMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ViewMatrix,
         "world to view space",
     ),
     entry(
         "projectionMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ProjectionMatrix,
         "view to clip space",
     ),
     entry(
         "normalMatrix",
         Storage::Uniform,
         "mat4",
+        Role::NormalMatrix,
         "the inverse transpose of the model matrix (object to world space for normals)",
     ),
     entry(
         "position",
         Storage::Attribute,
         "vec3",
+        Role::PositionAttribute,
         "the vertex position, object space",
     ),
     entry(
         "normal",
         Storage::Attribute,
         "vec3",
+        Role::NormalAttribute,
         "the vertex normal, object space",
     ),
     entry(
         "color",
         Storage::Attribute,
         "vec4",
+        Role::ColourAttribute,
         "the vertex colour, RGBA",
     ),
 ];
@@ -210,12 +339,14 @@ const RAMPS: &[Entry] = &[
         "diffuseRamp",
         Storage::Uniform,
         "sampler2D",
+        Role::DiffuseRamp,
         "the diffuse ramp, read at u = 0.5 (n·l) + 0.5",
     ),
     entry(
         "specularRamp",
         Storage::Uniform,
         "sampler2D",
+        Role::SpecularRamp,
         "the specular ramp, read at u = the clamped, exponentiated specular intensity",
     ),
 ];
@@ -226,24 +357,28 @@ const TEXTURE: &[Entry] = &[
         "texCoord",
         Storage::Attribute,
         "vec2",
+        Role::TexCoordAttribute,
         "the texture coordinate",
     ),
     entry(
         "uv",
         Storage::Varying,
         "vec2",
+        Role::TexCoord,
         "the texture coordinate, interpolated",
     ),
     entry(
         "useTexture",
         Storage::Uniform,
         "int",
+        Role::UseTexture,
         "whether the texture is on (non-zero): the colour is then multiplied by it",
     ),
     entry(
         "textureImage",
         Storage::Uniform,
         "sampler2D",
+        Role::SurfaceTexture,
         "the surface texture, RGBA",
     ),
 ];
@@ -254,68 +389,77 @@ const EDGE_OUTLINE: &[Entry] = &[
         "modelViewMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ModelViewMatrix,
         "object to view space (V · M)",
     ),
     entry(
         "projectionMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ProjectionMatrix,
         "view to clip space",
     ),
     entry(
         "normalMatrix",
         Storage::Uniform,
         "mat4",
+        Role::ModelViewNormalMatrix,
         "the inverse transpose of the model-view matrix",
     ),
     entry(
         "thickness",
         Storage::Uniform,
         "float",
+        Role::Thickness,
         "the outline's width, object space",
     ),
     entry(
         "position",
         Storage::Attribute,
         "vec3",
+        Role::PositionAttribute,
         "the edge-quad vertex, object space",
     ),
     entry(
         "normal",
         Storage::Attribute,
         "vec3",
+        Role::NormalAttribute,
         "the direction a silhouette vertex moves, object space",
     ),
     entry(
         "leftNormal",
         Storage::Attribute,
         "vec3",
+        Role::LeftNormal,
         "the normal of the face on one side of the edge, object space",
     ),
     entry(
         "rightNormal",
         Storage::Attribute,
         "vec3",
+        Role::RightNormal,
         "the normal of the face on the other side, object space",
     ),
     entry(
         "color",
         Storage::Uniform,
         "vec3",
+        Role::ColourAttribute,
         "outline.frag: the outline's colour",
     ),
 ];
 
 /// The inflated outline of Fall 2022 on.
 const INFLATED_OUTLINE: &[Entry] = &[
-    entry("modelMatrix", Storage::Uniform, "mat4", "object to world space"),
-    entry("viewMatrix", Storage::Uniform, "mat4", "world to view space"),
-    entry("projectionMatrix", Storage::Uniform, "mat4", "view to clip space"),
-    entry("normalMatrix", Storage::Uniform, "mat4", "the inverse transpose of the model matrix"),
-    entry("thickness", Storage::Uniform, "float", "how far the mesh is inflated, view space"),
-    entry("position", Storage::Attribute, "vec3", "the vertex position, object space"),
-    entry("normal", Storage::Attribute, "vec3", "the vertex normal, object space: taken to view space, its z set to 0, normalised, it is the direction of the inflation"),
-    entry("materialColor", Storage::Uniform, "vec4", "outline.frag: the outline's colour"),
+    entry("modelMatrix", Storage::Uniform, "mat4", Role::ModelMatrix, "object to world space"),
+    entry("viewMatrix", Storage::Uniform, "mat4", Role::ViewMatrix, "world to view space"),
+    entry("projectionMatrix", Storage::Uniform, "mat4", Role::ProjectionMatrix, "view to clip space"),
+    entry("normalMatrix", Storage::Uniform, "mat4", Role::NormalMatrix, "the inverse transpose of the model matrix"),
+    entry("thickness", Storage::Uniform, "float", Role::Thickness, "how far the mesh is inflated, view space"),
+    entry("position", Storage::Attribute, "vec3", Role::PositionAttribute, "the vertex position, object space"),
+    entry("normal", Storage::Attribute, "vec3", Role::NormalAttribute, "the vertex normal, object space: taken to view space, its z set to 0, normalised, it is the direction of the inflation"),
+    entry("materialColor", Storage::Uniform, "vec4", Role::OutlineColour, "outline.frag: the outline's colour"),
 ];
 
 /// Normal mapping (Fall 2022 on).
@@ -324,36 +468,42 @@ const NORMAL_MAP: &[Entry] = &[
         "tangent",
         Storage::Attribute,
         "vec3",
+        Role::TangentAttribute,
         "the vertex tangent, object space",
     ),
     entry(
         "tangentVertPosition",
         Storage::Varying,
         "vec3",
+        Role::TangentPosition,
         "the position, tangent space",
     ),
     entry(
         "tangentEyePosition",
         Storage::Varying,
         "vec3",
+        Role::TangentEyePosition,
         "the camera's position, tangent space",
     ),
     entry(
         "tangentLightPositions",
         Storage::Varying,
         "vec3[MAX_LIGHTS]",
+        Role::TangentLightPositions,
         "the lights' positions (directions for directional lights), tangent space",
     ),
     entry(
         "useNormalMap",
         Storage::Uniform,
         "int",
+        Role::UseNormalMap,
         "whether the normal map is on: off, the normal is (0, 0, 1)",
     ),
     entry(
         "normalMap",
         Storage::Uniform,
         "sampler2D",
+        Role::NormalMap,
         "the normal map, each texel mapped from [0, 1] to [−1, 1]",
     ),
 ];
@@ -364,30 +514,35 @@ const MYPHONG_2023: &[Entry] = &[
         "normalModelMatrix",
         Storage::Uniform,
         "mat4",
+        Role::NormalMatrix,
         "myphong.vert: the inverse transpose of the model matrix",
     ),
     entry(
         "eyePositionWorld",
         Storage::Uniform,
         "vec3",
+        Role::EyePosition,
         "myphong.frag: the camera's position, world space",
     ),
     entry(
         "lightPositionsWorld",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightPositions,
         "myphong.frag: the lights' positions (directions towards directional lights), world space",
     ),
     entry(
         "vertPositionWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldPosition,
         "myphong: the position, world space",
     ),
     entry(
         "vertNormalWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldNormal,
         "myphong: the normal, world space",
     ),
 ];
@@ -398,30 +553,35 @@ const MYPHONG_2024: &[Entry] = &[
         "normalMatrix",
         Storage::Uniform,
         "mat4",
+        Role::NormalMatrix,
         "myphong.vert: the inverse transpose of the model matrix",
     ),
     entry(
         "eyePositionWorld",
         Storage::Uniform,
         "vec3",
+        Role::EyePosition,
         "the camera's position, world space",
     ),
     entry(
         "lightPositionsWorld",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightPositions,
         "the lights' positions (directions towards directional lights), world space",
     ),
     entry(
         "vertPositionWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldPosition,
         "the position, world space",
     ),
     entry(
         "vertNormalWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldNormal,
         "the normal, world space",
     ),
 ];
@@ -432,85 +592,105 @@ const NAMES_2024: &[Entry] = &[
         "positionModel",
         Storage::Attribute,
         "vec3",
+        Role::PositionAttribute,
         "the vertex position, object space",
     ),
     entry(
         "normalModel",
         Storage::Attribute,
         "vec3",
+        Role::NormalAttribute,
         "the vertex normal, object space",
     ),
     entry(
         "color",
         Storage::Attribute,
         "vec4",
+        Role::ColourAttribute,
         "the vertex colour, RGBA",
     ),
     entry(
         "texCoords",
         Storage::Attribute,
         "vec2",
+        Role::TexCoordAttribute,
         "the texture coordinate",
     ),
     entry(
         "interpPositionWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldPosition,
         "the position, world space",
     ),
     entry(
         "interpNormalWorld",
         Storage::Varying,
         "vec3",
+        Role::WorldNormal,
         "the normal, world space",
     ),
-    entry("interpColor", Storage::Varying, "vec4", "the vertex colour"),
+    entry(
+        "interpColor",
+        Storage::Varying,
+        "vec4",
+        Role::VertexColour,
+        "the vertex colour",
+    ),
     entry(
         "interpTexCoords",
         Storage::Varying,
         "vec2",
+        Role::TexCoord,
         "the texture coordinate",
     ),
     entry(
         "eyePositionWorld",
         Storage::Uniform,
         "vec3",
+        Role::EyePosition,
         "the camera's position, world space",
     ),
     entry(
         "lightPositionsWorld",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightPositions,
         "the lights' positions (directions towards directional lights), world space",
     ),
     entry(
         "lightAmbientIntensities",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightAmbient,
         "each light's ambient intensity, RGB",
     ),
     entry(
         "lightDiffuseIntensities",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightDiffuse,
         "each light's diffuse intensity, RGB",
     ),
     entry(
         "lightSpecularIntensities",
         Storage::Uniform,
         "vec3[MAX_LIGHTS]",
+        Role::LightSpecular,
         "each light's specular intensity, RGB",
     ),
     entry(
         "surfaceTexture",
         Storage::Uniform,
         "sampler2D",
+        Role::SurfaceTexture,
         "the surface texture, RGBA",
     ),
     entry(
         "outlineThickness",
         Storage::Uniform,
         "float",
+        Role::Thickness,
         "how far the outline's mesh is inflated, view space",
     ),
 ];
@@ -519,12 +699,14 @@ const fn entry(
     name: &'static str,
     storage: Storage,
     ty: &'static str,
+    role: Role,
     meaning: &'static str,
 ) -> Entry {
     Entry {
         name,
         storage,
         ty,
+        role,
         meaning,
     }
 }
@@ -629,6 +811,7 @@ const FALL_2022: Term = Term {
         "Normal mapping",
     ],
     verified: false,
+    build: ShaderBuild::VitePluginGlsl030,
 };
 
 /// Every term, in the order they were taught.
@@ -647,6 +830,7 @@ pub const TERMS: &[Term] = &[
         scene: None,
         rubric: CPP_RUBRIC,
         verified: true,
+        build: ShaderBuild::AsWritten,
     },
     Term {
         name: "course",
@@ -662,6 +846,7 @@ pub const TERMS: &[Term] = &[
         scene: None,
         rubric: CPP_RUBRIC,
         verified: true,
+        build: ShaderBuild::AsWritten,
     },
     Term {
         name: "spring-2022",
@@ -685,6 +870,7 @@ pub const TERMS: &[Term] = &[
             "Outline: the silhouette test and the displacement",
         ],
         verified: false,
+        build: ShaderBuild::VitePluginGlsl012,
     },
     FALL_2022,
     Term {
@@ -724,6 +910,7 @@ pub const TERMS: &[Term] = &[
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,
+        build: ShaderBuild::VitePluginGlsl030,
     },
     Term {
         name: "spring-2024",
@@ -743,6 +930,7 @@ pub const TERMS: &[Term] = &[
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,
+        build: ShaderBuild::VitePluginGlsl030,
     },
     Term {
         name: "fall-2024",
@@ -757,10 +945,11 @@ pub const TERMS: &[Term] = &[
             Evidence::File("myphong.frag"),
             Evidence::Declares("myphong.vert", "positionModel"),
         ],
-        interface: &[NAMES_2024, RAMPS, INFLATED_OUTLINE, NORMAL_MAP],
+        interface: &[NAMES_2024, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,
+        build: ShaderBuild::VitePluginGlsl030,
     },
 ];
 

@@ -32,7 +32,7 @@
 //! translation appends, which then writes what the harness reads (see [`Mode`]).
 
 mod flow;
-mod instrument;
+pub(crate) mod instrument;
 pub(crate) mod lex;
 
 use crate::glsl::dialect::{Block, Dialect, Kind, Meaning, Slot, SLOTS};
@@ -111,7 +111,7 @@ impl Undefined {
 
 /// The prelude of a kernel: `pow` and `normalize` that give `undefined` where GLSL leaves the
 /// result undefined, defined before the names are taken over, one line each.
-fn undefined_prelude(undefined: Undefined) -> Vec<String> {
+pub(crate) fn undefined_prelude(undefined: Undefined) -> Vec<String> {
     let mut lines = vec![
         format!("float artrender_undefined() {{ return {}; }}", undefined.glsl()),
         "float artrender_pow(float x, float y) { return (x < 0.0 || (x == 0.0 && y <= 0.0)) ? artrender_undefined() : pow(x, y); }".to_string(),
@@ -208,6 +208,24 @@ pub struct Translated {
 }
 
 impl Translated {
+    /// A translation whose first `head` lines are the student's, followed by `inserted` lines
+    /// of its own, then the rest of the student's `lines` lines and, past them, appended text.
+    pub(crate) fn new(
+        text: String,
+        (head, inserted, lines): (u32, u32, u32),
+        outputs: Vec<(String, u32)>,
+        warnings: Vec<Warning>,
+    ) -> Translated {
+        Translated {
+            text,
+            head,
+            inserted,
+            lines,
+            outputs,
+            warnings,
+        }
+    }
+
     /// The student's line for a line of the translated text, or `None` for a line the
     /// translation added.
     pub fn original_line(&self, line: u32) -> Option<u32> {
@@ -233,7 +251,7 @@ fn declare(decls: &[&Decl], render: impl Fn(&Decl) -> String) -> String {
 
 /// Whether `name` is used anywhere in `code` outside the byte range `skip` (its declaration):
 /// GL's "statically used".
-fn used_outside(code: &str, name: &str, skip: (usize, usize)) -> bool {
+pub(crate) fn used_outside(code: &str, name: &str, skip: (usize, usize)) -> bool {
     tokens(code, 0, code.len()).iter().any(|t| {
         (t.at < skip.0 || t.at >= skip.1)
             && (t.text == name
@@ -251,7 +269,7 @@ const TYPES: [&str; 16] = [
 
 /// The error for an assignment to `d` outside its declaration (`skip`), where there is one:
 /// "`name` is WHAT (GL refuses this too)" at the assignment.
-fn refuse_assignment(
+pub(crate) fn refuse_assignment(
     code: &str,
     d: &Decl,
     skip: (usize, usize),
@@ -424,10 +442,20 @@ pub fn translate(
 
     let mut stmts = Vec::new();
     for (s, e) in statements(&blanked) {
+        let decls = parse_statement(&blanked, s, e)?;
+        // The C++ course's interface has no arrays (the WebGL2 course's front end reads them).
+        if let Some(d) = decls.iter().find(|d| d.array.is_some()) {
+            let (line, column) = d.array.as_ref().map_or((d.line, d.column), |a| (a.1, a.2));
+            return Err(TranslateError {
+                line,
+                column,
+                message: format!("`{}`: arrays are not supported here", d.name),
+            });
+        }
         stmts.push(Statement {
             start: s,
             end: e,
-            decls: parse_statement(&blanked, s, e)?,
+            decls,
         });
     }
     let has_main = stmts.iter().any(|s| {
@@ -495,6 +523,7 @@ pub fn translate(
         location: None,
         ty: "vec4".into(),
         name: FRAG_COLOR.into(),
+        array: None,
         line,
         column,
     });
@@ -941,7 +970,7 @@ fn infer_varyings(code: &str, stmts: &[Statement], dialect: &Dialect) -> Vec<(St
 }
 
 /// A declaration as a private variable of value zero (an input no stage writes).
-fn zeroed(d: &Decl) -> String {
+pub(crate) fn zeroed(d: &Decl) -> String {
     format!("{0} {1} = {0}(0);", d.ty, d.name)
 }
 

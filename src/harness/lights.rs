@@ -46,7 +46,7 @@ pub struct LightsCase {
 }
 
 /// The size of one case in `shaders/lights_kernel.wgsl`'s layout, in 32-bit words.
-const CASE_WORDS: usize = 164;
+pub const CASE_WORDS: usize = 164;
 
 impl LightsCase {
     /// The case as the reference reads it.
@@ -62,7 +62,7 @@ impl LightsCase {
 
     /// The case in the kernel's layout (`LightsCase` of `shaders/lights_kernel.wgsl`: each
     /// `vec3f` padded to 16 bytes, with the `u32` or `f32` that follows it in the padding).
-    fn words(&self) -> [u32; CASE_WORDS] {
+    pub fn words(&self) -> [u32; CASE_WORDS] {
         let mut w = [0u32; CASE_WORDS];
         let mut put3 = |at: usize, v: [f32; 3]| {
             for k in 0..3 {

@@ -35,3 +35,4 @@ mod trust;
 mod user_input;
 mod verify;
 mod viewer;
+mod webgl;

@@ -28,6 +28,8 @@ pub(crate) struct Decl {
     pub(crate) location: Option<u32>,
     pub(crate) ty: String,
     pub(crate) name: String,
+    /// An array's size as written (`MAX_LIGHTS`, `16`), with where its `[` is.
+    pub(crate) array: Option<(String, u32, u32)>,
     pub(crate) line: u32,
     pub(crate) column: u32,
 }
@@ -282,12 +284,33 @@ pub(crate) fn parse_statement(
             ));
         }
         let (line, column) = position(code, name.at);
+        // An array: its size, as written, up to the closing bracket.
+        let mut array = None;
+        if toks.get(i + 1).is_some_and(|t| t.text == "[") {
+            let open = &toks[i + 1];
+            let close = toks[i + 1..]
+                .iter()
+                .position(|t| t.text == "]")
+                .map(|p| p + i + 1)
+                .ok_or_else(|| err(open.at, format!("`{}[` without a `]`", name.text)))?;
+            let size: Vec<&str> = toks[i + 2..close].iter().map(|t| t.text).collect();
+            if size.is_empty() {
+                return Err(err(
+                    open.at,
+                    format!("`{}[]`: a {storage} array needs a size", name.text),
+                ));
+            }
+            let (l, c) = position(code, open.at);
+            array = Some((size.join(" "), l, c));
+            i = close;
+        }
         decls.push(Decl {
             storage,
             interpolation: interpolation.clone(),
             location,
             ty: ty.text.to_string(),
             name: name.text.to_string(),
+            array,
             line,
             column,
         });
@@ -297,7 +320,7 @@ pub(crate) fn parse_statement(
             Some("[") => {
                 return Err(err(
                     toks[i + 1].at,
-                    format!("`{}`: arrays are not supported here", name.text),
+                    format!("`{}`: arrays of arrays are not GLSL ES 3.00", name.text),
                 ))
             }
             Some("=") => {

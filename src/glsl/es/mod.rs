@@ -1,0 +1,79 @@
+//! The WebGL2 course's shaders (GLSL ES 3.00, from Spring 2022): what the course's build
+//! hands the browser ([`build`]), what GLSL ES refuses that naga's desktop front end takes
+//! ([`strict`]), and the translation of a term's fragment shaders to shading kernels
+//! ([`translate`]) that run on the cases of [`crate::harness::lights`].
+
+pub mod build;
+pub mod strict;
+pub mod translate;
+
+use crate::error::{Error, Result};
+use crate::glsl::compile::parse_translated;
+use crate::glsl::terms::Term;
+use crate::glsl::translate::lex::position;
+use crate::glsl::translate::{Stage, Undefined};
+use crate::glsl::GlslWarning;
+use translate::Flavour;
+
+/// A term's fragment shader compiled as shading kernels, one for each value of what GLSL
+/// leaves undefined.
+#[derive(Clone, Debug)]
+pub struct EsKernels {
+    /// The file's name (`toon.frag`).
+    pub file: String,
+    /// The kernels, validated, entry point `main`.
+    pub modules: Vec<(Undefined, naga::Module)>,
+    /// What was accepted with a warning.
+    pub warnings: Vec<GlslWarning>,
+}
+
+/// Compiles `source`, the term's fragment shader `file` read from `origin` (the path shown
+/// in messages), as shading kernels of a target `width` pixels wide. Refused, as WebGL2
+/// refuses it, where GLSL ES 3.00 does not take it; every error at the student's
+/// `origin:line:column`.
+pub fn compile_kernels(
+    term: &Term,
+    file: &str,
+    origin: &str,
+    source: &str,
+    width: u32,
+) -> Result<EsKernels> {
+    let refused = |e: crate::glsl::translate::TranslateError| Error::Shader {
+        location: format!("{origin}:{}:{}", e.line, e.column),
+        message: e.message,
+    };
+    // The student's expressions as written, for the checks of GLSL ES's own rules.
+    let checked = translate::translate(source, term, file, Flavour::Check).map_err(refused)?;
+    let module = parse_translated(origin, &checked, Stage::Fragment, None)?;
+    for c in strict::implicit_conversions(&module, &checked.text) {
+        let (line, column) = position(&checked.text, c.at);
+        if let Some(line) = checked.original_line(line) {
+            return Err(Error::Shader {
+                location: format!("{origin}:{line}:{column}"),
+                message: c.message(),
+            });
+        }
+    }
+    let warnings = checked
+        .warnings
+        .iter()
+        .map(|w| GlslWarning {
+            location: format!("{origin}:{}:{}", w.line, w.column),
+            message: w.message.clone(),
+        })
+        .collect();
+    let mut modules = Vec::new();
+    for undefined in Undefined::ALL {
+        let t = translate::translate(source, term, file, Flavour::Kernel { width, undefined })
+            .map_err(refused)?;
+        modules.push((
+            undefined,
+            parse_translated(origin, &t, Stage::Fragment, None)?,
+        ));
+    }
+    Ok(EsKernels {
+        file: file.to_string(),
+        modules,
+        warnings,
+    })
+}

@@ -1,0 +1,357 @@
+//! A student's WebGL2 fragment shader (`phong.frag`, `toon.frag`, `myphong.frag`) against the
+//! reference: the file, compiled as shading kernels ([`crate::glsl::es`]), runs one random
+//! case of [`crate::harness::lights`] per pixel of a full-screen draw, and each colour is held
+//! to the bounds of `reference/src/lights_bounds.rs`.
+//!
+//! The course accepts the specular term by the reflection vector or by the half vector, so a
+//! file is correct when every case lies within the bounds of one of the two; the verdict says
+//! which. Every case is run twice, with each value [`Undefined`] gives what GLSL leaves
+//! undefined: a colour that depends on it is wrong on some GPU.
+
+use wgpu::util::DeviceExt;
+
+use crate::error::Result;
+use crate::glsl::es::translate::CASE_VEC4S;
+use crate::glsl::es::EsKernels;
+use crate::glsl::translate::Undefined;
+use crate::gpu::program::{naga_shader_module, StageModule};
+use crate::gpu::render::{
+    ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
+};
+use crate::gpu::resources::FULL_SCREEN_VS;
+use crate::gpu::Gpu;
+use crate::harness::lights::LightsCase;
+use crate::reference::cases::SENTINEL_WORD;
+use crate::reference::interval::Interval;
+use crate::reference::lights::SpecularModel;
+use crate::reference::ramp::Ramp;
+use crate::reference::slips::holds;
+
+/// The width of the case grid: case i is pixel (i mod WIDTH, i / WIDTH).
+pub const WIDTH: u32 = 256;
+
+/// The target's format: the colour's f32 bit patterns.
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// Which colour the file computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shading {
+    /// Phong's (`phong.frag`, `myphong.frag`).
+    Phong,
+    /// The toon colour, from the ramps (`toon.frag`).
+    Toon,
+}
+
+/// The student's file as pipelines, one for each value of [`Undefined`].
+pub struct EsKernel {
+    gpu: Gpu,
+    pipelines: Vec<(Undefined, wgpu::RenderPipeline)>,
+    cases_layout: wgpu::BindGroupLayout,
+    ramp_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+}
+
+impl EsKernel {
+    /// The pipelines of `kernels`.
+    pub fn new(gpu: &Gpu, kernels: &EsKernels) -> Result<EsKernel> {
+        let device = &gpu.device;
+        let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("es kernel cases"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let ramp_layout = ramp_layout(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("es kernel"),
+            bind_group_layouts: &[Some(&cases_layout), Some(&ramp_layout)],
+            immediate_size: 0,
+        });
+        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("full screen"),
+            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
+        });
+        let mut pipelines = Vec::new();
+        for (undefined, module) in &kernels.modules {
+            let stage = StageModule {
+                label: kernels.file.clone(),
+                module: module.clone(),
+            };
+            let fragment = naga_shader_module(gpu, &stage)?;
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(&kernels.file),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &vertex,
+                    entry_point: Some("vs_full_screen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: FORMAT,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            pipelines.push((*undefined, pipeline));
+        }
+        gpu.take_error()?;
+        Ok(EsKernel {
+            gpu: gpu.clone(),
+            pipelines,
+            cases_layout,
+            ramp_layout,
+            sampler: ramp_sampler(device),
+        })
+    }
+
+    /// The most cases one draw takes: rows of [`WIDTH`] that fit one storage binding and one
+    /// texture.
+    fn rows_per_draw(&self) -> u32 {
+        let limits = self.gpu.device.limits();
+        let by_binding = limits.max_storage_buffer_binding_size
+            / (u64::from(WIDTH) * u64::from(CASE_VEC4S) * 16);
+        (by_binding as u32)
+            .min(limits.max_texture_dimension_2d)
+            .max(1)
+    }
+
+    /// The colour of every case, for each value of [`Undefined`] (in [`Undefined::ALL`]'s
+    /// order), with the ramps `(diffuse, specular)`.
+    pub fn run(&self, cases: &[LightsCase], ramps: (&Ramp, &Ramp)) -> Result<Vec<Vec<[f32; 4]>>> {
+        let d = ramp_texture(&self.gpu, ramps.0);
+        let s = ramp_texture(&self.gpu, ramps.1);
+        let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
+        let per_draw = (self.rows_per_draw() * WIDTH) as usize;
+        let mut out = vec![Vec::with_capacity(cases.len()); self.pipelines.len()];
+        for chunk in cases.chunks(per_draw) {
+            for (k, colours) in self.draw(chunk, &ramps)?.into_iter().enumerate() {
+                out[k].extend(colours);
+            }
+        }
+        Ok(out)
+    }
+
+    /// One full-screen draw of each pipeline over `cases` (padded to whole rows with copies of
+    /// the first case, whose pixels are not read).
+    fn draw(&self, cases: &[LightsCase], ramps: &wgpu::BindGroup) -> Result<Vec<Vec<[f32; 4]>>> {
+        let gpu = &self.gpu;
+        gpu.check_alive()?;
+        let device = &gpu.device;
+        let rows = (cases.len() as u32).div_ceil(WIDTH).max(1);
+        let mut words: Vec<u32> = Vec::with_capacity((rows * WIDTH * CASE_VEC4S * 4) as usize);
+        for k in 0..(rows * WIDTH) as usize {
+            words.extend(cases.get(k).unwrap_or(&cases[0]).words());
+        }
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("es kernel cases"),
+            contents: bytemuck::cast_slice(&words),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("es kernel cases"),
+            layout: &self.cases_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: buffer.as_entire_binding(),
+            }],
+        });
+        let size = wgpu::Extent3d {
+            width: WIDTH,
+            height: rows,
+            depth_or_array_layers: 1,
+        };
+        let textures: Vec<wgpu::Texture> = self
+            .pipelines
+            .iter()
+            .map(|_| {
+                target(
+                    device,
+                    size,
+                    FORMAT,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                )
+            })
+            .collect();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        for ((_, pipeline), texture) in self.pipelines.iter().zip(&textures) {
+            let view = texture.create_view(&Default::default());
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("es kernel"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        // The sentinel: a pixel the student's shader never wrote cannot pass.
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: f64::from(SENTINEL_WORD),
+                            g: f64::from(SENTINEL_WORD),
+                            b: f64::from(SENTINEL_WORD),
+                            a: f64::from(SENTINEL_WORD),
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.set_bind_group(1, ramps, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        // The first readback submits every draw; the others only copy.
+        let mut out = Vec::new();
+        for texture in &textures {
+            let bytes = read_texture(gpu, &mut encoder, texture, size, 16)?;
+            let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
+            colours.truncate(cases.len());
+            out.push(colours);
+        }
+        Ok(out)
+    }
+}
+
+/// What the check found of one file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EsVerdict {
+    /// The file's name.
+    pub file: String,
+    /// Cases run (each with both values of [`Undefined`]).
+    pub checked: usize,
+    /// The specular model every case holds to: `None` where the file fails.
+    pub model: Option<SpecularModel>,
+    /// Of the model the file comes closest to, the first failing case in words.
+    pub failure: Option<String>,
+    /// How many cases fail under that model.
+    pub failing: usize,
+}
+
+/// The bounds of one case's colour under `model`.
+fn bounds(
+    case: &LightsCase,
+    model: SpecularModel,
+    shading: Shading,
+    ramps: (&Ramp, &Ramp),
+    bits: u32,
+) -> [Interval; 4] {
+    let case = LightsCase {
+        specular_model: model,
+        ..case.clone()
+    };
+    match shading {
+        Shading::Phong => case.bounds(),
+        Shading::Toon => case.toon_bounds(ramps, bits),
+    }
+}
+
+/// The specular model in words.
+pub fn model_words(model: SpecularModel) -> &'static str {
+    match model {
+        SpecularModel::Reflection => "the reflection vector",
+        SpecularModel::HalfVector => "the half vector",
+    }
+}
+
+/// Judges `colours` (per value of [`Undefined`], per case) against the bounds of both
+/// specular models.
+pub fn judge(
+    file: &str,
+    cases: &[LightsCase],
+    colours: &[Vec<[f32; 4]>],
+    shading: Shading,
+    ramps: (&Ramp, &Ramp),
+    bits: u32,
+) -> EsVerdict {
+    let models = [SpecularModel::Reflection, SpecularModel::HalfVector];
+    let mut failing = [0usize; 2];
+    let mut first: [Option<String>; 2] = [None, None];
+    for (i, case) in cases.iter().enumerate() {
+        for (m, model) in models.iter().enumerate() {
+            let b = bounds(case, *model, shading, ramps, bits);
+            let wrong = colours.iter().enumerate().find_map(|(u, c)| {
+                let k = (0..4).find(|&k| !holds(b[k], c[i][k]))?;
+                Some((u, k, c[i][k]))
+            });
+            let Some((u, k, got)) = wrong else {
+                continue;
+            };
+            failing[m] += 1;
+            if first[m].is_none() {
+                let undefined = Undefined::ALL[u.min(Undefined::ALL.len() - 1)];
+                first[m] = Some(format!(
+                    "the {} channel is {got}, and the reference allows {} to {} (specular by {}); with what GLSL leaves undefined {}; at {}",
+                    ["red", "green", "blue", "alpha"][k],
+                    b[k].lo,
+                    b[k].hi,
+                    model_words(*model),
+                    undefined.words(),
+                    case.describe()
+                ));
+            }
+        }
+    }
+    let passing = (0..2).find(|&m| failing[m] == 0);
+    let closest = passing.unwrap_or(if failing[0] <= failing[1] { 0 } else { 1 });
+    EsVerdict {
+        file: file.to_string(),
+        checked: cases.len(),
+        model: passing.map(|m| models[m]),
+        failure: first[closest].take().filter(|_| passing.is_none()),
+        failing: if passing.is_some() {
+            0
+        } else {
+            failing[closest]
+        },
+    }
+}
+
+/// Compiles the term's fragment shader `file` (`source`, read from `origin`) and judges `n`
+/// random cases of `seed` with the ramps `(diffuse, specular)`. A term without the surface
+/// texture gets no texture in any case.
+#[allow(clippy::too_many_arguments)]
+pub fn check_file(
+    gpu: &Gpu,
+    term: &crate::glsl::terms::Term,
+    file: &str,
+    origin: &str,
+    source: &str,
+    shading: Shading,
+    ramps: (&Ramp, &Ramp),
+    seed: u64,
+    n: usize,
+) -> Result<EsVerdict> {
+    use crate::glsl::terms::Role;
+    let kernels = crate::glsl::es::compile_kernels(term, file, origin, source, WIDTH)?;
+    let kernel = EsKernel::new(gpu, &kernels)?;
+    let textured = term.name_of(Role::SurfaceTexture).is_some();
+    let mut cases = crate::harness::lights::random_cases(seed, n);
+    if !textured {
+        for c in &mut cases {
+            c.texture = None;
+        }
+    }
+    let colours = kernel.run(&cases, ramps)?;
+    let bits = crate::harness::sub_texel_bits(&gpu.info);
+    Ok(judge(file, &cases, &colours, shading, ramps, bits))
+}
