@@ -1,8 +1,9 @@
 #version 300 es
 
-// artrender's solution of the WebGL2 course's phong.frag (Spring 2022's names): per-pixel
-// illumination in world space, summed over the lights, the specular term by the reflection
-// vector.
+// artrender's solution of the WebGL2 course's Phong fragment shader, in Spring 2022's names:
+// per-pixel illumination in world space, summed over the lights, the specular term by the
+// reflection vector. A template: each term's file is this with the term's names and
+// MAX_LIGHTS, and without the lines marked `artrender:texture` where the term has no texture.
 
 precision mediump float;
 
@@ -24,9 +25,13 @@ uniform vec3 diffuseIntensities[MAX_LIGHTS];
 uniform vec3 specularIntensities[MAX_LIGHTS];
 uniform vec3 eyePosition;
 
+uniform int useTexture; // artrender:texture
+uniform sampler2D textureImage; // artrender:texture
+
 in vec3 vertPosition;
 in vec3 vertNormal;
 in vec4 vertColor;
+in vec2 uv; // artrender:texture
 
 out vec4 fragColor;
 
@@ -51,4 +56,5 @@ void main()
     }
     fragColor = vertColor;
     fragColor.rgb *= illumination;
+    if (useTexture != 0) fragColor *= texture(textureImage, uv); // artrender:texture
 }

@@ -1,7 +1,9 @@
 #version 300 es
 
-// artrender's solution of the WebGL2 course's toon.frag (Spring 2022's names): Phong's
-// lighting with the diffuse and specular intensities looked up in the ramps, per light.
+// artrender's solution of the WebGL2 course's toon.frag, in Spring 2022's names: Phong's
+// lighting with the diffuse and specular intensities looked up in the ramps, per light. A
+// template: each term's file is this with the term's names and MAX_LIGHTS, and without the
+// lines marked `artrender:texture` where the term has no texture.
 
 precision mediump float;
 
@@ -23,12 +25,16 @@ uniform vec3 diffuseIntensities[MAX_LIGHTS];
 uniform vec3 specularIntensities[MAX_LIGHTS];
 uniform vec3 eyePosition;
 
+uniform int useTexture; // artrender:texture
+uniform sampler2D textureImage; // artrender:texture
+
 uniform sampler2D diffuseRamp;
 uniform sampler2D specularRamp;
 
 in vec3 vertPosition;
 in vec3 vertNormal;
 in vec4 vertColor;
+in vec2 uv; // artrender:texture
 
 out vec4 fragColor;
 
@@ -55,4 +61,5 @@ void main()
     }
     fragColor = vertColor;
     fragColor.rgb *= illumination;
+    if (useTexture != 0) fragColor *= texture(textureImage, uv); // artrender:texture
 }

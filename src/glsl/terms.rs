@@ -204,6 +204,9 @@ pub struct Term {
     pub verified: bool,
     /// What the course's build does to a shader before the browser compiles it.
     pub build: ShaderBuild,
+    /// Files whose names differ from the rest of the term's: the groups their names come from
+    /// first, before `interface`'s.
+    pub file_names: &'static [(&'static str, &'static [&'static [Entry]])],
 }
 
 /// What the course's build does to a shader's text before WebGL2 compiles it (facts: the
@@ -230,11 +233,29 @@ impl Term {
 
     /// The term's name for `role` (the first group's that has one).
     pub fn name_of(&self, role: Role) -> Option<&'static str> {
-        self.interface
+        self.name_in("", role)
+    }
+
+    /// The groups of names `file` reads, in order: its own first, then the term's.
+    fn groups_of<'a>(&'a self, file: &'a str) -> impl Iterator<Item = &'static Entry> + 'a {
+        let own = self
+            .file_names
             .iter()
-            .flat_map(|g| g.iter())
+            .filter(move |(f, _)| *f == file)
+            .flat_map(|(_, groups)| groups.iter());
+        own.chain(self.interface.iter()).flat_map(|g| g.iter())
+    }
+
+    /// The name `file` declares for `role`, as the term's starters have it.
+    pub fn name_in(&self, file: &str, role: Role) -> Option<&'static str> {
+        self.groups_of(file)
             .find(|e| e.role == role)
             .map(|e| e.name)
+    }
+
+    /// The entry of `name` as `file` reads it.
+    pub fn entry_in(&self, file: &str, name: &str) -> Option<&'static Entry> {
+        self.groups_of(file).find(|e| e.name == name)
     }
 }
 
@@ -445,7 +466,7 @@ const EDGE_OUTLINE: &[Entry] = &[
         "color",
         Storage::Uniform,
         "vec3",
-        Role::ColourAttribute,
+        Role::OutlineColour,
         "outline.frag: the outline's colour",
     ),
 ];
@@ -508,6 +529,25 @@ const NORMAL_MAP: &[Entry] = &[
     ),
 ];
 
+/// The world-space varyings of the students' own Phong pair (Fall 2023 on), which Spring
+/// 2024's toon.frag reads too.
+const WORLD_VARYINGS: &[Entry] = &[
+    entry(
+        "vertPositionWorld",
+        Storage::Varying,
+        "vec3",
+        Role::WorldPosition,
+        "the position, world space",
+    ),
+    entry(
+        "vertNormalWorld",
+        Storage::Varying,
+        "vec3",
+        Role::WorldNormal,
+        "the normal, world space",
+    ),
+];
+
 /// Fall 2023's own Phong pair: the names that differ from the library's.
 const MYPHONG_2023: &[Entry] = &[
     entry(
@@ -530,20 +570,6 @@ const MYPHONG_2023: &[Entry] = &[
         "vec3[MAX_LIGHTS]",
         Role::LightPositions,
         "myphong.frag: the lights' positions (directions towards directional lights), world space",
-    ),
-    entry(
-        "vertPositionWorld",
-        Storage::Varying,
-        "vec3",
-        Role::WorldPosition,
-        "myphong: the position, world space",
-    ),
-    entry(
-        "vertNormalWorld",
-        Storage::Varying,
-        "vec3",
-        Role::WorldNormal,
-        "myphong: the normal, world space",
     ),
 ];
 
@@ -569,20 +595,6 @@ const MYPHONG_2024: &[Entry] = &[
         "vec3[MAX_LIGHTS]",
         Role::LightPositions,
         "the lights' positions (directions towards directional lights), world space",
-    ),
-    entry(
-        "vertPositionWorld",
-        Storage::Varying,
-        "vec3",
-        Role::WorldPosition,
-        "the position, world space",
-    ),
-    entry(
-        "vertNormalWorld",
-        Storage::Varying,
-        "vec3",
-        Role::WorldNormal,
-        "the normal, world space",
     ),
 ];
 
@@ -804,6 +816,7 @@ const FALL_2022: Term = Term {
         Evidence::MaxLights(16),
     ],
     interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
+    file_names: &[],
     scene: Some(FALL_2022_SCENE),
     rubric: &[
         "Toon shading (the closest rubric known: Spring 2022's)",
@@ -827,6 +840,7 @@ pub const TERMS: &[Term] = &[
         dialect: Some("course-2018"),
         evidence: &[Evidence::File("artsy.frag")],
         interface: &[],
+        file_names: &[],
         scene: None,
         rubric: CPP_RUBRIC,
         verified: true,
@@ -843,6 +857,7 @@ pub const TERMS: &[Term] = &[
         dialect: Some("course"),
         evidence: &[Evidence::File("artsy.frag")],
         interface: &[],
+        file_names: &[],
         scene: None,
         rubric: CPP_RUBRIC,
         verified: true,
@@ -863,6 +878,7 @@ pub const TERMS: &[Term] = &[
             Evidence::NoFile("normal.frag"),
         ],
         interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, EDGE_OUTLINE],
+        file_names: &[],
         scene: Some(SPRING_2022_SCENE),
         rubric: &[
             "Phong: per-pixel illumination, correctly computing l for both point and directional lights",
@@ -906,7 +922,13 @@ pub const TERMS: &[Term] = &[
             Evidence::File("myphong.frag"),
             Evidence::Declares("myphong.vert", "normalModelMatrix"),
         ],
-        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2023],
+        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2023, WORLD_VARYINGS],
+        file_names: &[
+            ("myphong.vert", &[MYPHONG_2023, WORLD_VARYINGS]),
+            ("myphong.frag", &[MYPHONG_2023, WORLD_VARYINGS]),
+            ("mygouraud.vert", &[MYPHONG_2023]),
+            ("mygouraud.frag", &[MYPHONG_2023]),
+        ],
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,
@@ -926,7 +948,15 @@ pub const TERMS: &[Term] = &[
             Evidence::Declares("myphong.vert", "normalMatrix"),
             Evidence::Declares("myphong.frag", "eyePositionWorld"),
         ],
-        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2024],
+        interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP, MYPHONG_2024, WORLD_VARYINGS],
+        file_names: &[
+            ("myphong.vert", &[MYPHONG_2024, WORLD_VARYINGS]),
+            ("myphong.frag", &[MYPHONG_2024, WORLD_VARYINGS]),
+            ("mygouraud.vert", &[MYPHONG_2024]),
+            ("mygouraud.frag", &[MYPHONG_2024]),
+            ("toon.vert", &[WORLD_VARYINGS]),
+            ("toon.frag", &[WORLD_VARYINGS]),
+        ],
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,
@@ -946,6 +976,7 @@ pub const TERMS: &[Term] = &[
             Evidence::Declares("myphong.vert", "positionModel"),
         ],
         interface: &[NAMES_2024, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
+        file_names: &[],
         scene: Some(LATER_SCENE),
         rubric: LATER_RUBRIC,
         verified: false,

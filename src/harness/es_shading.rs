@@ -42,6 +42,18 @@ pub enum Shading {
     Toon,
 }
 
+impl Shading {
+    /// What a WebGL2 term's fragment shader `file` computes: `None` for a file that is not a
+    /// Phong or toon fragment shader.
+    pub fn of_file(file: &str) -> Option<Shading> {
+        match file {
+            "phong.frag" | "myphong.frag" => Some(Shading::Phong),
+            "toon.frag" => Some(Shading::Toon),
+            _ => None,
+        }
+    }
+}
+
 /// The student's file as pipelines, one for each value of [`Undefined`].
 pub struct EsKernel {
     gpu: Gpu,

@@ -3,16 +3,14 @@
 //! wrong variant fails.
 
 use artrender::assets::ramps::{resolve_ramp, RampRole};
-use artrender::glsl::terms::by_name;
+use artrender::glsl::es::solution;
+use artrender::glsl::terms::{by_name, Era, TERMS};
 use artrender::gpu::Gpu;
 use artrender::harness::diagnose::diagnostic_ramps;
 use artrender::harness::es_shading::{check_file, EsVerdict, Shading};
 use artrender::reference::lights::SpecularModel;
 
 use crate::gpu_test;
-
-const PHONG: &str = include_str!("../../shaders/glsl_es/phong.frag");
-const TOON: &str = include_str!("../../shaders/glsl_es/toon.frag");
 
 fn check(gpu: &Gpu, file: &str, source: &str, n: usize) -> EsVerdict {
     let term = by_name("spring-2022").expect("the term");
@@ -26,12 +24,36 @@ fn check(gpu: &Gpu, file: &str, source: &str, n: usize) -> EsVerdict {
         .unwrap_or_else(|e| panic!("{file}: {e}"))
 }
 
+/// artrender's solution of every Phong and toon fragment shader of every WebGL2 term, in the
+/// term's names, passes, with the diagnosis's ramps and with the course's toon ramps.
 fn solutions_pass(gpu: &Gpu) {
-    for (file, source) in [("phong.frag", PHONG), ("toon.frag", TOON)] {
-        let v = check(gpu, file, source, 50_000);
-        assert_eq!(v.model, Some(SpecularModel::Reflection), "{file}: {v:?}");
+    let toon = (
+        resolve_ramp(RampRole::Diffuse, "toon").expect("the toon ramps"),
+        resolve_ramp(RampRole::Specular, "toon").expect("the toon ramps"),
+    );
+    let smooth = diagnostic_ramps();
+    let mut checked = 0;
+    for term in TERMS.iter().filter(|t| t.era == Era::WebGl2) {
+        for file in term.writes.iter().filter(|f| Shading::of_file(f).is_some()) {
+            let source = solution(term, file).expect("a solution");
+            for (d, s) in [(&smooth.0, &smooth.1), (&toon.0, &toon.1)] {
+                let shading = Shading::of_file(file).expect("a shading file");
+                let v = check_file(gpu, term, file, file, &source, shading, (d, s), 5, 20_000)
+                    .unwrap_or_else(|e| panic!("{} {file}: {e}\n{source}", term.name));
+                assert_eq!(
+                    v.model,
+                    Some(SpecularModel::Reflection),
+                    "{} {file}: {:?}",
+                    term.name,
+                    v.failure
+                );
+                checked += 1;
+            }
+        }
     }
-    let _ = resolve_ramp(RampRole::Diffuse, "toon");
+    // Spring 2022: phong, toon; Fall 2022 and Spring 2023: toon; from Fall 2023: myphong,
+    // toon (three terms); each with two pairs of ramps.
+    assert_eq!(checked, 2 * (2 + 2 + 3 * 2));
 }
 
 gpu_test!(the_solutions_pass, super::solutions_pass);
@@ -103,11 +125,8 @@ const WRONG: &[(&str, &str, &str, &str)] = &[
 
 fn wrong_variants_fail(gpu: &Gpu) {
     for (file, slip, from, to) in WRONG {
-        let base = if file.starts_with("toon") {
-            TOON
-        } else {
-            PHONG
-        };
+        let term = by_name("spring-2022").expect("the term");
+        let base = solution(term, file).expect("a solution");
         assert!(base.contains(from), "{file} lacks {from:?}");
         let v = check(gpu, file, &base.replacen(from, to, 1), 20_000);
         assert!(v.model.is_none(), "{slip}: all {} cases pass", v.checked);

@@ -4,6 +4,7 @@
 //! ([`translate`]) that run on the cases of [`crate::harness::lights`].
 
 pub mod build;
+pub mod solution;
 pub mod strict;
 pub mod translate;
 
@@ -13,6 +14,7 @@ use crate::glsl::terms::Term;
 use crate::glsl::translate::lex::position;
 use crate::glsl::translate::{Stage, Undefined};
 use crate::glsl::GlslWarning;
+pub use solution::solution;
 use translate::Flavour;
 
 /// A term's fragment shader compiled as shading kernels, one for each value of what GLSL

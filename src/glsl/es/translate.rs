@@ -265,10 +265,16 @@ pub fn translate(
         });
     }
 
+    // The names the app feeds this file, as the term's solution of it declares them (all the
+    // term's names for a file artrender has no solution of).
+    let own = super::solution::solution(term, file)
+        .map(|s| crate::glsl::translate::declared_names(&s))
+        .unwrap_or_default();
     let names = |storage: Storage| -> String {
         let mut seen: Vec<&str> = Vec::new();
         for e in term.interface.iter().flat_map(|g| g.iter()) {
-            if e.storage == storage && !seen.contains(&e.name) {
+            let declared = own.is_empty() || own.iter().any(|(n, _, _)| n == e.name);
+            if e.storage == storage && declared && !seen.contains(&e.name) {
                 seen.push(e.name);
             }
         }
@@ -305,7 +311,7 @@ pub fn translate(
                         "a uniform, which a shader cannot assign to: the course app sets it",
                     )?;
                     let Some(entry) = term
-                        .entry(&d.name)
+                        .entry_in(file, &d.name)
                         .filter(|e| e.storage == Storage::Uniform)
                     else {
                         if d.ty.starts_with("sampler") {
@@ -348,7 +354,7 @@ pub fn translate(
                         "an input, which a shader cannot assign to: copy it into a local variable",
                     )?;
                     let entry = term
-                        .entry(&d.name)
+                        .entry_in(file, &d.name)
                         .filter(|e| e.storage == Storage::Varying);
                     match entry {
                         Some(e) if entry_type(e.ty).0 != d.ty => {
@@ -363,7 +369,7 @@ pub fn translate(
                         }
                         None if used => {
                             return Err(d.error(format!(
-                                "fragment input `{}` is read, but {vertex} does not write it (the course's writes {}): WebGL2 refuses to link the two, as GLSL ES links a varying by its name",
+                                "fragment input `{}` is read, but {vertex} does not write it (the course's names are {}): WebGL2 refuses to link the two, as GLSL ES links a varying by its name",
                                 d.name,
                                 names(Storage::Varying)
                             )))
@@ -426,7 +432,7 @@ pub fn translate(
     if kernel {
         // The surface texture's lookups: `texture(NAME,` becomes `artrender_surface(`, which
         // the instrumentation then wraps as any lookup.
-        if let Some(name) = term.name_of(Role::SurfaceTexture) {
+        if let Some(name) = term.name_in(file, Role::SurfaceTexture) {
             let toks = tokens(&blanked, 0, blanked.len());
             for k in 0..toks.len().saturating_sub(3) {
                 let w = &toks[k..k + 4];

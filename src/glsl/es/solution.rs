@@ -1,0 +1,47 @@
+//! artrender's own solutions of the WebGL2 course's fragment shaders, one template for each
+//! (`shaders/glsl_es/`), made each term's file by the term's table.
+
+use crate::glsl::terms::{Role, Term, TERMS};
+use crate::glsl::translate::lex::{strip_comments, tokens};
+
+/// artrender's own solution of the term's fragment shader `file` (`phong.frag`,
+/// `myphong.frag` or `toon.frag`): the template of `shaders/glsl_es/` in the term's names, with
+/// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
+pub fn solution(term: &Term, file: &str) -> Option<String> {
+    let template = match file {
+        "phong.frag" | "myphong.frag" => include_str!("../../../shaders/glsl_es/phong.frag"),
+        "toon.frag" => include_str!("../../../shaders/glsl_es/toon.frag"),
+        _ => return None,
+    };
+    const MARK: &str = " // artrender:texture";
+    let textured = term.name_in(file, Role::SurfaceTexture).is_some();
+    let text: String = template
+        .split_inclusive('\n')
+        .filter_map(|line| match line.trim_end().strip_suffix(MARK) {
+            Some(kept) if textured => Some(format!("{kept}\n")),
+            Some(_) => None,
+            None => Some(line.to_string()),
+        })
+        .collect();
+    let text = text.replace(
+        "const int MAX_LIGHTS = 16;",
+        &format!("const int MAX_LIGHTS = {};", term.max_lights),
+    );
+    // Each name of the template (Spring 2022's and Fall 2022's) as the term's file calls it.
+    let code = strip_comments(&text);
+    let mut out = String::with_capacity(text.len());
+    let mut last = 0;
+    for t in tokens(&code, 0, code.len()) {
+        let role = TERMS
+            .iter()
+            .find_map(|other| other.entry_in("", t.text))
+            .map(|e| e.role);
+        if let Some(name) = role.and_then(|r| term.name_in(file, r)) {
+            out.push_str(&text[last..t.at]);
+            out.push_str(name);
+            last = t.at + t.text.len();
+        }
+    }
+    out.push_str(&text[last..]);
+    Some(out)
+}
