@@ -16,6 +16,7 @@ pub mod report;
 pub mod stages;
 pub mod summary;
 pub mod verify;
+pub mod verify_webgl;
 pub mod viewer;
 
 pub use artrender_reference as reference;

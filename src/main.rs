@@ -71,8 +71,17 @@ enum ShadersCommand {
         #[arg(long)]
         glsl: bool,
         /// With `--glsl`: the naming to write them in (course, course-2018).
-        #[arg(long, requires = "glsl", default_value = "course")]
+        #[arg(
+            long,
+            requires = "glsl",
+            default_value = "course",
+            conflicts_with = "course"
+        )]
         dialect: String,
+        /// With `--glsl`: a WebGL2 term's (spring-2022, fall-2022, ...) Phong and toon fragment
+        /// shaders, in the term's names, instead of the C++ course's six files.
+        #[arg(long, value_name = "TERM", requires = "glsl")]
+        course: Option<String>,
         /// Overwrite files that differ from what would be written (your edits are lost).
         #[arg(long)]
         force: bool,
@@ -561,7 +570,7 @@ fn default_report_dir() -> PathBuf {
 
 fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     use artrender::harness::properties::VIEW_MODELS;
-    use artrender::verify::{summary_json, verify, VerifyOptions};
+    use artrender::verify::{verify, VerifyOptions};
 
     // Every input is read, and the report folder written, before any GPU work.
     // By default the camera properties run over the small built-in models and whole frames
@@ -582,6 +591,19 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         let m = load(&args.models)?;
         (m.clone(), m)
     };
+    // A WebGL2 term's folder, shown by its files or chosen with --course: its own run.
+    if let Some(given) = &args.shaders.glsl {
+        let course = args
+            .shaders
+            .course
+            .as_deref()
+            .map(artrender::glsl::terms::by_name)
+            .transpose()
+            .map_err(Error::Usage)?;
+        if let Some((dir, term, why)) = artrender::verify_webgl::webgl_term(given, course) {
+            return verify_webgl(args, dir, term, &why, verbose);
+        }
+    }
     let (shaders, shader_origin) = args.shaders.load_for(true)?;
     let seed = args.seed.unwrap_or_else(|| {
         std::time::SystemTime::now()
@@ -622,8 +644,19 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
         }
         other => other?,
     };
+    print_summary(args, &summary, &report)
+}
+
+/// Prints a `verify` run's summary: the table or `--json`, the diagnosis, the outcome; a file
+/// that did not compile is then the error. Whether the run passed.
+fn print_summary(
+    args: &VerifyArgs,
+    summary: &artrender::verify::Summary,
+    report: &std::path::Path,
+) -> Result<bool> {
+    use artrender::verify::summary_json;
     if args.json {
-        println!("{}", summary_json(&summary));
+        println!("{}", summary_json(summary));
     } else {
         println!(
             "{:<16} {:>12} {:<20} {:>10} {:>9} {:>8}",
@@ -677,8 +710,77 @@ fn verify(args: &VerifyArgs, verbose: bool) -> Result<bool> {
     Ok(summary.passed)
 }
 
-fn export_shaders(dir: &std::path::Path, glsl: bool, dialect: &str, force: bool) -> Result<()> {
-    let files: Vec<(&str, String)> = if glsl {
+/// `verify --glsl` of a WebGL2 term's folder (`dir`, the term chosen for `why`).
+fn verify_webgl(
+    args: &VerifyArgs,
+    dir: std::path::PathBuf,
+    term: &'static artrender::glsl::terms::Term,
+    why: &str,
+    verbose: bool,
+) -> Result<bool> {
+    use artrender::verify_webgl::{verify_webgl, WebglOptions};
+    let seed = args.seed.unwrap_or_else(|| {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos() as u64)
+            & MAX_SEED
+    });
+    let report = args.report.clone().unwrap_or_else(default_report_dir);
+    artrender::report::write_report(
+        &report,
+        &artrender::verify::Summary::empty(seed, args.cases),
+    )?;
+    let mut gpu = open_gpu(&args.gpu, verbose)?;
+    gpu.set_readback_timeout(std::time::Duration::from_secs(args.timeout));
+    eprintln!("verifying on {} with seed {seed}", gpu.describe());
+    eprintln!("course: {} ({}): {why}", term.title, term.name);
+    eprintln!("shader files: {}", dir.display());
+    eprintln!("report: {}", report.join("index.html").display());
+    let opts = WebglOptions {
+        dir,
+        term,
+        cases: args.cases,
+        seed,
+        progress: !args.json,
+    };
+    let summary = verify_webgl(&gpu, &opts)?;
+    artrender::report::write_report(&report, &summary)?;
+    for w in &summary.warnings {
+        eprintln!("{w}");
+    }
+    print_summary(args, &summary, &report)
+}
+
+fn export_shaders(
+    dir: &std::path::Path,
+    glsl: bool,
+    (dialect, course): (&str, Option<&str>),
+    force: bool,
+) -> Result<()> {
+    let term = course
+        .map(artrender::glsl::terms::by_name)
+        .transpose()
+        .map_err(Error::Usage)?;
+    let files: Vec<(&str, String)> = if let Some(term) = term {
+        let files: Vec<(&str, String)> = term
+            .writes
+            .iter()
+            .filter_map(|f| artrender::glsl::es::solution(term, f).map(|s| (*f, s)))
+            .collect();
+        if files.is_empty() {
+            return Err(Error::Usage(format!(
+                "artrender has no solution of the {} files: --course takes a WebGL2 term ({})",
+                term.title,
+                artrender::glsl::terms::TERMS
+                    .iter()
+                    .filter(|t| t.era == artrender::glsl::terms::Era::WebGl2)
+                    .map(|t| t.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        files
+    } else if glsl {
         let solution = GlslSources::solution_in(Dialect::by_name(dialect).map_err(Error::Usage)?);
         artrender::glsl::GlslFile::ALL
             .iter()
@@ -726,8 +828,9 @@ fn main() -> ExitCode {
             dir,
             glsl,
             dialect,
+            course,
             force,
-        }) => export_shaders(dir, *glsl, dialect, *force).map(|()| true),
+        }) => export_shaders(dir, *glsl, (dialect, course.as_deref()), *force).map(|()| true),
         Command::View(args) => artrender::viewer::run(args, cli.verbose),
         Command::Grade(args) => artrender::grade::run(args),
     };

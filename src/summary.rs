@@ -179,7 +179,7 @@ pub fn counted(n: u64, unit: &str) -> String {
 }
 
 /// `a`, `a and b`, `a, b and c`.
-fn in_words(items: &[String]) -> String {
+pub fn in_words(items: &[String]) -> String {
     match items {
         [] => String::new(),
         [one] => one.clone(),

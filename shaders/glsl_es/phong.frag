@@ -1,9 +1,11 @@
 #version 300 es
 
-// artrender's solution of the WebGL2 course's Phong fragment shader, in Spring 2022's names:
-// per-pixel illumination in world space, summed over the lights, the specular term by the
-// reflection vector. A template: each term's file is this with the term's names and
-// MAX_LIGHTS, and without the lines marked `artrender:texture` where the term has no texture.
+// artrender's solution of the WebGL2 course's Phong fragment shader: per-pixel
+// illumination in world space, summed over the lights, the specular term by the
+// reflection vector.
+//! A template, in Spring 2022's and Fall 2022's names: each term's file is this with the
+//! term's names and MAX_LIGHTS, without the lines marked `artrender:texture` where the
+//! term has no texture, and without these lines.
 
 precision mediump float;
 

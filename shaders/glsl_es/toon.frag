@@ -1,9 +1,10 @@
 #version 300 es
 
-// artrender's solution of the WebGL2 course's toon.frag, in Spring 2022's names: Phong's
-// lighting with the diffuse and specular intensities looked up in the ramps, per light. A
-// template: each term's file is this with the term's names and MAX_LIGHTS, and without the
-// lines marked `artrender:texture` where the term has no texture.
+// artrender's solution of the WebGL2 course's toon.frag: Phong's lighting with the
+// diffuse and specular intensities looked up in the ramps, per light.
+//! A template, in Spring 2022's and Fall 2022's names: each term's file is this with the
+//! term's names and MAX_LIGHTS, without the lines marked `artrender:texture` where the
+//! term has no texture, and without these lines.
 
 precision mediump float;
 

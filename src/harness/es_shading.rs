@@ -253,7 +253,8 @@ pub struct EsVerdict {
     pub checked: usize,
     /// The specular model every case holds to: `None` where the file fails.
     pub model: Option<SpecularModel>,
-    /// Of the model the file comes closest to, the first failing case in words.
+    /// Of the model the file comes closest to, the first failing case with the fewest lights,
+    /// in words.
     pub failure: Option<String>,
     /// How many cases fail under that model.
     pub failing: usize,
@@ -285,21 +286,95 @@ pub fn model_words(model: SpecularModel) -> &'static str {
     }
 }
 
+/// The cases judged so far under each specular model: how many fail, and the first failure in
+/// words. Tallies of parts of a run add up ([`Tally::add`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tally {
+    /// Cases judged.
+    pub checked: usize,
+    /// Failing cases under the reflection vector's and the half vector's bounds.
+    pub failing: [usize; 2],
+    /// The first failure under each.
+    pub first: [Option<String>; 2],
+}
+
+/// The two specular models, in [`Tally`]'s order.
+const MODELS: [SpecularModel; 2] = [SpecularModel::Reflection, SpecularModel::HalfVector];
+
+impl Tally {
+    /// The tally of `other` added to this one's.
+    pub fn add(&mut self, other: Tally) {
+        self.checked += other.checked;
+        for m in 0..2 {
+            self.failing[m] += other.failing[m];
+            if self.first[m].is_none() {
+                self.first[m] = other.first[m].clone();
+            }
+        }
+    }
+
+    /// Whether both models failed, so that a quick pass's counts are partial.
+    pub fn needs_full(&self) -> bool {
+        self.failing.iter().all(|&f| f > 0)
+    }
+
+    /// The verdict: the model every case holds to, else the one the file comes closest to
+    /// and its first failure.
+    pub fn verdict(&self, file: &str) -> EsVerdict {
+        let passing = (0..2).find(|&m| self.failing[m] == 0);
+        let closest = passing.unwrap_or(if self.failing[0] <= self.failing[1] {
+            0
+        } else {
+            1
+        });
+        EsVerdict {
+            file: file.to_string(),
+            checked: self.checked,
+            model: passing.map(|m| MODELS[m]),
+            failure: self.first[closest].clone().filter(|_| passing.is_none()),
+            failing: if passing.is_some() {
+                0
+            } else {
+                self.failing[closest]
+            },
+        }
+    }
+}
+
+/// A failing case: its index, the run (of [`Undefined::ALL`]) and channel that fail, and the
+/// value.
+#[derive(Clone, Copy)]
+struct Failed {
+    case: usize,
+    undefined: usize,
+    channel: usize,
+    got: f32,
+}
+
 /// Judges `colours` (per value of [`Undefined`], per case) against the bounds of both
-/// specular models.
+/// specular models. Without `full`, a model is judged no further once a case has failed it:
+/// a correct file pays for one model's bounds. Where both models fail, only a `full` pass
+/// counts the failures of each ([`Tally::needs_full`]).
 pub fn judge(
-    file: &str,
     cases: &[LightsCase],
     colours: &[Vec<[f32; 4]>],
     shading: Shading,
     ramps: (&Ramp, &Ramp),
     bits: u32,
-) -> EsVerdict {
-    let models = [SpecularModel::Reflection, SpecularModel::HalfVector];
-    let mut failing = [0usize; 2];
-    let mut first: [Option<String>; 2] = [None, None];
+    full: bool,
+) -> Tally {
+    let alive_only = !full;
+    let mut tally = Tally {
+        checked: cases.len(),
+        ..Tally::default()
+    };
+    // The failure shown is the one with the fewest lights: the simplest to read.
+    let mut simplest: [Option<Failed>; 2] = [None, None];
     for (i, case) in cases.iter().enumerate() {
-        for (m, model) in models.iter().enumerate() {
+        for (m, model) in MODELS.iter().enumerate() {
+            if alive_only && tally.failing[m] > 0 {
+                continue;
+            }
             let b = bounds(case, *model, shading, ramps, bits);
             let wrong = colours.iter().enumerate().find_map(|(u, c)| {
                 let k = (0..4).find(|&k| !holds(b[k], c[i][k]))?;
@@ -308,34 +383,49 @@ pub fn judge(
             let Some((u, k, got)) = wrong else {
                 continue;
             };
-            failing[m] += 1;
-            if first[m].is_none() {
-                let undefined = Undefined::ALL[u.min(Undefined::ALL.len() - 1)];
-                first[m] = Some(format!(
-                    "the {} channel is {got}, and the reference allows {} to {} (specular by {}); with what GLSL leaves undefined {}; at {}",
-                    ["red", "green", "blue", "alpha"][k],
-                    b[k].lo,
-                    b[k].hi,
-                    model_words(*model),
-                    undefined.words(),
-                    case.describe()
-                ));
+            tally.failing[m] += 1;
+            if simplest[m].is_none_or(|f| case.count < cases[f.case].count) {
+                simplest[m] = Some(Failed {
+                    case: i,
+                    undefined: u,
+                    channel: k,
+                    got,
+                });
             }
         }
     }
-    let passing = (0..2).find(|&m| failing[m] == 0);
-    let closest = passing.unwrap_or(if failing[0] <= failing[1] { 0 } else { 1 });
-    EsVerdict {
-        file: file.to_string(),
-        checked: cases.len(),
-        model: passing.map(|m| models[m]),
-        failure: first[closest].take().filter(|_| passing.is_none()),
-        failing: if passing.is_some() {
-            0
-        } else {
-            failing[closest]
-        },
+    for (m, found) in simplest.iter().enumerate() {
+        let Some(Failed {
+            case: i,
+            undefined: u,
+            channel: k,
+            got,
+        }) = *found
+        else {
+            continue;
+        };
+        let case = &cases[i];
+        let b = bounds(case, MODELS[m], shading, ramps, bits);
+        // Only where the run with a number for GLSL's undefined results fails and the NaN
+        // run does not, the colour depends on what GLSL leaves undefined.
+        let undefined = match Undefined::ALL.get(u) {
+            Some(Undefined::Half) => format!(
+                " only where what GLSL leaves undefined ({}) is {}",
+                crate::glsl::translate::UNDEFINED_RESULTS,
+                Undefined::Half.words()
+            ),
+            _ => String::new(),
+        };
+        tally.first[m] = Some(format!(
+            "the {} channel is {got:.6}{undefined}, and the reference allows {:.6} to {:.6} (specular by {}); at {}",
+            ["red", "green", "blue", "alpha"][k],
+            b[k].lo,
+            b[k].hi,
+            model_words(MODELS[m]),
+            case.describe_with(false)
+        ));
     }
+    tally
 }
 
 /// Compiles the term's fragment shader `file` (`source`, read from `origin`) and judges `n`
@@ -365,5 +455,11 @@ pub fn check_file(
     }
     let colours = kernel.run(&cases, ramps)?;
     let bits = crate::harness::sub_texel_bits(&gpu.info);
-    Ok(judge(file, &cases, &colours, shading, ramps, bits))
+    let quick = judge(&cases, &colours, shading, ramps, bits, false);
+    let tally = if quick.needs_full() {
+        judge(&cases, &colours, shading, ramps, bits, true)
+    } else {
+        quick
+    };
+    Ok(tally.verdict(file))
 }

@@ -121,6 +121,12 @@ impl LightsCase {
 
     /// The case in words, for a failure.
     pub fn describe(&self) -> String {
+        self.describe_with(true)
+    }
+
+    /// The case in words; `model` says whether to name the specular model (an input of
+    /// `k_lights`, not of a student's file, which chooses its own).
+    pub fn describe_with(&self, model: bool) -> String {
         let v = |a: [f32; 3]| format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2]);
         let lights: Vec<String> = self.lights[..self.count]
             .iter()
@@ -139,17 +145,18 @@ impl LightsCase {
             })
             .collect();
         format!(
-            "{} lights: {}; ka {}, kd {}, ks {}, shininess {:.3}; eye at {}; {}; the fragment at {}, normal {}, colour ({:.4}, {:.4}, {:.4}, {:.4}); {}",
-            self.count,
+            "{}: {}; ka {}, kd {}, ks {}, shininess {:.3}; eye at {}; {}the fragment at {}, normal {}, colour ({:.4}, {:.4}, {:.4}, {:.4}); {}",
+            if self.count == 1 { "1 light".to_string() } else { format!("{} lights", self.count) },
             lights.join("; "),
             v(self.material.ambient),
             v(self.material.diffuse),
             v(self.material.specular),
             self.material.shininess,
             v(self.eye_position),
-            match self.specular_model {
-                SpecularModel::Reflection => "specular by the reflection vector",
-                SpecularModel::HalfVector => "specular by the half vector",
+            match (model, self.specular_model) {
+                (false, _) => "",
+                (true, SpecularModel::Reflection) => "specular by the reflection vector; ",
+                (true, SpecularModel::HalfVector) => "specular by the half vector; ",
             },
             v(self.fragment.position),
             v(self.fragment.normal),

@@ -17,6 +17,7 @@ pub fn solution(term: &Term, file: &str) -> Option<String> {
     let textured = term.name_in(file, Role::SurfaceTexture).is_some();
     let text: String = template
         .split_inclusive('\n')
+        .filter(|line| !line.starts_with("//!"))
         .filter_map(|line| match line.trim_end().strip_suffix(MARK) {
             Some(kept) if textured => Some(format!("{kept}\n")),
             Some(_) => None,

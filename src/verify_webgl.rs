@@ -1,0 +1,273 @@
+//! `verify --glsl` of a WebGL2 term's folder: each Phong and toon fragment shader the term's
+//! students write, run as a shading kernel on random cases over several lights
+//! ([`crate::harness::es_shading`]), judged against the reference, into the same
+//! [`Summary`] the C++ course's run makes (the terminal table, `--json` and the report).
+//! The term's other files are named as not checked.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::glsl::terms::Term;
+use crate::gpu::Gpu;
+use crate::harness::diagnose::{diagnostic_ramps, FileDiagnosis};
+use crate::harness::es_shading::{judge, model_words, EsKernel, EsVerdict, Shading, Tally, WIDTH};
+use crate::harness::lights::{random_cases, LightsCase};
+use crate::reference::ramp::Ramp;
+use crate::summary::{in_words, CheckSummary, StoppedFile, Summary};
+
+/// Shading cases per unit of `--cases`: the default 100 runs 2,000,000 cases, shared among the
+/// files checked.
+pub const CASES_PER_UNIT: usize = 20_000;
+
+/// What to verify.
+#[derive(Clone, Debug)]
+pub struct WebglOptions {
+    /// The folder of the term's files.
+    pub dir: PathBuf,
+    /// The term.
+    pub term: &'static Term,
+    /// `--cases`.
+    pub cases: u32,
+    /// The seed.
+    pub seed: u64,
+    /// Whether to print progress on stderr.
+    pub progress: bool,
+}
+
+/// The cases of one of `files` files' check: `--cases` × [`CASES_PER_UNIT`] shared among
+/// the files, drawn in two halves on two cores; every case's texture off where the term has
+/// no texture.
+fn cases_for(opts: &WebglOptions, file_index: u64, files: usize) -> Vec<LightsCase> {
+    use crate::glsl::terms::Role;
+    let n = (opts.cases as usize * CASES_PER_UNIT).div_ceil(files.max(1));
+    let textured = opts.term.name_of(Role::SurfaceTexture).is_some();
+    let seed = opts.seed ^ (file_index << 40);
+    let halves = [n.div_ceil(2), n / 2];
+    let mut cases: Vec<LightsCase> = std::thread::scope(|scope| {
+        let jobs: Vec<_> = halves
+            .iter()
+            .enumerate()
+            .map(|(k, &m)| scope.spawn(move || random_cases(seed ^ ((k as u64) << 32), m)))
+            .collect();
+        jobs.into_iter()
+            .flat_map(|j| j.join().expect("a case-drawing thread"))
+            .collect()
+    });
+    if !textured {
+        for c in &mut cases {
+            c.texture = None;
+        }
+    }
+    cases
+}
+
+/// The ramps a toon shader is judged with: the diagnosis's (smooth, strictly increasing, each
+/// its own) and the course's toon ramps.
+fn ramp_pairs() -> Result<Vec<(Ramp, Ramp)>> {
+    use crate::assets::ramps::{resolve_ramp, RampRole};
+    Ok(vec![
+        diagnostic_ramps(),
+        (
+            resolve_ramp(RampRole::Diffuse, "toon")?,
+            resolve_ramp(RampRole::Specular, "toon")?,
+        ),
+    ])
+}
+
+/// Runs and judges one compiled file on `cases`, split between the ramp pairs, judged on both
+/// cores.
+fn run_file(
+    gpu: &Gpu,
+    kernel: &EsKernel,
+    file: &str,
+    shading: Shading,
+    cases: &[LightsCase],
+    ramps: &[(Ramp, Ramp)],
+) -> Result<EsVerdict> {
+    let bits = crate::harness::sub_texel_bits(&gpu.info);
+    let per_pair = cases.len().div_ceil(ramps.len()).max(1);
+    let mut runs = Vec::new();
+    for (part, (d, s)) in cases.chunks(per_pair).zip(ramps) {
+        runs.push((part, (d, s), kernel.run(part, (d, s))?));
+    }
+    // The reference's bounds are the cost: each half of every part on its own core.
+    let pass = |full: bool| -> Tally {
+        let mut tally = Tally::default();
+        for (part, ramps, colours) in &runs {
+            let half = part.len().div_ceil(2).max(1);
+            std::thread::scope(|scope| {
+                let jobs: Vec<_> = part
+                    .chunks(half)
+                    .enumerate()
+                    .map(|(k, chunk)| {
+                        let colours: Vec<Vec<[f32; 4]>> = colours
+                            .iter()
+                            .map(|c| c[k * half..k * half + chunk.len()].to_vec())
+                            .collect();
+                        let ramps = *ramps;
+                        scope.spawn(move || judge(chunk, &colours, shading, ramps, bits, full))
+                    })
+                    .collect();
+                for job in jobs {
+                    tally.add(job.join().expect("a judging thread"));
+                }
+            });
+        }
+        tally
+    };
+    let quick = pass(false);
+    let tally = if quick.needs_full() {
+        pass(true)
+    } else {
+        quick
+    };
+    Ok(tally.verdict(file))
+}
+
+/// Verifies the term's files in `opts.dir` on `gpu`.
+pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
+    let term = opts.term;
+    let mut summary = Summary::empty(opts.seed, opts.cases);
+    summary.adapter = serde_json::json!({
+        "name": gpu.info.name,
+        "backend": format!("{:?}", gpu.info.backend),
+        "driver": gpu.info.driver,
+        "driver_info": gpu.info.driver_info,
+    });
+    summary.shaders = format!("GLSL ES {} ({})", opts.dir.display(), term.title);
+    let checked_files: Vec<&str> = term
+        .writes
+        .iter()
+        .copied()
+        .filter(|f| Shading::of_file(f).is_some())
+        .collect();
+    summary.not_run = checked_files.iter().map(|f| f.to_string()).collect();
+    let ramps = ramp_pairs()?;
+    for (index, file) in checked_files.iter().enumerate() {
+        let path = opts.dir.join(file);
+        let shading = Shading::of_file(file).expect("a shading file");
+        let origin = path.display().to_string();
+        let started = Instant::now();
+        let source = match std::fs::read_to_string(&path) {
+            Ok(s) => s,
+            Err(e) => {
+                summary.stopped.push(StoppedFile {
+                    file: file.to_string(),
+                    error: format!("{origin}: cannot be read: {e}"),
+                    checks: vec![file.to_string()],
+                });
+                continue;
+            }
+        };
+        summary.shader_files.yours.push(origin.clone());
+        let compiled = crate::glsl::es::compile_kernels(term, file, &origin, &source, WIDTH)
+            .and_then(|k| Ok((EsKernel::new(gpu, &k)?, k.warnings)));
+        let (kernel, warnings) = match compiled {
+            Ok(k) => k,
+            Err(e) => {
+                summary.stopped.push(StoppedFile {
+                    file: file.to_string(),
+                    error: e.to_string(),
+                    checks: vec![file.to_string()],
+                });
+                continue;
+            }
+        };
+        summary
+            .warnings
+            .extend(warnings.iter().map(|w| w.to_string()));
+        let cases = cases_for(opts, index as u64, checked_files.len());
+        if opts.progress {
+            eprintln!("{file}: {} cases", cases.len());
+        }
+        let ramps_used = if shading == Shading::Toon {
+            &ramps[..]
+        } else {
+            &ramps[..1]
+        };
+        let verdict = run_file(gpu, &kernel, file, shading, &cases, ramps_used)?;
+        summary.not_run.retain(|n| n != file);
+        summary.checks.push(CheckSummary {
+            name: file.to_string(),
+            unit: "cases".into(),
+            checked: verdict.checked as u64,
+            failures: u64::from(verdict.failing > 0),
+            ambiguous: 0,
+            message: verdict.failure.as_ref().map(|f| {
+                format!(
+                    "{} of {} cases fail; of those with the fewest lights, the first: {f}",
+                    verdict.failing, verdict.checked
+                )
+            }),
+            record: None,
+            failure: None,
+            seconds: started.elapsed().as_secs_f64(),
+        });
+        summary.diagnosis.push(diagnosis(file, &verdict));
+    }
+    summary.complete = true;
+    summary.settle();
+    let others: Vec<String> = term
+        .writes
+        .iter()
+        .filter(|f| Shading::of_file(f).is_none())
+        .map(|f| f.to_string())
+        .collect();
+    if !others.is_empty() {
+        summary.unverified.push(format!(
+            "{} not checked: artrender checks the Phong and toon fragment shaders of this term",
+            in_words(&others)
+        ));
+        summary.passed = false;
+    }
+    Ok(summary)
+}
+
+/// The diagnosis line of one file: which specular model it computes, or where it fails.
+fn diagnosis(file: &str, v: &EsVerdict) -> FileDiagnosis {
+    let sentence = match v.model {
+        Some(m) => format!(
+            "{file} is right: every case within the reference's bounds, with the specular term by {} (the course accepts it and the {})",
+            model_words(m),
+            match m {
+                crate::reference::lights::SpecularModel::Reflection => "half vector",
+                crate::reference::lights::SpecularModel::HalfVector => "reflection vector",
+            }
+        ),
+        None => format!(
+            "{file} is wrong: {} of {} cases are outside the reference's bounds by either specular model",
+            v.failing, v.checked
+        ),
+    };
+    FileDiagnosis {
+        file: file.to_string(),
+        verdict: if v.model.is_some() { "pass" } else { "fail" },
+        slips: Vec::new(),
+        alternatives: Vec::new(),
+        sentence,
+        terms: Vec::new(),
+        pictures: None,
+    }
+}
+
+/// Whether `dir` needs the WebGL2 run: `course` names a WebGL2 term, or the folder's files show
+/// one. The folder of the files, the term and why it was chosen.
+pub fn webgl_term(
+    dir: &Path,
+    course: Option<&'static Term>,
+) -> Option<(PathBuf, &'static Term, String)> {
+    use crate::glsl::terms::Era;
+    match course {
+        Some(t) if t.era == Era::WebGl2 => {
+            let found = crate::glsl::terms::find_webgl(dir).map(|(d, _, _)| d);
+            Some((
+                found.unwrap_or_else(|| dir.to_path_buf()),
+                t,
+                "chosen with --course".into(),
+            ))
+        }
+        Some(_) => None,
+        None => crate::glsl::terms::find_webgl(dir),
+    }
+}
