@@ -748,7 +748,16 @@ fn verify_webgl(
     for w in &summary.warnings {
         eprintln!("{w}");
     }
-    print_summary(args, &summary, &report)
+    let passed = print_summary(args, &summary, &report)?;
+    // Every check passed, but some of the term's files are not checked: not verified, which
+    // is not a mismatch (exit 1) either.
+    if !passed && !summary.any_check_failed() {
+        return Err(Error::Usage(format!(
+            "not verified: {}",
+            summary.unverified.join("; ")
+        )));
+    }
+    Ok(passed)
 }
 
 fn export_shaders(

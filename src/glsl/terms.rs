@@ -1170,11 +1170,11 @@ pub fn of_dialect(dialect: &Dialect) -> &'static Term {
         .unwrap_or(&TERMS[1])
 }
 
-/// The sentence for a WebGL2 term's folder, which `verify --glsl` does not check yet: what it
-/// is, why, and what is checked.
+/// The sentence for a WebGL2 term's folder where a command takes only the C++ course's six
+/// files (`render`, `stages`, `grade`): what it is, why, and what is checked.
 pub fn not_verified(term: &Term, why: &str) -> String {
     format!(
-        "the {} course's files ({}; students write {}), as {why}; artrender checks only the C++ course's six files (2017 to 2021), so these are not verified",
+        "the {} course's files ({}; students write {}), as {why}; this takes only the C++ course's six files (2017 to 2021): `verify --glsl` checks this term's Phong and toon fragment shaders",
         term.title,
         term.version,
         term.writes.join(", ")

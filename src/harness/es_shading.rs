@@ -30,6 +30,9 @@ use crate::reference::slips::holds;
 /// The width of the case grid: case i is pixel (i mod WIDTH, i / WIDTH).
 pub const WIDTH: u32 = 256;
 
+/// What a lookup of the surface texture gives in a case with the texture off.
+const UNSET_TEXTURE: [f32; 4] = [0.5, 0.25, 0.75, 0.6];
+
 /// The target's format: the colour's f32 bit patterns.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
@@ -170,7 +173,14 @@ impl EsKernel {
         let rows = (cases.len() as u32).div_ceil(WIDTH).max(1);
         let mut words: Vec<u32> = Vec::with_capacity((rows * WIDTH * CASE_VEC4S * 4) as usize);
         for k in 0..(rows * WIDTH) as usize {
-            words.extend(cases.get(k).unwrap_or(&cases[0]).words());
+            let case = cases.get(k).unwrap_or(&cases[0]);
+            let mut w = case.words();
+            // With the texture off, a lookup of it gives whatever the texture unit holds (the
+            // app's unit 0 is the diffuse ramp): a colour a file must not let through.
+            if case.texture.is_none() {
+                w[160..164].copy_from_slice(&UNSET_TEXTURE.map(f32::to_bits));
+            }
+            words.extend(w);
         }
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("es kernel cases"),

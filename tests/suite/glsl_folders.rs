@@ -163,18 +163,27 @@ fn es_shader(dir: &Path, file: &str, declarations: &str) {
 }
 
 /// A folder of the WebGL2 course is told by its files and declarations, in one line that names
-/// the term, why, and that it is not verified (exit 2), also inside a student's repository,
-/// whose packages are not read; `--course` chooses a term and takes an unknown one as a usage
-/// error; a C++ folder's term is named, with why, before the checks.
+/// the term and why, also inside a student's repository, whose packages are not read; its Phong
+/// and toon fragment shaders are verified, and the files not checked named (exit 2: not
+/// verified); `--course` chooses a term and takes an unknown one as a usage error; a C++
+/// folder's term is named, with why, before the checks.
 #[test]
 fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     let root = temp_dir("folders-webgl2");
     let repo = root.join("student-repo");
     let shaders = repo.join("src").join("shaders");
-    es_shader(
-        &shaders,
-        "toon.frag",
-        "const int MAX_LIGHTS = 16;\nuniform vec3 lightPositions[MAX_LIGHTS];\nout vec4 fragColor;",
+    let out = artrender(&[
+        "shaders",
+        "export",
+        shaders.to_str().unwrap(),
+        "--glsl",
+        "--course",
+        "spring-2022",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
     es_shader(
         &shaders,
@@ -185,14 +194,38 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     let package = repo.join("node_modules").join("a-package");
     es_shader(&package, "myphong.frag", "uniform vec3 eyePositionWorld;");
     es_shader(&package, "myphong.vert", "in vec3 positionModel;");
-    let line = one_line(&refused(&repo)).to_string();
-    assert_eq!(
-        line,
-        format!(
-            "artrender: {}: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there, outline.vert declares `leftNormal`, no normal.frag; artrender checks only the C++ course's six files (2017 to 2021), so these are not verified",
-            shaders.display()
+    let report = temp_dir("folders-webgl2-report");
+    let verify = |dir: &Path, extra: &[&str]| {
+        let mut args = vec!["verify", "--cases", "1", "--glsl", dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--report", report.to_str().unwrap()]);
+        let out = artrender(&args);
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
         )
+    };
+    let (code, stdout, stderr) = verify(&repo, &[]);
+    assert_eq!(code, Some(2), "{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(
+        lines[1],
+        "course: Spring 2022 (WebGL2) (spring-2022): toon.frag is there, outline.vert declares `leftNormal`, no normal.frag",
+        "{stderr}"
     );
+    assert_eq!(lines[2], format!("shader files: {}", shaders.display()));
+    assert_eq!(
+        lines.last().copied(),
+        Some("artrender: not verified: outline.vert not checked: artrender checks the Phong and toon fragment shaders of this term"),
+        "{stderr}"
+    );
+    for file in ["phong.frag", "toon.frag"] {
+        assert!(
+            stdout.contains(&format!("pass: {file} is right")),
+            "{stdout}"
+        );
+    }
     // Spring 2023: normal mapping, eight lights.
     let later = root.join("spring-2023");
     es_shader(
@@ -201,7 +234,13 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         "const int MAX_LIGHTS = 8;\nout vec4 fragColor;",
     );
     es_shader(&later, "normal.frag", "uniform int useNormalMap;");
-    assert!(one_line(&refused(&later)).contains("the Spring 2023 (WebGL2) course's files"));
+    // Its toon.frag writes no colour: it fails (exit 1).
+    let (code, _, stderr) = verify(&later, &[]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("course: Spring 2023 (WebGL2) (spring-2023): "),
+        "{stderr}"
+    );
 
     // A C++ folder: the term and why, then the checks; --course chooses one.
     let cpp = root.join("cpp");
@@ -226,10 +265,14 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
             cpp.join("phong.vert").display()
         )
     );
+    // A C++ folder read as a WebGL2 term's: its files are not GLSL ES 3.00.
     let (code, stderr) = run(&["--course", "spring-2022"]);
     assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("chosen with --course"), "{stderr}");
     assert!(
-        one_line(&stderr).contains("chosen with --course"),
+        stderr.contains(
+            "#version 330: WebGL2 compiles #version 300 es (#version 330 is the C++ course's)"
+        ),
         "{stderr}"
     );
     let (code, stderr) = run(&["--course", "autumn-1999"]);

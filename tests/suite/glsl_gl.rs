@@ -31,8 +31,17 @@ use glsl_fixtures::FIXTURES;
 /// system, whose contexts draw only into framebuffer objects.
 const PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
 
-/// A current GL 3.3 core context on this thread.
-struct Gl {
+/// The API of a context.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Api {
+    /// Desktop GL 3.3 core, as the C++ course's app makes.
+    Core33,
+    /// OpenGL ES 3.0, whose shaders are GLSL ES 3.00 as WebGL2's.
+    Es30,
+}
+
+/// A current GL context on this thread.
+pub(crate) struct Gl {
     gl: glow::Context,
     egl: egl::DynamicInstance<egl::EGL1_5>,
     display: egl::Display,
@@ -41,6 +50,11 @@ struct Gl {
 
 impl Gl {
     fn new() -> Gl {
+        Gl::with(Api::Core33)
+    }
+
+    /// A context of `api`.
+    pub(crate) fn with(api: Api) -> Gl {
         // SAFETY: libEGL is the system's EGL, which implements the EGL 1.5 API it reports.
         let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }
             .expect("libEGL.so.1 (install libegl-mesa0)");
@@ -54,38 +68,46 @@ impl Gl {
         }
         .expect("an EGL surfaceless display (Mesa's EGL)");
         egl.initialize(display).expect("EGL initialises");
-        egl.bind_api(egl::OPENGL_API)
-            .expect("desktop GL through EGL");
+        let (bind, bit) = match api {
+            Api::Core33 => (egl::OPENGL_API, egl::OPENGL_BIT),
+            Api::Es30 => (egl::OPENGL_ES_API, egl::OPENGL_ES3_BIT),
+        };
+        egl.bind_api(bind).expect("the API through EGL");
         let config = egl
             .choose_first_config(
                 display,
                 // EGL's default surface type is a window, which a surfaceless display has not.
                 &[
                     egl::RENDERABLE_TYPE,
-                    egl::OPENGL_BIT,
+                    bit,
                     egl::SURFACE_TYPE,
                     egl::PBUFFER_BIT,
                     egl::NONE,
                 ],
             )
             .expect("EGL configs")
-            .expect("a desktop GL config");
+            .expect("a config of the API");
+        let attributes: &[egl::Int] = match api {
+            Api::Core33 => &[
+                egl::CONTEXT_MAJOR_VERSION,
+                3,
+                egl::CONTEXT_MINOR_VERSION,
+                3,
+                egl::CONTEXT_OPENGL_PROFILE_MASK,
+                egl::CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                egl::NONE,
+            ],
+            Api::Es30 => &[
+                egl::CONTEXT_MAJOR_VERSION,
+                3,
+                egl::CONTEXT_MINOR_VERSION,
+                0,
+                egl::NONE,
+            ],
+        };
         let context = egl
-            .create_context(
-                display,
-                config,
-                None,
-                &[
-                    egl::CONTEXT_MAJOR_VERSION,
-                    3,
-                    egl::CONTEXT_MINOR_VERSION,
-                    3,
-                    egl::CONTEXT_OPENGL_PROFILE_MASK,
-                    egl::CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                    egl::NONE,
-                ],
-            )
-            .expect("a GL 3.3 core context");
+            .create_context(display, config, None, attributes)
+            .expect("a context of the API");
         egl.make_current(display, None, None, Some(context))
             .expect("a current context without a surface (EGL_KHR_surfaceless_context)");
         // SAFETY: the context is current on this thread; the loader returns its functions.
@@ -113,7 +135,12 @@ impl Gl {
     }
 
     /// Compiles and links `vert` and `frag` (`name` for messages); GL's log where it refuses.
-    fn program(&self, name: &str, vert: &str, frag: &str) -> Result<glow::Program, String> {
+    pub(crate) fn program(
+        &self,
+        name: &str,
+        vert: &str,
+        frag: &str,
+    ) -> Result<glow::Program, String> {
         let gl = self.current();
         // SAFETY: plain GL calls on the current context, with objects it created.
         unsafe {

@@ -10,6 +10,8 @@
 mod common;
 #[path = "../glsl_fixtures/mod.rs"]
 mod glsl_fixtures;
+#[path = "../webgl_fixtures/mod.rs"]
+mod webgl_fixtures;
 
 mod bad_input;
 mod cli;
@@ -36,3 +38,4 @@ mod user_input;
 mod verify;
 mod viewer;
 mod webgl;
+mod webgl_compilers;

@@ -4,13 +4,17 @@
 use crate::glsl::terms::{Role, Term, TERMS};
 use crate::glsl::translate::lex::{strip_comments, tokens};
 
-/// artrender's own solution of the term's fragment shader `file` (`phong.frag`,
-/// `myphong.frag` or `toon.frag`): the template of `shaders/glsl_es/` in the term's names, with
+/// artrender's own solution of the term's `file`: a Phong or toon fragment shader
+/// (`phong.frag`, `myphong.frag`, `toon.frag`) or their vertex shader (`phong.vert`,
+/// `myphong.vert`, `toon.vert`): the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
     let template = match file {
         "phong.frag" | "myphong.frag" => include_str!("../../../shaders/glsl_es/phong.frag"),
         "toon.frag" => include_str!("../../../shaders/glsl_es/toon.frag"),
+        "phong.vert" | "myphong.vert" | "toon.vert" => {
+            include_str!("../../../shaders/glsl_es/phong.vert")
+        }
         _ => return None,
     };
     const MARK: &str = " // artrender:texture";

@@ -1,0 +1,181 @@
+//! Fixtures of the WebGL2 course's fragment shaders: artrender's solution of a term's file with
+//! edits, each a way students write correct code, a construct GLSL ES 3.00 refuses, or a slip.
+//! `tests/suite/webgl.rs` holds artrender to each verdict; `tests/suite/webgl_compilers.rs`
+//! holds artrender's accepting or refusing to what Chromium's WebGL2 and Mesa's OpenGL ES 3.0
+//! do with the same text, as the course's build delivers it.
+
+use artrender::glsl::es::solution;
+use artrender::glsl::terms::{by_name, Term};
+use artrender::reference::lights::SpecularModel;
+
+/// What artrender must make of a fixture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Expect {
+    /// Compiles, and every case passes with this specular model.
+    Passes(SpecularModel),
+    /// Compiles, and the check fails.
+    Fails,
+    /// Refused, with a message containing these words (the real compilers refuse it too).
+    Refused(&'static str),
+}
+
+/// One fixture.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fixture {
+    /// Its name, for messages.
+    pub(crate) name: &'static str,
+    /// The term (`spring-2022`).
+    pub(crate) term: &'static str,
+    /// The file (`phong.frag`).
+    pub(crate) file: &'static str,
+    /// Edits of the term's solution: every occurrence of the first text replaced by the second.
+    pub(crate) edits: &'static [(&'static str, &'static str)],
+    /// The verdict.
+    pub(crate) expect: Expect,
+}
+
+impl Fixture {
+    /// The term.
+    pub(crate) fn term(&self) -> &'static Term {
+        by_name(self.term).expect("a term")
+    }
+
+    /// The fixture's text: the solution with its edits (each of which must apply).
+    pub(crate) fn text(&self) -> String {
+        let mut text = solution(self.term(), self.file).expect("a solution");
+        for (from, to) in self.edits {
+            assert!(
+                text.contains(from),
+                "{}: {} has no {from:?}",
+                self.name,
+                self.file
+            );
+            text = text.replace(from, to);
+        }
+        text
+    }
+
+    /// The vertex shader it is linked with: artrender's, in the term's names.
+    pub(crate) fn vertex(&self) -> String {
+        let vert = self.file.replace(".frag", ".vert");
+        solution(self.term(), &vert).expect("a vertex solution")
+    }
+}
+
+use Expect::*;
+use SpecularModel::{HalfVector, Reflection};
+
+const S22: &str = "spring-2022";
+
+/// The half vector instead of the reflection vector.
+const HALF: &[(&str, &str)] = &[
+    ("vec3 r = reflect(-l, n);", "vec3 h = normalize(l + e);"),
+    ("max(dot(e, r), 0.0)", "max(dot(n, h), 0.0)"),
+];
+
+/// Every fixture.
+pub(crate) const FIXTURES: &[Fixture] = &[
+    Fixture { name: "the solution", term: S22, file: "phong.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the toon solution", term: S22, file: "toon.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the half vector", term: S22, file: "phong.frag", edits: HALF, expect: Passes(HalfVector) },
+    Fixture { name: "the toon half vector", term: S22, file: "toon.frag", edits: HALF, expect: Passes(HalfVector) },
+    Fixture { name: "Fall 2022's toon with a texture", term: "fall-2022", file: "toon.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Spring 2023's toon", term: "spring-2023", file: "toon.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Fall 2023's myphong", term: "fall-2023", file: "myphong.frag", edits: HALF, expect: Passes(HalfVector) },
+    Fixture { name: "Spring 2024's toon", term: "spring-2024", file: "toon.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Fall 2024's myphong", term: "fall-2024", file: "myphong.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "CRLF line endings", term: S22, file: "phong.frag", edits: &[("\n", "\r\n")], expect: Passes(Reflection) },
+    Fixture { name: "float literals with an f suffix", term: S22, file: "phong.frag", edits: &[("0.0", "0.0f")], expect: Passes(Reflection) },
+    Fixture { name: "MAX_LIGHTS by #define", term: S22, file: "phong.frag", edits: &[("const int MAX_LIGHTS = 16;", "#define MAX_LIGHTS 16")], expect: Passes(Reflection) },
+    Fixture { name: "highp", term: S22, file: "phong.frag", edits: &[("precision mediump float;", "precision highp float;\nprecision highp int;")], expect: Passes(Reflection) },
+    Fixture { name: "precision under #ifdef GL_ES", term: S22, file: "phong.frag", edits: &[("precision mediump float;", "#ifdef GL_ES\nprecision mediump float;\n#endif")], expect: Passes(Reflection) },
+    Fixture { name: "a comment before #version", term: S22, file: "phong.frag", edits: &[("#version 300 es", "// my Phong shader\n#version 300 es")], expect: Passes(Reflection) },
+    Fixture { name: "a block comment before #version, removed by Fall 2022's build", term: "fall-2022", file: "toon.frag", edits: &[("#version 300 es", "/* my toon shader */\n#version 300 es")], expect: Passes(Reflection) },
+    Fixture {
+        name: "the point light tested first",
+        term: S22,
+        file: "phong.frag",
+        edits: &[
+            ("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == POINT_LIGHT)"),
+            ("            l = normalize(lightPositions[i]);\n        else\n            l = normalize(lightPositions[i] - vertPosition);", "            l = normalize(lightPositions[i] - vertPosition);\n        else\n            l = normalize(lightPositions[i]);"),
+        ],
+        expect: Passes(Reflection),
+    },
+    Fixture { name: "clamp instead of max", term: S22, file: "phong.frag", edits: &[("max(dot(n, l), 0.0)", "clamp(dot(n, l), 0.0, 1.0)")], expect: Passes(Reflection) },
+    Fixture { name: "the colour written whole", term: S22, file: "phong.frag", edits: &[("    fragColor = vertColor;\n    fragColor.rgb *= illumination;", "    fragColor = vec4(vertColor.rgb * illumination, vertColor.a);")], expect: Passes(Reflection) },
+    Fixture { name: "a swizzled write in order", term: S22, file: "phong.frag", edits: &[("fragColor.rgb *= illumination;", "fragColor.rgb = fragColor.rgb * illumination.rgb;")], expect: Passes(Reflection) },
+    Fixture {
+        name: "a helper function per light",
+        term: S22,
+        file: "phong.frag",
+        edits: &[
+            ("void main()\n{", "vec3 lightVector(int i)\n{\n    if (lightTypes[i] == DIRECTIONAL_LIGHT)\n        return normalize(lightPositions[i]);\n    return normalize(lightPositions[i] - vertPosition);\n}\n\nvoid main()\n{"),
+            ("        vec3 l;\n        if (lightTypes[i] == DIRECTIONAL_LIGHT)\n            l = normalize(lightPositions[i]);\n        else\n            l = normalize(lightPositions[i] - vertPosition);", "        vec3 l = lightVector(i);"),
+        ],
+        expect: Passes(Reflection),
+    },
+    Fixture {
+        name: "a switch on the light type",
+        term: S22,
+        file: "phong.frag",
+        edits: &[("        vec3 l;\n        if (lightTypes[i] == DIRECTIONAL_LIGHT)\n            l = normalize(lightPositions[i]);\n        else\n            l = normalize(lightPositions[i] - vertPosition);", "        vec3 l;\n        switch (lightTypes[i]) {\n            case DIRECTIONAL_LIGHT:\n                l = normalize(lightPositions[i]);\n                break;\n            default:\n                l = normalize(lightPositions[i] - vertPosition);\n        }")],
+        expect: Passes(Reflection),
+    },
+    Fixture {
+        name: "a ternary on the light type",
+        term: S22,
+        file: "phong.frag",
+        edits: &[("        vec3 l;\n        if (lightTypes[i] == DIRECTIONAL_LIGHT)\n            l = normalize(lightPositions[i]);\n        else\n            l = normalize(lightPositions[i] - vertPosition);", "        vec3 l = lightTypes[i] == DIRECTIONAL_LIGHT ? normalize(lightPositions[i]) : normalize(lightPositions[i] - vertPosition);")],
+        expect: Passes(Reflection),
+    },
+    Fixture {
+        name: "a loop to MAX_LIGHTS that breaks at numLights",
+        term: S22,
+        file: "phong.frag",
+        edits: &[("    for (int i = 0; i < numLights; i++)\n    {", "    for (int i = 0; i < MAX_LIGHTS; i++)\n    {\n        if (i >= numLights) break;")],
+        expect: Passes(Reflection),
+    },
+    Fixture {
+        name: "an inout helper, declared before main and defined after",
+        term: S22,
+        file: "phong.frag",
+        edits: &[
+            ("void main()\n{", "void addLight(inout vec3 sum, vec3 n, vec3 e, int i);\n\nvoid main()\n{"),
+            ("        vec3 l;\n        if (lightTypes[i] == DIRECTIONAL_LIGHT)\n            l = normalize(lightPositions[i]);\n        else\n            l = normalize(lightPositions[i] - vertPosition);\n        vec3 r = reflect(-l, n);\n        float diffuse = max(dot(n, l), 0.0);\n        float specular = pow(max(dot(e, r), 0.0), shininess);\n        illumination += kAmbient * ambientIntensities[i]\n            + diffuse * kDiffuse * diffuseIntensities[i]\n            + specular * kSpecular * specularIntensities[i];", "        addLight(illumination, n, e, i);"),
+            ("    fragColor.rgb *= illumination;\n}", "    fragColor.rgb *= illumination;\n}\n\nvoid addLight(inout vec3 sum, vec3 n, vec3 e, int i)\n{\n    vec3 l = lightTypes[i] == DIRECTIONAL_LIGHT ? normalize(lightPositions[i]) : normalize(lightPositions[i] - vertPosition);\n    vec3 r = reflect(-l, n);\n    sum += kAmbient * ambientIntensities[i] + max(dot(n, l), 0.0) * kDiffuse * diffuseIntensities[i] + pow(max(dot(e, r), 0.0), shininess) * kSpecular * specularIntensities[i];\n}"),
+        ],
+        expect: Passes(Reflection),
+    },
+    Fixture { name: "a function-like macro", term: S22, file: "phong.frag", edits: &[("#define POINT_LIGHT 0", "#define POINT_LIGHT 0\n#define POSITIVE(x) max(x, 0.0)"), ("max(dot(n, l), 0.0)", "POSITIVE(dot(n, l))")], expect: Passes(Reflection) },
+    Fixture { name: "uniforms declared two to a line, with precision", term: S22, file: "phong.frag", edits: &[("uniform vec3 kAmbient;\nuniform vec3 kDiffuse;", "uniform mediump vec3 kAmbient, kDiffuse;")], expect: Passes(Reflection) },
+    Fixture { name: "the output with a location and precision", term: S22, file: "phong.frag", edits: &[("out vec4 fragColor;", "layout(location = 0) out highp vec4 fragColor;")], expect: Passes(Reflection) },
+    Fixture { name: "literals written short", term: S22, file: "phong.frag", edits: &[("vec3 illumination = vec3(0.0);", "vec3 illumination = vec3(.0) * 1e0;")], expect: Passes(Reflection) },
+    Fixture { name: "a constant vector and a local array", term: S22, file: "phong.frag", edits: &[("const int MAX_LIGHTS = 16;", "const int MAX_LIGHTS = 16;\nconst vec3 BLACK = vec3(0.0);"), ("vec3 illumination = vec3(0.0);", "vec3 terms[2];\n    terms[0] = BLACK;\n    vec3 illumination = terms[0];")], expect: Passes(Reflection) },
+    Fixture { name: "a while loop", term: S22, file: "phong.frag", edits: &[("    for (int i = 0; i < numLights; i++)\n    {", "    int i = 0;\n    while (i < numLights)\n    {"), ("            + specular * kSpecular * specularIntensities[i];\n    }", "            + specular * kSpecular * specularIntensities[i];\n        i++;\n    }")], expect: Passes(Reflection) },
+    // What GLSL ES 3.00 refuses.
+    Fixture { name: "an int where a float is needed", term: S22, file: "phong.frag", edits: &[("max(dot(n, l), 0.0)", "max(dot(n, l), 0)")], expect: Refused("is an int where a float is needed") },
+    Fixture { name: "an int times a vector", term: S22, file: "phong.frag", edits: &[("vec3 illumination = vec3(0.0);", "vec3 illumination = vec3(0.0) * 2;")], expect: Refused("is an int where a float is needed") },
+    Fixture { name: "an int variable as a float", term: S22, file: "phong.frag", edits: &[("float diffuse = max(dot(n, l), 0.0);", "float diffuse = max(dot(n, l), 0.0) + float(i) - float(i);\n        float count = numLights;")], expect: Refused("is an integer where a float is needed") },
+    Fixture { name: "no default precision", term: S22, file: "phong.frag", edits: &[("precision mediump float;", "")], expect: Refused("no default precision for float") },
+    Fixture { name: "texture2D", term: S22, file: "toon.frag", edits: &[("texture(diffuseRamp", "texture2D(diffuseRamp")], expect: Refused("is GLSL ES 1.00's") },
+    Fixture { name: "gl_FragColor", term: S22, file: "phong.frag", edits: &[("    fragColor.rgb *= illumination;", "    fragColor.rgb *= illumination;\n    gl_FragColor = fragColor;")], expect: Refused("is GLSL ES 1.00's") },
+    Fixture { name: "#version 330", term: S22, file: "phong.frag", edits: &[("#version 300 es", "#version 330")], expect: Refused("WebGL2 compiles #version 300 es") },
+    Fixture { name: "a block comment before #version, kept by Spring 2022's build", term: S22, file: "phong.frag", edits: &[("#version 300 es", "/* my Phong shader */\n#version 300 es")], expect: Refused("must be the first thing WebGL2 reads") },
+    Fixture { name: "a uniform assigned", term: S22, file: "phong.frag", edits: &[("    vec3 n = normalize(vertNormal);", "    shininess = 2.0;\n    vec3 n = normalize(vertNormal);")], expect: Refused("which a shader cannot assign to") },
+    Fixture { name: "a missing semicolon", term: S22, file: "phong.frag", edits: &[("vec3 n = normalize(vertNormal);", "vec3 n = normalize(vertNormal)")], expect: Refused("expected `;`") },
+    Fixture { name: "an input no vertex shader writes", term: S22, file: "phong.frag", edits: &[("in vec4 vertColor;", "in vec4 vertColor;\nin vec3 vertTangent;"), ("vec3 n = normalize(vertNormal);", "vec3 n = normalize(vertNormal + 0.0 * vertTangent);")], expect: Refused("does not write it") },
+    // Slips: accepted, and wrong.
+    Fixture { name: "the point light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == 7)")], expect: Fails },
+    Fixture { name: "the directional light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (true)")], expect: Fails },
+    Fixture { name: "a loop over MAX_LIGHTS", term: S22, file: "phong.frag", edits: &[("i < numLights", "i < MAX_LIGHTS")], expect: Fails },
+    Fixture { name: "the normal not normalised", term: S22, file: "phong.frag", edits: &[("vec3 n = normalize(vertNormal);", "vec3 n = vertNormal;")], expect: Fails },
+    Fixture { name: "the vertex colour dropped", term: S22, file: "phong.frag", edits: &[("fragColor = vertColor;", "fragColor = vec4(1.0);")], expect: Fails },
+    Fixture { name: "channels swizzled", term: S22, file: "phong.frag", edits: &[("fragColor.rgb *= illumination;", "fragColor.rbg *= illumination;")], expect: Fails },
+    Fixture { name: "the ambient term left out", term: S22, file: "phong.frag", edits: &[("illumination += kAmbient * ambientIntensities[i]\n            + diffuse", "illumination += diffuse")], expect: Fails },
+    Fixture { name: "the eye vector from the origin", term: S22, file: "phong.frag", edits: &[("vec3 e = normalize(eyePosition - vertPosition);", "vec3 e = normalize(-vertPosition);")], expect: Fails },
+    Fixture { name: "the diffuse ramp coordinate clamped before rescaling", term: S22, file: "toon.frag", edits: &[("float diffuse = 0.5 * dot(n, l) + 0.5;", "float diffuse = 0.5 * max(dot(n, l), 0.0) + 0.5;")], expect: Fails },
+    Fixture { name: "the ramps exchanged", term: S22, file: "toon.frag", edits: &[("texture(diffuseRamp, vec2(diffuse, 0.0))", "texture(specularRamp, vec2(diffuse, 0.0))")], expect: Fails },
+    Fixture { name: "the texture dropped", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "")], expect: Fails },
+    Fixture { name: "the texture replacing the colour", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "if (useTexture != 0) fragColor = texture(textureImage, uv);")], expect: Fails },
+    Fixture { name: "the texture always on", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *=", "fragColor *=")], expect: Fails },
+];
