@@ -11,6 +11,7 @@ use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
 use crate::harness::diagnose::{diagnostic_ramps, FileDiagnosis};
+use crate::harness::es_diagnose::{diagnose, EsDiagnosis};
 use crate::harness::es_shading::{judge, model_words, EsKernel, EsVerdict, Shading, Tally, WIDTH};
 use crate::harness::lights::{random_cases, LightsCase};
 use crate::reference::ramp::Ramp;
@@ -204,7 +205,18 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
             failure: None,
             seconds: started.elapsed().as_secs_f64(),
         });
-        summary.diagnosis.push(diagnosis(file, &verdict));
+        let found = match verdict.model {
+            Some(_) => None,
+            None => Some(diagnose(
+                &kernel,
+                term,
+                file,
+                shading,
+                (&ramps[0].0, &ramps[0].1),
+                opts.seed,
+            )?),
+        };
+        summary.diagnosis.push(diagnosis(file, &verdict, found));
     }
     summary.complete = true;
     summary.settle();
@@ -224,28 +236,38 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
     Ok(summary)
 }
 
-/// The diagnosis line of one file: which specular model it computes, or where it fails.
-fn diagnosis(file: &str, v: &EsVerdict) -> FileDiagnosis {
-    let sentence = match v.model {
-        Some(m) => format!(
-            "{file} is right: every case within the reference's bounds, with the specular term by {} (the course accepts it and the {})",
-            model_words(m),
-            match m {
-                crate::reference::lights::SpecularModel::Reflection => "half vector",
-                crate::reference::lights::SpecularModel::HalfVector => "reflection vector",
-            }
+/// The diagnosis line of one file: which specular model it computes, or what is wrong.
+fn diagnosis(file: &str, v: &EsVerdict, found: Option<EsDiagnosis>) -> FileDiagnosis {
+    use crate::reference::lights::SpecularModel;
+    let (verdict, slips, sentence) = match (v.model, found) {
+        (Some(m), _) => (
+            "pass",
+            Vec::new(),
+            format!(
+                "right on every case, with the specular term by {} (the course accepts it and the {})",
+                model_words(m),
+                match m {
+                    SpecularModel::Reflection => "half vector",
+                    SpecularModel::HalfVector => "reflection vector",
+                }
+            ),
         ),
-        None => format!(
-            "{file} is wrong: {} of {} cases are outside the reference's bounds by either specular model",
-            v.failing, v.checked
+        (None, Some(d)) => ("fail", d.slips, d.sentence),
+        (None, None) => (
+            "fail",
+            Vec::new(),
+            format!(
+                "{} of {} cases are outside the reference's bounds by either specular model",
+                v.failing, v.checked
+            ),
         ),
     };
     FileDiagnosis {
         file: file.to_string(),
-        verdict: if v.model.is_some() { "pass" } else { "fail" },
-        slips: Vec::new(),
+        verdict,
+        slips,
         alternatives: Vec::new(),
-        sentence,
+        sentence: format!("{file}: {sentence}"),
         terms: Vec::new(),
         pictures: None,
     }

@@ -145,6 +145,24 @@ pub fn illumination(lighting: &Lighting, fragment: &Fragment) -> [Interval; 3] {
     })
 }
 
+/// How the toon shader's ramp coordinates follow from a light's terms: the diffuse one from
+/// n·l, the specular one from the specular base and the shininess. The course's are
+/// [`COURSE_COORDINATES`]; a slip's differ (a diagnosis holds a file to another's bounds).
+#[derive(Clone, Copy)]
+pub struct ToonCoordinates {
+    /// The diffuse ramp's coordinate from n·l.
+    pub diffuse: fn(Interval) -> Interval,
+    /// The specular ramp's coordinate from the specular base and the shininess.
+    pub specular: fn(Interval, f32) -> Interval,
+}
+
+/// The course's ramp coordinates: u = 0.5 (n·l) + 0.5, and the clamped, exponentiated
+/// specular intensity.
+pub const COURSE_COORDINATES: ToonCoordinates = ToonCoordinates {
+    diffuse: bounds::diffuse_ramp_coord,
+    specular: specular_intensity,
+};
+
 /// Bounds of `toon_illumination(lighting, fragment, ..)`, per channel, on a sampler with
 /// `sub_texel_bits` of sub-texel precision: the ramp coordinates as
 /// [`bounds::diffuse_ramp_coord`] bounds the diffuse one (the specular coordinate is the
@@ -156,10 +174,27 @@ pub fn toon_illumination(
     specular_ramp: &Ramp,
     sub_texel_bits: u32,
 ) -> [Interval; 3] {
+    toon_illumination_with(
+        lighting,
+        fragment,
+        (diffuse_ramp, specular_ramp),
+        sub_texel_bits,
+        COURSE_COORDINATES,
+    )
+}
+
+/// [`toon_illumination`] with the ramp coordinates `coordinates` computes.
+pub fn toon_illumination_with(
+    lighting: &Lighting,
+    fragment: &Fragment,
+    (diffuse_ramp, specular_ramp): (&Ramp, &Ramp),
+    sub_texel_bits: u32,
+    coordinates: ToonCoordinates,
+) -> [Interval; 3] {
     let s = lighting.material.shininess;
     sum_over_lights(lighting, fragment, |t| {
-        let u_diffuse = bounds::diffuse_ramp_coord(t.n_dot_l);
-        let u_specular = specular_intensity(t.specular_base, s);
+        let u_diffuse = (coordinates.diffuse)(t.n_dot_l);
+        let u_specular = (coordinates.specular)(t.specular_base, s);
         (
             bounds::sample_ramp(diffuse_ramp, u_diffuse, sub_texel_bits),
             bounds::sample_ramp(specular_ramp, u_specular, sub_texel_bits),

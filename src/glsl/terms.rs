@@ -1049,8 +1049,8 @@ impl Folder {
 }
 
 /// The names of the `in`, `out` and `uniform` variables `text` declares, whatever its
-/// `#version` (the preprocessor's lines are left out; a declaration that cannot be read, such
-/// as an array, is skipped).
+/// `#version` (the preprocessor's lines are left out; a declaration that cannot be read is
+/// skipped).
 fn declared(text: &str) -> Vec<String> {
     let code: String = strip_comments(text)
         .lines()
@@ -1261,7 +1261,10 @@ mod tests {
     #[test]
     fn declarations_are_read_whatever_the_version() {
         let text = "#version 300 es\nprecision mediump float;\n// in vec3 no;\nin vec3 leftNormal;\nuniform vec3 lightPositions[MAX_LIGHTS];\nout vec4 fragColor;\n";
-        assert_eq!(declared(text), ["leftNormal", "fragColor"]);
+        assert_eq!(
+            declared(text),
+            ["leftNormal", "lightPositions", "fragColor"]
+        );
     }
 
     #[test]

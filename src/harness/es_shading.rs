@@ -31,7 +31,7 @@ use crate::reference::slips::holds;
 pub const WIDTH: u32 = 256;
 
 /// What a lookup of the surface texture gives in a case with the texture off.
-const UNSET_TEXTURE: [f32; 4] = [0.5, 0.25, 0.75, 0.6];
+pub const UNSET_TEXTURE: [f32; 4] = [0.5, 0.25, 0.75, 0.6];
 
 /// The target's format: the colour's f32 bit patterns.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
@@ -135,6 +135,11 @@ impl EsKernel {
             ramp_layout,
             sampler: ramp_sampler(device),
         })
+    }
+
+    /// The device.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
     }
 
     /// The most cases one draw takes: rows of [`WIDTH`] that fit one storage binding and one

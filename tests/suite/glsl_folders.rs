@@ -222,7 +222,7 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     );
     for file in ["phong.frag", "toon.frag"] {
         assert!(
-            stdout.contains(&format!("pass: {file} is right")),
+            stdout.contains(&format!("pass: {file}: right on every case")),
             "{stdout}"
         );
     }

@@ -7,7 +7,8 @@ use artrender::glsl::es::{compile_kernels, solution};
 use artrender::glsl::terms::{Era, TERMS};
 use artrender::gpu::Gpu;
 use artrender::harness::diagnose::diagnostic_ramps;
-use artrender::harness::es_shading::{check_file, Shading};
+use artrender::harness::es_diagnose::diagnose;
+use artrender::harness::es_shading::{check_file, EsKernel, Shading, WIDTH};
 use artrender::reference::lights::SpecularModel;
 
 use crate::gpu_test;
@@ -80,12 +81,29 @@ fn fixtures_get_their_verdicts(gpu: &Gpu) {
                     Expect::Passes(model) => {
                         assert_eq!(v.model, Some(model), "{}: {:?}", f.name, v.failure)
                     }
-                    _ => assert!(
-                        v.model.is_none() && v.failing > 0,
-                        "{}: all {} cases pass",
-                        f.name,
-                        v.checked
-                    ),
+                    Expect::Fails(slip) => {
+                        assert!(
+                            v.model.is_none() && v.failing > 0,
+                            "{}: all {} cases pass",
+                            f.name,
+                            v.checked
+                        );
+                        // The diagnosis names exactly the slip.
+                        let kernels = compile_kernels(f.term(), f.file, f.file, &text, WIDTH)
+                            .expect("compiles");
+                        let kernel = EsKernel::new(gpu, &kernels).expect("a kernel");
+                        let d = diagnose(
+                            &kernel,
+                            f.term(),
+                            f.file,
+                            shading,
+                            (&smooth.0, &smooth.1),
+                            3,
+                        )
+                        .expect("a diagnosis");
+                        assert_eq!(d.slips, [slip], "{}: {}", f.name, d.sentence);
+                    }
+                    Expect::Refused(_) => unreachable!("refused above"),
                 }
             }
         }

@@ -13,8 +13,8 @@ use artrender::reference::lights::SpecularModel;
 pub(crate) enum Expect {
     /// Compiles, and every case passes with this specular model.
     Passes(SpecularModel),
-    /// Compiles, and the check fails.
-    Fails,
+    /// Compiles, the check fails, and the diagnosis names this slip.
+    Fails(&'static str),
     /// Refused, with a message containing these words (the real compilers refuse it too).
     Refused(&'static str),
 }
@@ -165,17 +165,25 @@ pub(crate) const FIXTURES: &[Fixture] = &[
     Fixture { name: "a missing semicolon", term: S22, file: "phong.frag", edits: &[("vec3 n = normalize(vertNormal);", "vec3 n = normalize(vertNormal)")], expect: Refused("expected `;`") },
     Fixture { name: "an input no vertex shader writes", term: S22, file: "phong.frag", edits: &[("in vec4 vertColor;", "in vec4 vertColor;\nin vec3 vertTangent;"), ("vec3 n = normalize(vertNormal);", "vec3 n = normalize(vertNormal + 0.0 * vertTangent);")], expect: Refused("does not write it") },
     // Slips: accepted, and wrong.
-    Fixture { name: "the point light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == 7)")], expect: Fails },
-    Fixture { name: "the directional light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (true)")], expect: Fails },
-    Fixture { name: "a loop over MAX_LIGHTS", term: S22, file: "phong.frag", edits: &[("i < numLights", "i < MAX_LIGHTS")], expect: Fails },
-    Fixture { name: "the normal not normalised", term: S22, file: "phong.frag", edits: &[("vec3 n = normalize(vertNormal);", "vec3 n = vertNormal;")], expect: Fails },
-    Fixture { name: "the vertex colour dropped", term: S22, file: "phong.frag", edits: &[("fragColor = vertColor;", "fragColor = vec4(1.0);")], expect: Fails },
-    Fixture { name: "channels swizzled", term: S22, file: "phong.frag", edits: &[("fragColor.rgb *= illumination;", "fragColor.rbg *= illumination;")], expect: Fails },
-    Fixture { name: "the ambient term left out", term: S22, file: "phong.frag", edits: &[("illumination += kAmbient * ambientIntensities[i]\n            + diffuse", "illumination += diffuse")], expect: Fails },
-    Fixture { name: "the eye vector from the origin", term: S22, file: "phong.frag", edits: &[("vec3 e = normalize(eyePosition - vertPosition);", "vec3 e = normalize(-vertPosition);")], expect: Fails },
-    Fixture { name: "the diffuse ramp coordinate clamped before rescaling", term: S22, file: "toon.frag", edits: &[("float diffuse = 0.5 * dot(n, l) + 0.5;", "float diffuse = 0.5 * max(dot(n, l), 0.0) + 0.5;")], expect: Fails },
-    Fixture { name: "the ramps exchanged", term: S22, file: "toon.frag", edits: &[("texture(diffuseRamp, vec2(diffuse, 0.0))", "texture(specularRamp, vec2(diffuse, 0.0))")], expect: Fails },
-    Fixture { name: "the texture dropped", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "")], expect: Fails },
-    Fixture { name: "the texture replacing the colour", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "if (useTexture != 0) fragColor = texture(textureImage, uv);")], expect: Fails },
-    Fixture { name: "the texture always on", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *=", "fragColor *=")], expect: Fails },
+    Fixture { name: "the point light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == 7)")], expect: Fails("the point light's vector for both types") },
+    Fixture { name: "the directional light's vector for both types", term: S22, file: "phong.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (true)")], expect: Fails("the directional light's vector for both types") },
+    Fixture { name: "a loop over MAX_LIGHTS", term: S22, file: "phong.frag", edits: &[("i < numLights", "i < MAX_LIGHTS")], expect: Fails("the loop over MAX_LIGHTS") },
+    Fixture { name: "the normal not normalised", term: S22, file: "phong.frag", edits: &[("vec3 n = normalize(vertNormal);", "vec3 n = vertNormal;")], expect: Fails("the normal not normalised") },
+    Fixture { name: "the vertex colour dropped", term: S22, file: "phong.frag", edits: &[("fragColor = vertColor;", "fragColor = vec4(1.0);")], expect: Fails("the vertex colour dropped") },
+    Fixture { name: "channels swizzled", term: S22, file: "phong.frag", edits: &[("fragColor.rgb *= illumination;", "fragColor.rbg *= illumination;")], expect: Fails("the channels swizzled (rbg)") },
+    Fixture { name: "the ambient term left out", term: S22, file: "phong.frag", edits: &[("illumination += kAmbient * ambientIntensities[i]\n            + diffuse", "illumination += diffuse")], expect: Fails("the ambient term left out") },
+    Fixture { name: "the eye vector from the origin", term: S22, file: "phong.frag", edits: &[("vec3 e = normalize(eyePosition - vertPosition);", "vec3 e = normalize(-vertPosition);")], expect: Fails("the eye at the origin") },
+    Fixture { name: "the diffuse ramp coordinate clamped before rescaling", term: S22, file: "toon.frag", edits: &[("float diffuse = 0.5 * dot(n, l) + 0.5;", "float diffuse = 0.5 * max(dot(n, l), 0.0) + 0.5;")], expect: Fails("the diffuse ramp coordinate clamped before rescaling") },
+    Fixture { name: "the ramps exchanged", term: S22, file: "toon.frag", edits: &[("texture(diffuseRamp", "texture(SWAP"), ("texture(specularRamp", "texture(diffuseRamp"), ("texture(SWAP", "texture(specularRamp")], expect: Fails("the ramps exchanged") },
+    Fixture { name: "the light vector reversed", term: S22, file: "phong.frag", edits: &[("normalize(lightPositions[i] - vertPosition)", "normalize(vertPosition - lightPositions[i])"), ("l = normalize(lightPositions[i]);", "l = normalize(-lightPositions[i]);")], expect: Fails("the light vector reversed") },
+    Fixture { name: "the eye vector reversed", term: S22, file: "phong.frag", edits: &[("vec3 e = normalize(eyePosition - vertPosition);", "vec3 e = normalize(vertPosition - eyePosition);")], expect: Fails("the eye vector reversed") },
+    Fixture { name: "the ambient term counted once", term: S22, file: "phong.frag", edits: &[("    vec3 illumination = vec3(0.0);", "    vec3 illumination = kAmbient * ambientIntensities[0];"), ("illumination += kAmbient * ambientIntensities[i]\n            + diffuse", "illumination += diffuse")], expect: Fails("the ambient term counted once") },
+    Fixture { name: "the green and red of the illumination exchanged", term: S22, file: "phong.frag", edits: &[("fragColor.rgb *= illumination;", "fragColor.rgb *= illumination.grb;")], expect: Fails("the channels swizzled (grb)") },
+    Fixture { name: "the diffuse ramp read at n·l", term: S22, file: "toon.frag", edits: &[("float diffuse = 0.5 * dot(n, l) + 0.5;", "float diffuse = dot(n, l);")], expect: Fails("the diffuse ramp coordinate not rescaled") },
+    Fixture { name: "the specular ramp coordinate rescaled", term: S22, file: "toon.frag", edits: &[("texture(specularRamp, vec2(specular, 0.0))", "texture(specularRamp, vec2(0.5 * specular + 0.5, 0.0))")], expect: Fails("the specular ramp coordinate rescaled") },
+    Fixture { name: "the point light's vector for both, with clamp and the half vector", term: S22, file: "phong.frag", edits: &[("max(dot(n, l), 0.0)", "clamp(dot(l, n), 0.0, 1.0)"), ("vec3 r = reflect(-l, n);", "vec3 h = normalize(e + l);"), ("max(dot(e, r), 0.0)", "max(dot(h, n), 0.0)"), ("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == 7)")], expect: Fails("the point light's vector for both types") },
+    Fixture { name: "Fall 2024's myphong with its loop over MAX_LIGHTS", term: "fall-2024", file: "myphong.frag", edits: &[("i < numLights", "i < MAX_LIGHTS")], expect: Fails("the loop over MAX_LIGHTS") },
+    Fixture { name: "the texture dropped", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "")], expect: Fails("the texture left out") },
+    Fixture { name: "the texture replacing the colour", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "if (useTexture != 0) fragColor = texture(textureImage, uv);")], expect: Fails("the texture replacing the colour") },
+    Fixture { name: "the texture always on", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *=", "fragColor *=")], expect: Fails("the texture always on") },
 ];
