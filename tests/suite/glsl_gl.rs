@@ -127,7 +127,7 @@ impl Gl {
 
     /// The context, current again: wgpu's GL backend, in the same process, makes its own
     /// context current on this thread while it works and none after.
-    fn current(&self) -> &glow::Context {
+    pub(crate) fn current(&self) -> &glow::Context {
         self.egl
             .make_current(self.display, None, None, Some(self.context))
             .expect("the context made current again");
@@ -205,7 +205,7 @@ fn gl_accepts_exactly_the_constructs_artrender_accepts() {
 }
 
 /// The size of the pictures compared.
-const SIZE: (u32, u32) = (160, 120);
+pub(crate) const SIZE: (u32, u32) = (160, 120);
 
 /// Draws the sphere with `program` (the course app's state: depth test, back faces culled,
 /// counter-clockwise front faces) into an RGBA8 framebuffer, read back top row first.
@@ -371,7 +371,11 @@ fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Ve
 /// within that distance of the outline: a pixel covered in one picture and not the other must
 /// have a background pixel beside it in one of them. Returns (pixels compared, pixels one step
 /// apart, outline pixels that differ in coverage), or the first pixel out of tolerance.
-fn compare(a: &[u8], b: &[u8], background: [u8; 4]) -> Result<(usize, usize, usize), String> {
+pub(crate) fn compare(
+    a: &[u8],
+    b: &[u8],
+    background: [u8; 4],
+) -> Result<(usize, usize, usize), String> {
     let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
     let px = |img: &[u8], x: usize, y: usize| -> [u8; 4] {
         let i = (y * w + x) * 4;

@@ -48,7 +48,7 @@ const LAYERS: [(&str, &[&str]); 11] = [
             "artrender::report",
         ],
     ),
-    ("verify", &["artrender::verify"]),
+    ("verify", &["artrender::verify", "artrender::verify_webgl"]),
     ("grade", &["artrender::grade"]),
     ("viewer", &["artrender::viewer"]),
 ];

@@ -79,3 +79,50 @@ pub fn compile_kernels(
         warnings,
     })
 }
+
+/// A term's vertex and fragment shader compiled to be drawn ([`Flavour::Render`]), validated,
+/// entry points `main`.
+#[derive(Clone, Debug)]
+pub struct EsProgram {
+    /// The vertex stage.
+    pub vertex: naga::Module,
+    /// The fragment stage.
+    pub fragment: naga::Module,
+    /// The two files' names, for labels.
+    pub files: (String, String),
+}
+
+/// Compiles the term's files `vertex` and `fragment` (each its name, the path shown in
+/// messages, and its text) to be drawn. The fragment stage is held to GLSL ES's own rules as
+/// [`compile_kernels`] holds it.
+pub fn compile_program(
+    term: &Term,
+    vertex: (&str, &str, &str),
+    fragment: (&str, &str, &str),
+) -> Result<EsProgram> {
+    let stage =
+        |(file, origin, source): (&str, &str, &str), stage: Stage| -> Result<naga::Module> {
+            let t = translate::translate(source, term, file, Flavour::Render).map_err(|e| {
+                Error::Shader {
+                    location: format!("{origin}:{}:{}", e.line, e.column),
+                    message: e.message,
+                }
+            })?;
+            let module = parse_translated(origin, &t, stage, None)?;
+            for c in strict::implicit_conversions(&module, &t.text) {
+                let (line, column) = position(&t.text, c.at);
+                if let Some(line) = t.original_line(line) {
+                    return Err(Error::Shader {
+                        location: format!("{origin}:{line}:{column}"),
+                        message: c.message(),
+                    });
+                }
+            }
+            Ok(module)
+        };
+    Ok(EsProgram {
+        vertex: stage(vertex, Stage::Vertex)?,
+        fragment: stage(fragment, Stage::Fragment)?,
+        files: (vertex.0.to_string(), fragment.0.to_string()),
+    })
+}

@@ -53,6 +53,26 @@ pub enum Flavour {
     /// The student's expressions as written, for the strict checks: no instrumentation, the
     /// surface texture a texture binding like the ramps.
     Check,
+    /// What the course app runs, for a picture: inputs and outputs at the locations of their
+    /// roles ([`location`]), the uniforms set from the scene's buffer ([`SCENE_VEC4S`]), the
+    /// textures bound as the ramps are; a vertex stage's clip depth taken from GL's −w..w to
+    /// WebGPU's 0..w.
+    Render,
+}
+
+/// How many `uvec4`s the scene's buffer of [`Flavour::Render`] holds: a case's 41, then the
+/// model, view, projection and normal matrices, four columns each.
+pub const SCENE_VEC4S: u32 = CASE_VEC4S + 16;
+
+/// The location of a vertex input or a varying by its role; `None` for another role.
+pub fn location(role: Role) -> Option<u32> {
+    Some(match role {
+        Role::PositionAttribute | Role::WorldPosition => 0,
+        Role::NormalAttribute | Role::WorldNormal => 1,
+        Role::ColourAttribute | Role::VertexColour => 2,
+        Role::TexCoordAttribute | Role::TexCoord => 3,
+        _ => return None,
+    })
 }
 
 /// The `vec4` of case words that holds each per-case value, and its swizzle.
@@ -68,6 +88,10 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::WorldPosition => (37, "xyz"),
         Role::WorldNormal => (38, "xyz"),
         Role::VertexColour => (39, "xyzw"),
+        Role::ModelMatrix => (CASE_VEC4S, "mat4"),
+        Role::ViewMatrix => (CASE_VEC4S + 4, "mat4"),
+        Role::ProjectionMatrix => (CASE_VEC4S + 8, "mat4"),
+        Role::NormalMatrix => (CASE_VEC4S + 12, "mat4"),
         _ => return None,
     })
 }
@@ -235,7 +259,8 @@ pub fn translate(
     let head = version_line(source, &code, term, &mut warnings)?;
     let blanked = blank_directives(&code);
     refuse_es1(&blanked)?;
-    if !has_float_precision(&blanked) {
+    let fragment = !file.ends_with(".vert");
+    if fragment && !has_float_precision(&blanked) {
         return Err(TranslateError {
             line: head,
             column: 1,
@@ -243,6 +268,14 @@ pub fn translate(
         });
     }
     let kernel = matches!(flavour, Flavour::Kernel { .. });
+    let render = flavour == Flavour::Render;
+    if !fragment && flavour != Flavour::Render {
+        return Err(TranslateError {
+            line: 1,
+            column: 1,
+            message: "a vertex shader is translated only to be drawn".into(),
+        });
+    }
     let vertex = file.strip_suffix(".frag").map_or_else(
         || "the vertex shader".to_string(),
         |stem| format!("{stem}.vert"),
@@ -288,6 +321,7 @@ pub fn translate(
     let mut fed: Vec<(&Decl, Role)> = Vec::new();
     let mut textures: Vec<(&Decl, Role)> = Vec::new();
     let mut output: Option<&Decl> = None;
+    let mut extra_outputs = 0;
     for (start, end, decls) in &stmts {
         if decls.is_empty() {
             continue;
@@ -346,6 +380,31 @@ pub fn translate(
                     parts.push(plain);
                     fed.push((d, entry.role));
                 }
+                "in" if !fragment => {
+                    let entry = term
+                        .entry_in(file, &d.name)
+                        .filter(|e| e.storage == Storage::Attribute);
+                    let Some(at) = entry.and_then(|e| location(e.role)) else {
+                        return Err(d.error(format!(
+                            "vertex input `{}` is not one of the course app's attributes ({})",
+                            d.name,
+                            names(Storage::Attribute)
+                        )));
+                    };
+                    parts.push(d.with_location(at));
+                }
+                "out" if !fragment => {
+                    let at = term
+                        .entry_in(file, &d.name)
+                        .filter(|e| e.storage == Storage::Varying)
+                        .and_then(|e| location(e.role))
+                        .unwrap_or_else(|| {
+                            let own = 4 + extra_outputs;
+                            extra_outputs += 1;
+                            own
+                        });
+                    parts.push(d.with_location(at));
+                }
                 "in" => {
                     refuse_assignment(
                         &blanked,
@@ -363,6 +422,10 @@ pub fn translate(
                                 d.name, d.ty, e.ty
                             )))
                         }
+                        Some(e) if render => match location(e.role) {
+                            Some(at) => parts.push(d.with_location(at)),
+                            None => parts.push(zeroed(d)),
+                        },
                         Some(e) => {
                             parts.push(plain);
                             fed.push((d, e.role));
@@ -390,7 +453,11 @@ pub fn translate(
                         );
                     }
                     output = Some(d);
-                    parts.push(plain);
+                    parts.push(if render {
+                        format!("layout(location = 0) out {} {};", d.ty, d.name)
+                    } else {
+                        plain
+                    });
                 }
             }
         }
@@ -400,15 +467,18 @@ pub fn translate(
             .collect();
         replacements.push((*start, *end, format!("{}{keep}", parts.join(" "))));
     }
-    let Some(output) = output else {
+    if fragment && output.is_none() {
         return Err(TranslateError {
             line: 1,
             column: 1,
             message: "no fragment output (`out vec4 fragColor;`)".into(),
         });
-    };
+    }
 
     let mut prelude: Vec<String> = vec!["#define GL_ES 1".into()];
+    if render {
+        prelude.push("#define main artrender_student_main".into());
+    }
     if let Flavour::Kernel { undefined, .. } = flavour {
         prelude.push("#define main artrender_student_main".into());
         prelude.extend(undefined_prelude(undefined));
@@ -454,7 +524,8 @@ pub fn translate(
     }
 
     let appended = match flavour {
-        Flavour::Kernel { width, .. } => appended_main(&fed, output, width),
+        Flavour::Kernel { width, .. } => appended_main(&fed, output, Some(width)),
+        Flavour::Render => appended_main(&fed, output, None),
         Flavour::Check => String::new(),
     };
 
@@ -491,14 +562,19 @@ pub fn translate(
     ))
 }
 
-/// The `main` of a kernel: reads the pixel's case, sets every variable the student's file
-/// declares from it, runs the student's `main` and writes the colour's bits.
-fn appended_main(fed: &[(&Decl, Role)], output: &Decl, width: u32) -> String {
+/// The appended `main`. In a kernel (`width` given): reads the pixel's case, sets every
+/// variable the student's file declares from it, runs the student's `main` and writes the
+/// colour's bits. To render (`None`): sets the uniforms from the scene's buffer, runs the
+/// student's `main`, and in a vertex stage (no `output`) moves the clip depth to WebGPU's range.
+fn appended_main(fed: &[(&Decl, Role)], output: Option<&Decl>, width: Option<u32>) -> String {
     let mut sets = String::new();
     for (d, role) in fed {
         let value = |at: String, swizzle: &str| -> String {
-            match d.ty.as_str() {
-                "int" => format!("int(artrender_cases[{at}].{swizzle})"),
+            match (d.ty.as_str(), swizzle) {
+                ("int", _) => format!("int(artrender_cases[{at}].{swizzle})"),
+                (_, "mat4") => format!(
+                    "mat4(uintBitsToFloat(artrender_cases[{at}]), uintBitsToFloat(artrender_cases[{at} + 1u]), uintBitsToFloat(artrender_cases[{at} + 2u]), uintBitsToFloat(artrender_cases[{at} + 3u]))"
+                ),
                 _ => format!("uintBitsToFloat(artrender_cases[{at}].{swizzle})"),
             }
         };
@@ -520,17 +596,34 @@ fn appended_main(fed: &[(&Decl, Role)], output: &Decl, width: u32) -> String {
             sets.push_str(&format!("    {} = vec2(0.5);\n", d.name));
         }
     }
-    format!(
-        "#undef main\n\
-         layout(set = 0, binding = 0, std430) readonly buffer ArtrenderCases {{ uvec4 artrender_cases[]; }};\n\
-         layout(location = 0) out uvec4 artrender_color;\n\
-         void main() {{\n\
-         \x20   uint artrender_at = (uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)) * {CASE_VEC4S}u;\n\
-         \x20   artrender_texture_colour = uintBitsToFloat(artrender_cases[artrender_at + 40u]);\n\
-         {sets}\
-         \x20   artrender_student_main();\n\
-         \x20   artrender_color = floatBitsToUint({});\n\
-         }}\n",
-        output.name
-    )
+    let buffer = "#undef main\n\
+         layout(set = 0, binding = 0, std430) readonly buffer ArtrenderCases { uvec4 artrender_cases[]; };\n";
+    match (width, output) {
+        (Some(width), Some(output)) => format!(
+            "{buffer}\
+             layout(location = 0) out uvec4 artrender_color;\n\
+             void main() {{\n\
+             \x20   uint artrender_at = (uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)) * {CASE_VEC4S}u;\n\
+             \x20   artrender_texture_colour = uintBitsToFloat(artrender_cases[artrender_at + 40u]);\n\
+             {sets}\
+             \x20   artrender_student_main();\n\
+             \x20   artrender_color = floatBitsToUint({});\n\
+             }}\n",
+            output.name
+        ),
+        (_, output) => format!(
+            "{buffer}\
+             void main() {{\n\
+             \x20   uint artrender_at = 0u;\n\
+             {sets}\
+             \x20   artrender_student_main();\n\
+             {}\
+             }}\n",
+            if output.is_none() {
+                "    gl_Position.z = 0.5 * (gl_Position.z + gl_Position.w);\n"
+            } else {
+                ""
+            }
+        ),
+    }
 }
