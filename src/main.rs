@@ -742,6 +742,7 @@ fn verify_webgl(
         cases: args.cases,
         seed,
         progress: !args.json,
+        report: report.clone(),
     };
     let summary = verify_webgl(&gpu, &opts)?;
     artrender::report::write_report(&report, &summary)?;

@@ -12,6 +12,7 @@ use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
 use crate::harness::diagnose::{diagnostic_ramps, FileDiagnosis};
 use crate::harness::es_diagnose::{diagnose, EsDiagnosis};
+use crate::harness::es_frames::{check_frames, FramesOutcome};
 use crate::harness::es_shading::{judge, model_words, EsKernel, EsVerdict, Shading, Tally, WIDTH};
 use crate::harness::lights::{random_cases, LightsCase};
 use crate::reference::ramp::Ramp;
@@ -34,6 +35,8 @@ pub struct WebglOptions {
     pub seed: u64,
     /// Whether to print progress on stderr.
     pub progress: bool,
+    /// The report folder: the pictures of a frame that differs go in its `failures` folder.
+    pub report: PathBuf,
 }
 
 /// The cases of one of `files` files' check: `--cases` × [`CASES_PER_UNIT`] shared among
@@ -144,7 +147,21 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         .filter(|f| Shading::of_file(f).is_some())
         .collect();
     summary.not_run = checked_files.iter().map(|f| f.to_string()).collect();
+    summary.not_run.push("frames".into());
     let ramps = ramp_pairs()?;
+    let mut frames = CheckSummary {
+        name: "frames".into(),
+        unit: "frame pixels".into(),
+        checked: 0,
+        failures: 0,
+        ambiguous: 0,
+        message: None,
+        record: None,
+        failure: None,
+        seconds: 0.0,
+    };
+    let mut vertex_diagnoses: Vec<FileDiagnosis> = Vec::new();
+    let mut framed: Vec<String> = Vec::new();
     for (index, file) in checked_files.iter().enumerate() {
         let path = opts.dir.join(file);
         let shading = Shading::of_file(file).expect("a shading file");
@@ -216,24 +233,135 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
                 opts.seed,
             )?),
         };
-        summary.diagnosis.push(diagnosis(file, &verdict, found));
+        let mut fragment_diagnosis = diagnosis(file, &verdict, found);
+        // Whole frames of the course's scene with the pair.
+        let started = Instant::now();
+        let pair = frames_of_pair(gpu, opts, file, &source, &verdict, &ramps[1])?;
+        frames.checked += pair.outcome.pixels;
+        frames.seconds += started.elapsed().as_secs_f64();
+        let wrote_vertex = term.writes.contains(&pair.vertex.as_str());
+        if let Some((light, what, stem)) = &pair.outcome.failure {
+            let words = format!(
+                "the course's scene with {} and {file}, {light}: {what}",
+                pair.vertex
+            );
+            frames.message.get_or_insert(words.clone());
+            frames.failures = 1;
+            fragment_diagnosis.pictures = Some(stem.clone());
+            if verdict.model.is_some() {
+                let blamed = if wrote_vertex {
+                    &pair.vertex
+                } else {
+                    &file.to_string()
+                };
+                let sentence = format!(
+                    "{blamed}: right on every shading case of {file}, but the frames differ from the expected ones: {words}"
+                );
+                if wrote_vertex {
+                    vertex_diagnoses.push(FileDiagnosis {
+                        file: pair.vertex.clone(),
+                        verdict: "fail",
+                        slips: Vec::new(),
+                        alternatives: Vec::new(),
+                        sentence,
+                        terms: Vec::new(),
+                        pictures: Some(stem.clone()),
+                    });
+                } else {
+                    fragment_diagnosis.verdict = "fail";
+                    fragment_diagnosis.sentence = sentence;
+                }
+            }
+        } else if wrote_vertex && verdict.model.is_some() {
+            vertex_diagnoses.push(FileDiagnosis {
+                file: pair.vertex.clone(),
+                verdict: "pass",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!(
+                    "{}: the course's scene drawn with it and {file} is the expected one with each of the app's lights, and with the model moved, turned and stretched",
+                    pair.vertex
+                ),
+                terms: Vec::new(),
+                pictures: None,
+            });
+        }
+        if wrote_vertex && verdict.model.is_none() {
+            vertex_diagnoses.push(FileDiagnosis {
+                file: pair.vertex.clone(),
+                verdict: "unjudged",
+                slips: Vec::new(),
+                alternatives: Vec::new(),
+                sentence: format!("{}: not judged until {file} passes", pair.vertex),
+                terms: Vec::new(),
+                pictures: None,
+            });
+        }
+        framed.push(pair.vertex);
+        summary.diagnosis.push(fragment_diagnosis);
+    }
+    summary.diagnosis.extend(vertex_diagnoses);
+    if frames.checked > 0 || frames.failures > 0 {
+        summary.not_run.retain(|n| n != "frames");
+        summary.checks.push(frames);
     }
     summary.complete = true;
     summary.settle();
     let others: Vec<String> = term
         .writes
         .iter()
-        .filter(|f| Shading::of_file(f).is_none())
+        .filter(|f| Shading::of_file(f).is_none() && !framed.iter().any(|v| v == *f))
         .map(|f| f.to_string())
         .collect();
     if !others.is_empty() {
         summary.unverified.push(format!(
-            "{} not checked: artrender checks the Phong and toon fragment shaders of this term",
+            "{} not checked: artrender checks the Phong and toon shaders of this term",
             in_words(&others)
         ));
         summary.passed = false;
     }
     Ok(summary)
+}
+
+/// One pair's frames: its vertex file's name and what its frames showed.
+struct PairFrames {
+    vertex: String,
+    outcome: FramesOutcome,
+}
+
+/// The frames of the fragment shader `file` (`source`) with its vertex shader: the folder's,
+/// or where the folder has none (the course gives it), artrender's; the expected frames with
+/// the specular model the file holds to (or comes closest to), the toon ramps the app's.
+fn frames_of_pair(
+    gpu: &Gpu,
+    opts: &WebglOptions,
+    file: &str,
+    source: &str,
+    verdict: &EsVerdict,
+    ramps: &(Ramp, Ramp),
+) -> Result<PairFrames> {
+    let vertex = file.replace(".frag", ".vert");
+    let path = opts.dir.join(&vertex);
+    let (vertex_source, vertex_origin) = match std::fs::read_to_string(&path) {
+        Ok(s) => (s, path.display().to_string()),
+        Err(_) => (
+            crate::glsl::es::solution(opts.term, &vertex).unwrap_or_default(),
+            format!("artrender's {vertex}"),
+        ),
+    };
+    let origin = opts.dir.join(file).display().to_string();
+    let mesh = crate::assets::resolve_model("sphere")?;
+    let outcome = check_frames(
+        gpu,
+        opts.term,
+        (&vertex, &vertex_origin, &vertex_source),
+        (file, &origin, source),
+        verdict.closest,
+        &mesh,
+        (&ramps.0, &ramps.1),
+        &opts.report.join("failures"),
+    )?;
+    Ok(PairFrames { vertex, outcome })
 }
 
 /// The diagnosis line of one file: which specular model it computes, or what is wrong.

@@ -273,6 +273,8 @@ pub struct EsVerdict {
     pub failure: Option<String>,
     /// How many cases fail under that model.
     pub failing: usize,
+    /// The model every case holds to, or the one the file comes closest to.
+    pub closest: SpecularModel,
 }
 
 /// The bounds of one case's colour under `model`.
@@ -352,6 +354,7 @@ impl Tally {
             } else {
                 self.failing[closest]
             },
+            closest: MODELS[closest],
         }
     }
 }

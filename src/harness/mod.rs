@@ -10,6 +10,7 @@ pub mod capture;
 pub mod diagnose;
 pub mod edges;
 pub mod es_diagnose;
+pub mod es_frames;
 pub mod es_render;
 pub mod es_shading;
 pub mod failures;

@@ -369,7 +369,8 @@ fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Ve
 /// most, where the exact value lies that close to a rounding boundary. The same few ulps in a
 /// vertex's clip position can move a pixel centre across the sphere's outline only where it lies
 /// within that distance of the outline: a pixel covered in one picture and not the other must
-/// have a background pixel beside it in one of them. Returns (pixels compared, pixels one step
+/// lie on both outlines, with a background pixel beside it in the picture that covers it and a
+/// covered one beside it in the other. Returns (pixels compared, pixels one step
 /// apart, outline pixels that differ in coverage), or the first pixel out of tolerance.
 pub(crate) fn compare(
     a: &[u8],
@@ -387,15 +388,20 @@ pub(crate) fn compare(
         for x in 0..w {
             let (ca, cb) = (covered(a, x, y), covered(b, x, y));
             if ca != cb {
-                let beside = [(0i64, 1i64), (0, -1), (1, 0), (-1, 0)]
-                    .iter()
-                    .any(|(dx, dy)| {
-                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                        (0..w as i64).contains(&nx)
-                            && (0..h as i64).contains(&ny)
-                            && (!covered(a, nx as usize, ny as usize)
-                                || !covered(b, nx as usize, ny as usize))
-                    });
+                // Both outlines pass here: in the frame that covers the pixel a neighbour is
+                // background, and in the other a neighbour is covered.
+                let near = |img: &[u8], want: bool| {
+                    [(0i64, 1i64), (0, -1), (1, 0), (-1, 0)]
+                        .iter()
+                        .any(|(dx, dy)| {
+                            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                            (0..w as i64).contains(&nx)
+                                && (0..h as i64).contains(&ny)
+                                && covered(img, nx as usize, ny as usize) == want
+                        })
+                };
+                let (on, off) = if ca { (a, b) } else { (b, a) };
+                let beside = near(on, false) && near(off, true);
                 if !beside {
                     return Err(format!(
                         "pixel ({x}, {y}) is covered in one picture only, inside the sphere"

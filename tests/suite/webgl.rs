@@ -3,11 +3,13 @@
 //! wrong variant fails.
 
 use artrender::assets::ramps::{resolve_ramp, RampRole};
+use artrender::assets::resolve_model;
 use artrender::glsl::es::{compile_kernels, solution};
-use artrender::glsl::terms::{Era, TERMS};
+use artrender::glsl::terms::{by_name, Era, Term, TERMS};
 use artrender::gpu::Gpu;
 use artrender::harness::diagnose::diagnostic_ramps;
 use artrender::harness::es_diagnose::diagnose;
+use artrender::harness::es_frames::check_frames;
 use artrender::harness::es_shading::{check_file, EsKernel, Shading, WIDTH};
 use artrender::reference::lights::SpecularModel;
 
@@ -113,4 +115,95 @@ fn fixtures_get_their_verdicts(gpu: &Gpu) {
 gpu_test!(
     every_fixture_gets_its_verdict,
     super::fixtures_get_their_verdicts
+);
+
+/// Whole frames: artrender's solution of every term's pairs draws the expected frames; a vertex
+/// shader with a slip the app's identity model matrix hides, or one it shows, does not.
+fn frames_hold_vertex_shaders(gpu: &Gpu) {
+    let mesh = resolve_model("sphere").expect("the sphere");
+    let toon = (
+        resolve_ramp(RampRole::Diffuse, "toon").expect("the toon ramps"),
+        resolve_ramp(RampRole::Specular, "toon").expect("the toon ramps"),
+    );
+    let failures =
+        std::env::temp_dir().join(format!("artrender-webgl-frames-{}", std::process::id()));
+    let frames = |term: &Term, vert: &str, vsrc: &str, frag: &str| {
+        let fsrc = solution(term, frag).expect("a solution");
+        check_frames(
+            gpu,
+            term,
+            (vert, vert, vsrc),
+            (frag, frag, &fsrc),
+            SpecularModel::Reflection,
+            &mesh,
+            (&toon.0, &toon.1),
+            &failures,
+        )
+        .unwrap_or_else(|e| panic!("{} {vert}: {e}", term.name))
+    };
+    for term in TERMS.iter().filter(|t| t.era == Era::WebGl2) {
+        for frag in term.writes.iter().filter(|f| Shading::of_file(f).is_some()) {
+            let vert = frag.replace(".frag", ".vert");
+            let outcome = frames(
+                term,
+                &vert,
+                &solution(term, &vert).expect("a solution"),
+                frag,
+            );
+            assert!(
+                outcome.failure.is_none(),
+                "{} {vert}: {:?}",
+                term.name,
+                outcome.failure
+            );
+            assert!(
+                outcome.pixels > 20_000,
+                "{} {vert}: {} pixels",
+                term.name,
+                outcome.pixels
+            );
+        }
+    }
+    let term = by_name("fall-2024").expect("the term");
+    let vert = solution(term, "myphong.vert").expect("a solution");
+    for (slip, from, to) in [
+        (
+            "the position left in object space",
+            "(modelMatrix * vec4(positionModel, 1.0)).xyz",
+            "positionModel",
+        ),
+        (
+            "the normal through the model matrix",
+            "(normalMatrix * vec4(normalModel, 0.0))",
+            "(modelMatrix * vec4(normalModel, 0.0))",
+        ),
+        (
+            "the view matrix left out",
+            "projectionMatrix * viewMatrix *",
+            "projectionMatrix *",
+        ),
+        (
+            "the colour not passed on",
+            "interpColor = color;",
+            "interpColor = vec4(1.0, 0.5, 0.5, 1.0);",
+        ),
+    ] {
+        assert!(vert.contains(from), "{slip}: myphong.vert lacks {from:?}");
+        let outcome = frames(
+            term,
+            "myphong.vert",
+            &vert.replace(from, to),
+            "myphong.frag",
+        );
+        assert!(
+            outcome.failure.is_some(),
+            "{slip}: the frames are the expected ones"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&failures);
+}
+
+gpu_test!(
+    frames_hold_vertex_shaders_to_the_solution,
+    super::frames_hold_vertex_shaders
 );

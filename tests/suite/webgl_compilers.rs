@@ -61,16 +61,17 @@ fn chromium_verdicts(dir: &Path) -> Vec<Option<String>> {
     let page = format!(
         r#"<!doctype html><html><body><pre id="out">no result</pre><script>
 const pairs = [{}];
-// A context of its own for each fixture: in one context, the fixture with a global `const vec3`
-// beside a local array made the next fixture's compile fail with an empty log (Chromium 156,
-// ANGLE on SwiftShader).
-const results = pairs.map(([vs, fs]) => {{
-  const gl = document.createElement('canvas').getContext('webgl2');
-  if (!gl) return 'no WebGL2';
+// In one context, the fixture with a global `const vec3` beside a local array made the next
+// fixture's compile fail with an empty log (Chromium 156, ANGLE on SwiftShader): a refusal
+// with no log is tried again in a new context.
+const fresh = () => document.createElement('canvas').getContext('webgl2');
+const verdictIn = (gl, vs, fs) => {{
   const program = gl.createProgram();
+  const shaders = [];
   const verdict = (() => {{
     for (const [kind, source] of [[gl.VERTEX_SHADER, vs], [gl.FRAGMENT_SHADER, fs]]) {{
       const s = gl.createShader(kind);
+      shaders.push(s);
       gl.shaderSource(s, source);
       gl.compileShader(s);
       if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) return 'compile: ' + gl.getShaderInfoLog(s);
@@ -80,15 +81,27 @@ const results = pairs.map(([vs, fs]) => {{
     if (!gl.getProgramParameter(program, gl.LINK_STATUS)) return 'link: ' + gl.getProgramInfoLog(program);
     return null;
   }})();
-  const lose = gl.getExtension('WEBGL_lose_context');
-  if (lose) lose.loseContext();
+  for (const s of shaders) gl.deleteShader(s);
+  gl.deleteProgram(program);
   return verdict;
+}};
+let gl = fresh();
+const results = pairs.map(([vs, fs]) => {{
+  if (!gl) return 'no WebGL2';
+  let v = verdictIn(gl, vs, fs);
+  if (v === 'compile: ' || v === 'link: ') {{
+    gl = fresh();
+    if (!gl) return 'no WebGL2';
+    v = verdictIn(gl, vs, fs);
+  }}
+  return v;
 }});
 document.getElementById('out').textContent = encodeURIComponent(JSON.stringify(results));
 </script></body></html>"#,
         pairs.join(",\n")
     );
     let file = dir.join("fixtures.html");
+    let _ = std::fs::remove_dir_all(dir.join("profile"));
     std::fs::write(&file, page).expect("the page written");
     let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "chromium".into());
     let out = Command::new(&chromium)
@@ -141,7 +154,14 @@ fn chromium_mesa_and_artrender_accept_the_same_fixtures() {
     let dir = std::env::temp_dir().join(format!("artrender-webgl-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("a temporary folder");
-    let chromium = chromium_verdicts(&dir);
+    // Chromium's GPU process may not start in time on a loaded machine: the page again.
+    let mut chromium = chromium_verdicts(&dir);
+    for _ in 0..2 {
+        if chromium.iter().all(|v| v.as_deref() != Some("no WebGL2")) {
+            break;
+        }
+        chromium = chromium_verdicts(&dir);
+    }
     assert_eq!(chromium.len(), FIXTURES.len());
     assert!(
         chromium.iter().all(|v| v.as_deref() != Some("no WebGL2")),

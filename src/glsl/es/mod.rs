@@ -14,7 +14,7 @@ use crate::glsl::terms::Term;
 use crate::glsl::translate::lex::position;
 use crate::glsl::translate::{Stage, Undefined};
 use crate::glsl::GlslWarning;
-pub use solution::solution;
+pub use solution::{solution, solution_with};
 use translate::Flavour;
 
 /// A term's fragment shader compiled as shading kernels, one for each value of what GLSL

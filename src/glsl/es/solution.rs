@@ -3,12 +3,18 @@
 
 use crate::glsl::terms::{Role, Term, TERMS};
 use crate::glsl::translate::lex::{strip_comments, tokens};
+use crate::reference::lights::SpecularModel;
 
 /// artrender's own solution of the term's `file`: a Phong or toon fragment shader
 /// (`phong.frag`, `myphong.frag`, `toon.frag`) or their vertex shader (`phong.vert`,
 /// `myphong.vert`, `toon.vert`): the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
+    solution_with(term, file, SpecularModel::Reflection)
+}
+
+/// [`solution`] with the specular term by `model`.
+pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<String> {
     let template = match file {
         "phong.frag" | "myphong.frag" => include_str!("../../../shaders/glsl_es/phong.frag"),
         "toon.frag" => include_str!("../../../shaders/glsl_es/toon.frag"),
@@ -28,6 +34,12 @@ pub fn solution(term: &Term, file: &str) -> Option<String> {
             None => Some(line.to_string()),
         })
         .collect();
+    let text = match model {
+        SpecularModel::Reflection => text,
+        SpecularModel::HalfVector => text
+            .replace("vec3 r = reflect(-l, n);", "vec3 h = normalize(l + e);")
+            .replace("max(dot(e, r), 0.0)", "max(dot(n, h), 0.0)"),
+    };
     let text = text.replace(
         "const int MAX_LIGHTS = 16;",
         &format!("const int MAX_LIGHTS = {};", term.max_lights),
