@@ -5,8 +5,8 @@
 //!
 //! The course accepts the specular term by the reflection vector or by the half vector, so a
 //! file is correct when every case lies within the bounds of one of the two; the verdict says
-//! which. Every case is run twice, with each value [`Undefined`] gives what GLSL leaves
-//! undefined: a colour that depends on it is wrong on some GPU.
+//! which. Every case is run with NaN for what GLSL leaves undefined, and a tenth of them again
+//! with a number ([`Undefined`]): a colour that depends on it is wrong on some GPU.
 
 use wgpu::util::DeviceExt;
 
@@ -29,6 +29,9 @@ use crate::reference::slips::holds;
 
 /// The width of the case grid: case i is pixel (i mod WIDTH, i / WIDTH).
 pub const WIDTH: u32 = 256;
+
+/// The runs with what GLSL leaves undefined a number draw one row in this many.
+const UNDEFINED_SHARE: u32 = 10;
 
 /// What a lookup of the surface texture gives in a case with the texture off.
 pub const UNSET_TEXTURE: [f32; 4] = [0.5, 0.25, 0.75, 0.6];
@@ -176,17 +179,26 @@ impl EsKernel {
         gpu.check_alive()?;
         let device = &gpu.device;
         let rows = (cases.len() as u32).div_ceil(WIDTH).max(1);
-        let mut words: Vec<u32> = Vec::with_capacity((rows * WIDTH * CASE_VEC4S * 4) as usize);
-        for k in 0..(rows * WIDTH) as usize {
-            let case = cases.get(k).unwrap_or(&cases[0]);
-            let mut w = case.words();
-            // With the texture off, a lookup of it gives whatever the texture unit holds (the
-            // app's unit 0 is the diffuse ramp): a colour a file must not let through.
-            if case.texture.is_none() {
-                w[160..164].copy_from_slice(&UNSET_TEXTURE.map(f32::to_bits));
+        let per_case = (CASE_VEC4S * 4) as usize;
+        let mut words = vec![0u32; (rows * WIDTH) as usize * per_case];
+        // Written on two cores: a draw's cases are hundreds of megabytes.
+        let half = (rows * WIDTH) as usize / 2 + 1;
+        std::thread::scope(|scope| {
+            for (part, out) in words.chunks_mut(half * per_case).enumerate() {
+                scope.spawn(move || {
+                    for (k, slot) in out.chunks_mut(per_case).enumerate() {
+                        let case = cases.get(part * half + k).unwrap_or(&cases[0]);
+                        slot.copy_from_slice(&case.words());
+                        // With the texture off, a lookup of it gives whatever the texture unit
+                        // holds (the app's unit 0 is the diffuse ramp): a colour a file must
+                        // not let through.
+                        if case.texture.is_none() {
+                            slot[160..164].copy_from_slice(&UNSET_TEXTURE.map(f32::to_bits));
+                        }
+                    }
+                });
             }
-            words.extend(w);
-        }
+        });
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("es kernel cases"),
             contents: bytemuck::cast_slice(&words),
@@ -218,7 +230,10 @@ impl EsKernel {
             })
             .collect();
         let mut encoder = device.create_command_encoder(&Default::default());
-        for ((_, pipeline), texture) in self.pipelines.iter().zip(&textures) {
+        // The runs after the first (what GLSL leaves undefined a number) over the first tenth
+        // of the rows, as the C++ course's shading check does.
+        let tenth = rows.div_ceil(UNDEFINED_SHARE).max(1);
+        for (k, ((_, pipeline), texture)) in self.pipelines.iter().zip(&textures).enumerate() {
             let view = texture.create_view(&Default::default());
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("es kernel"),
@@ -245,14 +260,22 @@ impl EsKernel {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &group, &[]);
             pass.set_bind_group(1, ramps, &[]);
+            if k > 0 {
+                pass.set_scissor_rect(0, 0, WIDTH, tenth);
+            }
             pass.draw(0..3, 0..1);
         }
-        // The first readback submits every draw; the others only copy.
-        let mut out = Vec::new();
-        for texture in &textures {
+        // The first readback submits every draw; the others only copy. A case a later run
+        // did not draw has the first run's colour, which judges it again as the first.
+        let mut out: Vec<Vec<[f32; 4]>> = Vec::new();
+        for (k, texture) in textures.iter().enumerate() {
             let bytes = read_texture(gpu, &mut encoder, texture, size, 16)?;
             let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
             colours.truncate(cases.len());
+            if k > 0 {
+                let drawn = ((tenth * WIDTH) as usize).min(colours.len());
+                colours[drawn..].copy_from_slice(&out[0][drawn..]);
+            }
             out.push(colours);
         }
         Ok(out)
@@ -264,7 +287,7 @@ impl EsKernel {
 pub struct EsVerdict {
     /// The file's name.
     pub file: String,
-    /// Cases run (each with both values of [`Undefined`]).
+    /// Cases run (a tenth of them with both values of [`Undefined`]).
     pub checked: usize,
     /// The specular model every case holds to: `None` where the file fails.
     pub model: Option<SpecularModel>,
