@@ -279,7 +279,7 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
                 slips: Vec::new(),
                 alternatives: Vec::new(),
                 sentence: format!(
-                    "{}: the course's scene drawn with it and {file} is the expected one with each of the app's lights, and with the model moved, turned and stretched",
+                    "{}: the course's scene drawn with it and {file} is the expected one with each of the app's lights, and with the model moved, turned and stretched, in colours",
                     pair.vertex
                 ),
                 terms: Vec::new(),
@@ -299,6 +299,22 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         }
         framed.push(pair.vertex);
         summary.diagnosis.push(fragment_diagnosis);
+    }
+    if term.writes.contains(&"mygouraud.frag") {
+        let started = Instant::now();
+        match gouraud(gpu, opts, &ramps[1])? {
+            Err(stopped) => summary.stopped.push(stopped),
+            Ok((pixels, diagnoses, failure)) => {
+                frames.checked += pixels;
+                if let Some(words) = failure {
+                    frames.message.get_or_insert(words);
+                    frames.failures = 1;
+                }
+                framed.extend(["mygouraud.vert".to_string(), "mygouraud.frag".to_string()]);
+                vertex_diagnoses.extend(diagnoses);
+            }
+        }
+        frames.seconds += started.elapsed().as_secs_f64();
     }
     summary.diagnosis.extend(vertex_diagnoses);
     if frames.checked > 0 || frames.failures > 0 {
@@ -362,6 +378,125 @@ fn frames_of_pair(
         &opts.report.join("failures"),
     )?;
     Ok(PairFrames { vertex, outcome })
+}
+
+/// The Gouraud pair's frames: pixels compared, each file's diagnosis, and the first frame that
+/// differs in words; or the file that cannot be read or compiled. The pair passes with either
+/// specular model; where it fails, each file is drawn beside artrender's other one to tell
+/// which is wrong.
+#[allow(clippy::type_complexity)]
+fn gouraud(
+    gpu: &Gpu,
+    opts: &WebglOptions,
+    ramps: &(Ramp, Ramp),
+) -> Result<std::result::Result<(u64, Vec<FileDiagnosis>, Option<String>), StoppedFile>> {
+    use crate::reference::lights::SpecularModel;
+    let (vert, frag) = ("mygouraud.vert", "mygouraud.frag");
+    let mut read = Vec::new();
+    for file in [vert, frag] {
+        let path = opts.dir.join(file);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => read.push((path.display().to_string(), text)),
+            Err(e) => {
+                return Ok(Err(StoppedFile {
+                    file: file.to_string(),
+                    error: format!("{}: cannot be read: {e}", path.display()),
+                    checks: vec!["frames".to_string()],
+                }))
+            }
+        }
+    }
+    let mesh = crate::assets::resolve_model("sphere")?;
+    let solution = |file: &str| crate::glsl::es::solution(opts.term, file).unwrap_or_default();
+    let (theirs_v, theirs_f) = (solution(vert), solution(frag));
+    let failures = opts.report.join("failures");
+    let mut pixels = 0;
+    // The pair (a vertex and a fragment text) against artrender's, by either model: the first
+    // frame that differs, by the reflection vector's solution, or none.
+    let mut pass = |v: (&str, &str), f: (&str, &str)| -> Result<Option<(String, String, String)>> {
+        let mut first = None;
+        for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
+            let outcome = check_frames(
+                gpu,
+                opts.term,
+                (vert, v.0, v.1),
+                (frag, f.0, f.1),
+                model,
+                &mesh,
+                (&ramps.0, &ramps.1),
+                &failures,
+            )?;
+            pixels += outcome.pixels;
+            match outcome.failure {
+                None => return Ok(None),
+                Some(f) => {
+                    first.get_or_insert(f);
+                }
+            }
+        }
+        Ok(first)
+    };
+    let (v, f) = (&read[0], &read[1]);
+    let whole = match pass((&v.0, &v.1), (&f.0, &f.1)) {
+        Ok(r) => r,
+        Err(e) => {
+            return Ok(Err(StoppedFile {
+                file: "mygouraud.vert, mygouraud.frag".into(),
+                error: e.to_string(),
+                checks: vec!["frames".to_string()],
+            }))
+        }
+    };
+    let diagnosis = |file: &str, verdict: &'static str, sentence: String, pictures| FileDiagnosis {
+        file: file.to_string(),
+        verdict,
+        slips: Vec::new(),
+        alternatives: Vec::new(),
+        sentence: format!("{file}: {sentence}"),
+        terms: Vec::new(),
+        pictures,
+    };
+    let Some((light, what, stem)) = whole else {
+        let right = "the course's scene drawn with mygouraud.vert and mygouraud.frag is the expected one with each of the app's lights, and with the model moved, turned and stretched, in colours";
+        return Ok(Ok((
+            pixels,
+            vec![
+                diagnosis(vert, "pass", right.into(), None),
+                diagnosis(frag, "pass", right.into(), None),
+            ],
+            None,
+        )));
+    };
+    let words =
+        format!("the course's scene with mygouraud.vert and mygouraud.frag, {light}: {what}");
+    // Each file beside artrender's other one.
+    let vert_right = pass((&v.0, &v.1), ("artrender's mygouraud.frag", &theirs_f))?.is_none();
+    let frag_right = pass(("artrender's mygouraud.vert", &theirs_v), (&f.0, &f.1))?.is_none();
+    let verdict = |right: bool, file: &str, other: &str| {
+        if right {
+            diagnosis(
+                file,
+                "pass",
+                format!("right: drawn with artrender's {other}, the frames are the expected ones"),
+                None,
+            )
+        } else {
+            diagnosis(
+                file,
+                "fail",
+                format!("the frames differ from the expected ones: {words}"),
+                Some(stem.clone()),
+            )
+        }
+    };
+    Ok(Ok((
+        pixels,
+        vec![
+            verdict(vert_right && !frag_right, vert, frag),
+            verdict(frag_right && !vert_right, frag, vert),
+        ],
+        Some(words.clone()),
+    )))
 }
 
 /// The diagnosis line of one file: which specular model it computes, or what is wrong.

@@ -37,14 +37,15 @@ pub const SIZE: (u32, u32) = (640, 360);
 const CLEAR: [f32; 4] = [179.0 / 255.0, 179.0 / 255.0, 179.0 / 255.0, 1.0];
 
 /// The app's three lights, as its panel names them, and the point light with the model moved,
-/// turned and stretched: the app's model matrix is the identity, where a vertex shader that
-/// leaves out the model or the normal matrix draws the right picture, but every model matrix is
-/// legal input.
+/// turned and stretched, the light and the material in colours of their own: the app's model
+/// matrix is the identity and its green equals its blue, where a vertex shader that leaves out
+/// the model or the normal matrix, or exchanges green and blue, draws the right picture; but
+/// every model matrix and colour is legal input.
 pub const SETTINGS: [&str; 4] = [
     "Point Light",
     "Directional Light",
     "Ambient Only",
-    "Point Light, the model moved, turned and stretched",
+    "Point Light, the model moved, turned and stretched, in colours",
 ];
 
 /// The model matrix of the last of [`SETTINGS`].
@@ -59,18 +60,24 @@ fn moved() -> Mat4 {
 /// visible (a hidden light keeps its entry with zero intensities, as the app's do).
 pub fn scene_with(term: &Term, setting: &str) -> Option<CourseScene> {
     let mut scene = course_scene(&term.scene?, SIZE.0 as f32 / SIZE.1 as f32);
-    if setting.contains("moved") {
+    let coloured = setting.contains("moved");
+    if coloured {
         scene.model = moved();
         scene.normal = scene.model.inverse().transpose();
+        let m = &mut scene.uniforms.material;
+        m.ambient = [0.3, 0.6, 0.9];
+        m.diffuse = [0.9, 0.5, 0.2];
+        m.specular = [0.6, 0.8, 1.0];
     }
     let (point, directional) = (scene.uniforms.lights[1], scene.uniforms.lights[2]);
+    let colour = if coloured { [1.0, 0.85, 0.6] } else { [1.0; 3] };
     let lit = |l: crate::reference::lights::Light| crate::reference::lights::Light {
-        diffuse: [1.0; 3],
-        specular: [1.0; 3],
+        diffuse: colour,
+        specular: colour,
         ..l
     };
     let (p, d) = match setting {
-        "Point Light" | "Point Light, the model moved, turned and stretched" => {
+        "Point Light" | "Point Light, the model moved, turned and stretched, in colours" => {
             (lit(point), directional.hidden())
         }
         "Directional Light" => (point.hidden(), lit(directional)),

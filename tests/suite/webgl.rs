@@ -200,6 +200,32 @@ fn frames_hold_vertex_shaders(gpu: &Gpu) {
             "{slip}: the frames are the expected ones"
         );
     }
+    // The Gouraud pair of every term that has one, and a slip in its vertex shader.
+    for term in TERMS
+        .iter()
+        .filter(|t| t.writes.contains(&"mygouraud.frag"))
+    {
+        let vert = solution(term, "mygouraud.vert").expect("a solution");
+        let outcome = frames(term, "mygouraud.vert", &vert, "mygouraud.frag");
+        assert!(
+            outcome.failure.is_none(),
+            "{} mygouraud: {:?}",
+            term.name,
+            outcome.failure
+        );
+    }
+    let term = by_name("fall-2023").expect("the term");
+    let vert = solution(term, "mygouraud.vert").expect("a solution");
+    let swizzled = vert.replace(
+        "vertColor.rgb *= illumination;",
+        "vertColor.rgb *= illumination.rbg;",
+    );
+    assert_ne!(swizzled, vert);
+    let outcome = frames(term, "mygouraud.vert", &swizzled, "mygouraud.frag");
+    assert!(
+        outcome.failure.is_some(),
+        "the Gouraud colour's green and blue exchanged pass"
+    );
     let _ = std::fs::remove_dir_all(&failures);
 }
 

@@ -6,8 +6,8 @@ use crate::glsl::translate::lex::{strip_comments, tokens};
 use crate::reference::lights::SpecularModel;
 
 /// artrender's own solution of the term's `file`: a Phong or toon fragment shader
-/// (`phong.frag`, `myphong.frag`, `toon.frag`) or their vertex shader (`phong.vert`,
-/// `myphong.vert`, `toon.vert`): the template of `shaders/glsl_es/` in the term's names, with
+/// (`phong.frag`, `myphong.frag`, `toon.frag`), their vertex shader (`phong.vert`,
+/// `myphong.vert`, `toon.vert`), or the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`): the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
     solution_with(term, file, SpecularModel::Reflection)
@@ -21,6 +21,8 @@ pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<St
         "phong.vert" | "myphong.vert" | "toon.vert" => {
             include_str!("../../../shaders/glsl_es/phong.vert")
         }
+        "mygouraud.vert" => include_str!("../../../shaders/glsl_es/gouraud.vert"),
+        "mygouraud.frag" => include_str!("../../../shaders/glsl_es/gouraud.frag"),
         _ => return None,
     };
     const MARK: &str = " // artrender:texture";
@@ -49,14 +51,16 @@ pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<St
     let mut out = String::with_capacity(text.len());
     let mut last = 0;
     for t in tokens(&code, 0, code.len()) {
+        // A name with a swizzle (`vertColor.rgb`) is one token: its name is before the dot.
+        let base = t.text.split('.').next().unwrap_or(t.text);
         let role = TERMS
             .iter()
-            .find_map(|other| other.entry_in("", t.text))
+            .find_map(|other| other.entry_in("", base))
             .map(|e| e.role);
         if let Some(name) = role.and_then(|r| term.name_in(file, r)) {
             out.push_str(&text[last..t.at]);
             out.push_str(name);
-            last = t.at + t.text.len();
+            last = t.at + base.len();
         }
     }
     out.push_str(&text[last..]);
