@@ -297,6 +297,9 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
                 pictures: None,
             });
         }
+        if !pair.origin.starts_with("artrender's") {
+            summary.shader_files.yours.push(pair.origin.clone());
+        }
         framed.push(pair.vertex);
         summary.diagnosis.push(fragment_diagnosis);
     }
@@ -305,6 +308,12 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         match gouraud(gpu, opts, &ramps[1])? {
             Err(stopped) => summary.stopped.push(stopped),
             Ok((pixels, diagnoses, failure)) => {
+                for file in ["mygouraud.vert", "mygouraud.frag"] {
+                    summary
+                        .shader_files
+                        .yours
+                        .push(opts.dir.join(file).display().to_string());
+                }
                 frames.checked += pixels;
                 if let Some(words) = failure {
                     frames.message.get_or_insert(words);
@@ -342,6 +351,8 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
 /// One pair's frames: its vertex file's name and what its frames showed.
 struct PairFrames {
     vertex: String,
+    /// Where the vertex shader came from: the folder's path, or artrender's.
+    origin: String,
     outcome: FramesOutcome,
 }
 
@@ -375,9 +386,13 @@ fn frames_of_pair(
         verdict.closest,
         &mesh,
         (&ramps.0, &ramps.1),
-        &opts.report.join("failures"),
+        Some(&opts.report.join("failures")),
     )?;
-    Ok(PairFrames { vertex, outcome })
+    Ok(PairFrames {
+        vertex,
+        origin: vertex_origin,
+        outcome,
+    })
 }
 
 /// The Gouraud pair's frames: pixels compared, each file's diagnosis, and the first frame that
@@ -413,9 +428,13 @@ fn gouraud(
     let mut pixels = 0;
     // The pair (a vertex and a fragment text) against artrender's, by either model: the first
     // frame that differs, by the reflection vector's solution, or none.
+    let mut pictures = true;
     let mut pass = |v: (&str, &str), f: (&str, &str)| -> Result<Option<(String, String, String)>> {
         let mut first = None;
         for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
+            // Pictures of the whole pair by the reflection vector's solution only, which the
+            // message quotes.
+            let dir = std::mem::take(&mut pictures).then_some(failures.as_path());
             let outcome = check_frames(
                 gpu,
                 opts.term,
@@ -424,7 +443,7 @@ fn gouraud(
                 model,
                 &mesh,
                 (&ramps.0, &ramps.1),
-                &failures,
+                dir,
             )?;
             pixels += outcome.pixels;
             match outcome.failure {

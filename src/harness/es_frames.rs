@@ -163,8 +163,8 @@ fn compare(a: &[u8], b: &[u8], background: [u8; 4]) -> (u64, Vec<PixelVerdict>, 
 
 /// Draws `mesh` in each of [`SETTINGS`] with the student's pair and with artrender's solution
 /// of it (specular by `model`), compares them, and writes the pictures of the first frame that
-/// differs into `failures` (`course-FILE-LIGHT-gpu.png`, `-reference.png`, `-mask.png`,
-/// `-heat.png`).
+/// differs into `failures` where given (`course-FILE-LIGHT-gpu.png`, `-reference.png`,
+/// `-mask.png`, `-heat.png`).
 #[allow(clippy::too_many_arguments)]
 pub fn check_frames(
     gpu: &Gpu,
@@ -174,7 +174,7 @@ pub fn check_frames(
     model: SpecularModel,
     mesh: &Mesh,
     ramps: (&Ramp, &Ramp),
-    failures: &Path,
+    failures: Option<&Path>,
 ) -> Result<FramesOutcome> {
     let yours = compile_program(term, vertex, fragment)?;
     let solution = |file: &str| solution_with(term, file, model).unwrap_or_default();
@@ -213,7 +213,9 @@ pub fn check_frames(
             let image = |bytes: Vec<u8>| {
                 image::RgbaImage::from_raw(SIZE.0, SIZE.1, bytes).expect("a frame's size")
             };
-            write_images_in(failures, &stem, &image(a), &image(b), &verdicts)?;
+            if let Some(dir) = failures {
+                write_images_in(dir, &stem, &image(a), &image(b), &verdicts)?;
+            }
             return Ok(FramesOutcome {
                 pixels,
                 failure: Some((setting.to_string(), what, stem)),

@@ -137,7 +137,7 @@ fn frames_hold_vertex_shaders(gpu: &Gpu) {
             SpecularModel::Reflection,
             &mesh,
             (&toon.0, &toon.1),
-            &failures,
+            Some(&failures),
         )
         .unwrap_or_else(|e| panic!("{} {vert}: {e}", term.name))
     };
