@@ -140,6 +140,7 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         "driver_info": gpu.info.driver_info,
     });
     summary.shaders = format!("GLSL ES {} ({})", opts.dir.display(), term.title);
+    summary.models = vec!["sphere".into()];
     let checked_files: Vec<&str> = term
         .writes
         .iter()
@@ -340,7 +341,7 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         .collect();
     if !others.is_empty() {
         summary.unverified.push(format!(
-            "{} not checked: artrender checks the Phong and toon shaders of this term",
+            "{} not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet",
             in_words(&others)
         ));
         summary.passed = false;

@@ -110,6 +110,17 @@ const SLIPS: &[Slip] = &[
         change: Change::Case(|c| c.eye_position = [0.0; 3]),
     },
     Slip {
+        name: "the diffuse and specular intensities exchanged",
+        sentence: "the diffuse and specular intensities are exchanged: the diffuse term is kDiffuse * {diffuse}[i], the specular term kSpecular * {specular}[i]",
+        toon: false,
+        texture: false,
+        change: Change::Case(|c| {
+            for l in &mut c.lights {
+                std::mem::swap(&mut l.diffuse, &mut l.specular);
+            }
+        }),
+    },
+    Slip {
         name: "the loop over MAX_LIGHTS",
         sentence: "the loop runs over every entry of the arrays (MAX_LIGHTS): only the first {count} are lights, so loop while i < {count}",
         toon: false,
@@ -255,6 +266,11 @@ fn sentence(text: &str, term: &Term, file: &str) -> String {
         .replace("{eye}", name(Role::EyePosition, "eyePosition"))
         .replace("{count}", name(Role::LightCount, "numLights"))
         .replace("{ambient}", name(Role::LightAmbient, "ambientIntensities"))
+        .replace("{diffuse}", name(Role::LightDiffuse, "diffuseIntensities"))
+        .replace(
+            "{specular}",
+            name(Role::LightSpecular, "specularIntensities"),
+        )
         .replace("{colour}", name(Role::VertexColour, "vertColor"))
         .replace("{texture}", name(Role::SurfaceTexture, "textureImage"))
         .replace("{use_texture}", name(Role::UseTexture, "useTexture"))

@@ -5,9 +5,9 @@
 //!
 //! The cases vary every input the lighting reads: 1 to 8 lights of an array of 8 (the rest
 //! must be ignored), point and directional, some hidden (zero intensities), their positions
-//! and RGB intensities, the material, the camera's position, the specular model (reflection
-//! or half vector), the fragment's position, normal (not unit) and vertex colour, and a
-//! texture colour on or off. Inputs the lighting leaves undefined are kept out, as the
+//! and RGB intensities (diffuse and specular apart in half of them), the material, the
+//! camera's position, the specular model (reflection or half vector), the fragment's
+//! position, normal (not unit) and vertex colour, and a texture colour on or off. Inputs the lighting leaves undefined are kept out, as the
 //! reference's preconditions say: no zero normal, no light or eye at the point, no l + e = 0.
 
 use glam::Vec3;
@@ -189,6 +189,11 @@ pub fn random_cases(seed: u64, n: usize) -> Vec<LightsCase> {
                 Light::directional(at, [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)])
             };
             l.ambient = [r(0.0, 0.3), r(0.0, 0.3), r(0.0, 0.3)];
+            // GopherGfx's lights have equal diffuse and specular intensities, but the two are
+            // uniforms of their own: half the lights hold them apart.
+            if r(0.0, 1.0) < 0.5 {
+                l.specular = [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0)];
+            }
             if r(0.0, 1.0) < 0.15 {
                 l = l.hidden();
             }

@@ -217,7 +217,7 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     assert_eq!(lines[2], format!("shader files: {}", shaders.display()));
     assert_eq!(
         lines.last().copied(),
-        Some("artrender: not verified: outline.vert not checked: artrender checks the Phong and toon shaders of this term"),
+        Some("artrender: not verified: outline.vert not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet"),
         "{stderr}"
     );
     for file in ["phong.frag", "toon.frag"] {
