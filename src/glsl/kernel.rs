@@ -22,6 +22,90 @@ pub const WIDTH: u32 = 256;
 /// Its target format: the colour's f32 bit patterns.
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
+/// What a full-screen shading kernel is drawn with: a storage buffer of cases (group 0,
+/// binding 0) and the ramps (group 1), the full-screen triangle as the vertex stage (the
+/// fragment stage has no inputs in kernel mode), and one colour target of bit patterns.
+pub struct KernelLayout {
+    /// Group 0: the cases.
+    pub cases: wgpu::BindGroupLayout,
+    /// Group 1: the ramps and their sampler.
+    pub ramps: wgpu::BindGroupLayout,
+    layout: wgpu::PipelineLayout,
+    vertex: wgpu::ShaderModule,
+}
+
+impl KernelLayout {
+    /// The layouts and the full-screen vertex stage, labelled `label`.
+    pub fn new(device: &wgpu::Device, label: &str) -> KernelLayout {
+        let cases = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(label),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let ramps = ramp_layout(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[Some(&cases), Some(&ramps)],
+            immediate_size: 0,
+        });
+        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("full screen"),
+            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
+        });
+        KernelLayout {
+            cases,
+            ramps,
+            layout,
+            vertex,
+        }
+    }
+
+    /// The pipeline of the kernel's fragment `stage`, drawing to a target of `format`.
+    pub fn pipeline(
+        &self,
+        gpu: &Gpu,
+        stage: &StageModule,
+        format: wgpu::TextureFormat,
+    ) -> Result<wgpu::RenderPipeline> {
+        let fragment = naga_shader_module(gpu, stage)?;
+        Ok(gpu
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(&stage.label),
+                layout: Some(&self.layout),
+                vertex: wgpu::VertexState {
+                    module: &self.vertex,
+                    entry_point: Some("vs_full_screen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &fragment,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            }))
+    }
+}
+
 /// The student's Phong and artsy fragment stages as shading kernels, in which what GLSL leaves
 /// undefined has one value ([`Undefined`]); [`GlslKernel::with_undefined`] gives the other's.
 #[derive(Clone, Debug)]
@@ -39,60 +123,8 @@ impl GlslKernel {
     /// The pipelines of the set's Phong and artsy shading kernels.
     pub fn new(gpu: &Gpu, set: &Precompiled) -> Result<GlslKernel> {
         let device = &gpu.device;
-        let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("glsl kernel cases"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let ramp_layout = ramp_layout(device);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("glsl kernel"),
-            bind_group_layouts: &[Some(&cases_layout), Some(&ramp_layout)],
-            immediate_size: 0,
-        });
-        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("full screen"),
-            // The student's fragment stage has no inputs in kernel mode.
-            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
-        });
-        let pipeline = |stage: &StageModule| -> Result<wgpu::RenderPipeline> {
-            let fragment = naga_shader_module(gpu, stage)?;
-            Ok(
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(&stage.label),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &vertex,
-                        entry_point: Some("vs_full_screen"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &fragment,
-                        entry_point: Some("main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: FORMAT,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                }),
-            )
-        };
+        let kernels = KernelLayout::new(device, "glsl kernel");
+        let pipeline = |stage: &StageModule| kernels.pipeline(gpu, stage, FORMAT);
         if set.kernels.len() != 2 * Undefined::ALL.len() {
             return Err(crate::error::Error::Shader {
                 location: "GLSL".into(),
@@ -109,8 +141,8 @@ impl GlslKernel {
             gpu: gpu.clone(),
             pipelines,
             undefined: Undefined::Nan,
-            cases_layout,
-            ramp_layout,
+            cases_layout: kernels.cases,
+            ramp_layout: kernels.ramps,
             sampler: ramp_sampler(device),
         })
     }

@@ -13,12 +13,10 @@ use wgpu::util::DeviceExt;
 use crate::error::Result;
 use crate::glsl::es::translate::CASE_VEC4S;
 use crate::glsl::es::EsKernels;
+use crate::glsl::kernel::KernelLayout;
 use crate::glsl::translate::Undefined;
-use crate::gpu::program::{naga_shader_module, StageModule};
-use crate::gpu::render::{
-    ramp_bind_group, ramp_layout, ramp_sampler, ramp_texture, read_texture, target,
-};
-use crate::gpu::resources::FULL_SCREEN_VS;
+use crate::gpu::program::StageModule;
+use crate::gpu::render::{ramp_bind_group, ramp_sampler, ramp_texture, read_texture, target};
 use crate::gpu::Gpu;
 use crate::harness::lights::LightsCase;
 use crate::reference::cases::SENTINEL_WORD;
@@ -72,71 +70,22 @@ pub struct EsKernel {
 impl EsKernel {
     /// The pipelines of `kernels`.
     pub fn new(gpu: &Gpu, kernels: &EsKernels) -> Result<EsKernel> {
-        let device = &gpu.device;
-        let cases_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("es kernel cases"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let ramp_layout = ramp_layout(device);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("es kernel"),
-            bind_group_layouts: &[Some(&cases_layout), Some(&ramp_layout)],
-            immediate_size: 0,
-        });
-        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("full screen"),
-            source: wgpu::ShaderSource::Wgsl(FULL_SCREEN_VS.into()),
-        });
+        let layout = KernelLayout::new(&gpu.device, "es kernel");
         let mut pipelines = Vec::new();
         for (undefined, module) in &kernels.modules {
             let stage = StageModule {
                 label: kernels.file.clone(),
                 module: module.clone(),
             };
-            let fragment = naga_shader_module(gpu, &stage)?;
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(&kernels.file),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &vertex,
-                    entry_point: Some("vs_full_screen"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &fragment,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-            pipelines.push((*undefined, pipeline));
+            pipelines.push((*undefined, layout.pipeline(gpu, &stage, FORMAT)?));
         }
         gpu.take_error()?;
         Ok(EsKernel {
             gpu: gpu.clone(),
             pipelines,
-            cases_layout,
-            ramp_layout,
-            sampler: ramp_sampler(device),
+            cases_layout: layout.cases,
+            ramp_layout: layout.ramps,
+            sampler: ramp_sampler(&gpu.device),
         })
     }
 
