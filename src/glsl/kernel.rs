@@ -106,6 +106,47 @@ impl KernelLayout {
     }
 }
 
+/// Records one full-screen draw of a kernel's `pipeline` into `target`, cleared first to the
+/// sentinel (a pixel the student's shader never wrote cannot pass), with the cases (`cases`)
+/// and the ramps (`ramps`) bound; only the first `rows` rows where given.
+pub fn record_kernel_draw(
+    encoder: &mut wgpu::CommandEncoder,
+    target: &wgpu::Texture,
+    pipeline: &wgpu::RenderPipeline,
+    (cases, ramps): (&wgpu::BindGroup, &wgpu::BindGroup),
+    rows: Option<u32>,
+) {
+    let view = target.create_view(&Default::default());
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("shading kernel"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: f64::from(SENTINEL_WORD),
+                    g: f64::from(SENTINEL_WORD),
+                    b: f64::from(SENTINEL_WORD),
+                    a: f64::from(SENTINEL_WORD),
+                }),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, cases, &[]);
+    pass.set_bind_group(1, ramps, &[]);
+    if let Some(rows) = rows {
+        pass.set_scissor_rect(0, 0, target.width(), rows);
+    }
+    pass.draw(0..3, 0..1);
+}
+
 /// The student's Phong and artsy fragment stages as shading kernels, in which what GLSL leaves
 /// undefined has one value ([`Undefined`]); [`GlslKernel::with_undefined`] gives the other's.
 #[derive(Clone, Debug)]
@@ -247,33 +288,7 @@ impl GlslKernel {
             .position(|u| *u == self.undefined)
             .unwrap_or(0);
         for (pipeline, texture) in self.pipelines[k].iter().zip(&textures) {
-            let view = texture.create_view(&Default::default());
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("glsl kernel"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        // The sentinel: a pixel the student's shader never wrote cannot pass.
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: f64::from(SENTINEL_WORD),
-                            g: f64::from(SENTINEL_WORD),
-                            b: f64::from(SENTINEL_WORD),
-                            a: f64::from(SENTINEL_WORD),
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.set_bind_group(1, ramps, &[]);
-            pass.draw(0..3, 0..1);
+            record_kernel_draw(&mut encoder, texture, pipeline, (&group, ramps), None);
         }
         // The first readback submits both draws; the second only copies.
         let mut read = |texture: &wgpu::Texture| -> Result<Vec<[f32; 4]>> {

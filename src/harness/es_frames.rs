@@ -98,17 +98,37 @@ pub struct FramesOutcome {
     pub failure: Option<(String, String, String)>,
 }
 
-/// Compares two RGBA8 frames on the background `background`, by the tolerance of the
-/// module's comment: the pixels compared, or the first pixel outside it in words.
-fn compare(a: &[u8], b: &[u8], background: [u8; 4]) -> (u64, Vec<PixelVerdict>, Option<String>) {
-    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+/// What [`compare_frames`] found.
+#[derive(Clone, Debug)]
+pub struct FrameComparison {
+    /// Pixels covered in both frames, compared.
+    pub compared: u64,
+    /// Of those, pixels one step of 1/255 apart.
+    pub one_step: u64,
+    /// Pixels covered in one frame only, on both outlines.
+    pub outline: u64,
+    /// Each pixel's verdict, row by row.
+    pub verdicts: Vec<PixelVerdict>,
+    /// The first pixel outside the tolerance, in words.
+    pub first: Option<String>,
+}
+
+/// Compares two RGBA8 frames of `size` on the background `background` by the tolerance of the
+/// module's comment.
+pub fn compare_frames(
+    a: &[u8],
+    b: &[u8],
+    size: (u32, u32),
+    background: [u8; 4],
+) -> FrameComparison {
+    let (w, h) = (size.0 as usize, size.1 as usize);
     let px = |img: &[u8], x: usize, y: usize| -> [u8; 4] {
         let i = (y * w + x) * 4;
         [img[i], img[i + 1], img[i + 2], img[i + 3]]
     };
     let covered = |img: &[u8], x: usize, y: usize| px(img, x, y) != background;
     let mut verdicts = vec![PixelVerdict::Skipped; w * h];
-    let (mut compared, mut first) = (0u64, None);
+    let (mut compared, mut one_step, mut outline, mut first) = (0u64, 0u64, 0u64, None);
     for y in 0..h {
         for x in 0..w {
             let (ca, cb) = (covered(a, x, y), covered(b, x, y));
@@ -130,6 +150,7 @@ fn compare(a: &[u8], b: &[u8], background: [u8; 4]) -> (u64, Vec<PixelVerdict>, 
                 let (on, off) = if ca { (a, b) } else { (b, a) };
                 let beside = near(on, false) && near(off, true);
                 if beside {
+                    outline += 1;
                     PixelVerdict::Ambiguous
                 } else {
                     first.get_or_insert_with(|| {
@@ -152,13 +173,20 @@ fn compare(a: &[u8], b: &[u8], background: [u8; 4]) -> (u64, Vec<PixelVerdict>, 
                     });
                     PixelVerdict::Fail
                 } else {
+                    one_step += u64::from(most == 1);
                     PixelVerdict::Pass
                 }
             };
             verdicts[y * w + x] = verdict;
         }
     }
-    (compared, verdicts, first)
+    FrameComparison {
+        compared,
+        one_step,
+        outline,
+        verdicts,
+        first,
+    }
 }
 
 /// Draws `mesh` in each of [`SETTINGS`] with the student's pair and with artrender's solution
@@ -192,7 +220,12 @@ pub fn check_frames(
         };
         let a = draw(gpu, &yours, mesh, &scene, ramps, SIZE, CLEAR)?;
         let b = draw(gpu, &expected, mesh, &scene, ramps, SIZE, CLEAR)?;
-        let (compared, verdicts, first) = compare(&a, &b, background);
+        let FrameComparison {
+            compared,
+            verdicts,
+            first,
+            ..
+        } = compare_frames(&a, &b, SIZE, background);
         pixels += compared;
         if let Some(what) = first {
             let stem = format!(

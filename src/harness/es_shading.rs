@@ -13,13 +13,12 @@ use wgpu::util::DeviceExt;
 use crate::error::Result;
 use crate::glsl::es::translate::CASE_VEC4S;
 use crate::glsl::es::EsKernels;
-use crate::glsl::kernel::KernelLayout;
+use crate::glsl::kernel::{record_kernel_draw, KernelLayout};
 use crate::glsl::translate::Undefined;
 use crate::gpu::program::StageModule;
 use crate::gpu::render::{ramp_bind_group, ramp_sampler, ramp_texture, read_texture, target};
 use crate::gpu::Gpu;
 use crate::harness::lights::LightsCase;
-use crate::reference::cases::SENTINEL_WORD;
 use crate::reference::interval::Interval;
 use crate::reference::lights::SpecularModel;
 use crate::reference::ramp::Ramp;
@@ -183,36 +182,8 @@ impl EsKernel {
         // of the rows, as the C++ course's shading check does.
         let tenth = rows.div_ceil(UNDEFINED_SHARE).max(1);
         for (k, ((_, pipeline), texture)) in self.pipelines.iter().zip(&textures).enumerate() {
-            let view = texture.create_view(&Default::default());
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("es kernel"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        // The sentinel: a pixel the student's shader never wrote cannot pass.
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: f64::from(SENTINEL_WORD),
-                            g: f64::from(SENTINEL_WORD),
-                            b: f64::from(SENTINEL_WORD),
-                            a: f64::from(SENTINEL_WORD),
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.set_bind_group(1, ramps, &[]);
-            if k > 0 {
-                pass.set_scissor_rect(0, 0, WIDTH, tenth);
-            }
-            pass.draw(0..3, 0..1);
+            let rows = (k > 0).then_some(tenth);
+            record_kernel_draw(&mut encoder, texture, pipeline, (&group, ramps), rows);
         }
         // The first readback submits every draw; the others only copy. A case a later run
         // did not draw has the first run's colour, which judges it again as the first.

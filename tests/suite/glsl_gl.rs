@@ -359,72 +359,22 @@ fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Ve
         .into_raw()
 }
 
-/// Compares two RGBA8 pictures of the sphere on the clear colour `background`.
-///
-/// The tolerance: both draw the same triangles with the same f32 maths on llvmpipe, but through
-/// two compilers (Mesa's of the student's text; naga's of the translation, then the driver's),
-/// which may order or fuse the operations differently. That moves a colour by a few ulps before
-/// it is rounded to 8 bits (relative 1e-6; `pow(x, s)` multiplies a relative error by `s`, 50
-/// here, so 1e-4 at most), far below one step of 1/255: a channel can differ by one step at
-/// most, where the exact value lies that close to a rounding boundary. The same few ulps in a
-/// vertex's clip position can move a pixel centre across the sphere's outline only where it lies
-/// within that distance of the outline: a pixel covered in one picture and not the other must
-/// lie on both outlines, with a background pixel beside it in the picture that covers it and a
-/// covered one beside it in the other. Returns (pixels compared, pixels one step
-/// apart, outline pixels that differ in coverage), or the first pixel out of tolerance.
+/// Compares two RGBA8 pictures of the sphere on the clear colour `background`, by the tolerance
+/// `harness::es_frames` derives: both draw the same triangles with the same f32 maths on
+/// llvmpipe, through two compilers (Mesa's of the student's text; naga's of the translation,
+/// then the driver's), which may order or fuse the operations differently. Returns (pixels
+/// compared, pixels one step apart, outline pixels that differ in coverage), or the first pixel
+/// out of tolerance.
 pub(crate) fn compare(
     a: &[u8],
     b: &[u8],
     background: [u8; 4],
 ) -> Result<(usize, usize, usize), String> {
-    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-    let px = |img: &[u8], x: usize, y: usize| -> [u8; 4] {
-        let i = (y * w + x) * 4;
-        [img[i], img[i + 1], img[i + 2], img[i + 3]]
-    };
-    let covered = |img: &[u8], x: usize, y: usize| px(img, x, y) != background;
-    let (mut compared, mut one_step, mut outline) = (0, 0, 0);
-    for y in 0..h {
-        for x in 0..w {
-            let (ca, cb) = (covered(a, x, y), covered(b, x, y));
-            if ca != cb {
-                // Both outlines pass here: in the frame that covers the pixel a neighbour is
-                // background, and in the other a neighbour is covered.
-                let near = |img: &[u8], want: bool| {
-                    [(0i64, 1i64), (0, -1), (1, 0), (-1, 0)]
-                        .iter()
-                        .any(|(dx, dy)| {
-                            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                            (0..w as i64).contains(&nx)
-                                && (0..h as i64).contains(&ny)
-                                && covered(img, nx as usize, ny as usize) == want
-                        })
-                };
-                let (on, off) = if ca { (a, b) } else { (b, a) };
-                let beside = near(on, false) && near(off, true);
-                if !beside {
-                    return Err(format!(
-                        "pixel ({x}, {y}) is covered in one picture only, inside the sphere"
-                    ));
-                }
-                outline += 1;
-                continue;
-            }
-            compared += 1;
-            let (pa, pb) = (px(a, x, y), px(b, x, y));
-            let most = pa
-                .iter()
-                .zip(&pb)
-                .map(|(p, q)| p.abs_diff(*q))
-                .max()
-                .unwrap();
-            if most > 1 {
-                return Err(format!("pixel ({x}, {y}): GL {pa:?}, translation {pb:?}"));
-            }
-            one_step += usize::from(most == 1);
-        }
+    let c = artrender::harness::es_frames::compare_frames(a, b, SIZE, background);
+    match c.first {
+        Some(first) => Err(first),
+        None => Ok((c.compared as usize, c.one_step as usize, c.outline as usize)),
     }
-    Ok((compared, one_step, outline))
 }
 
 /// The sphere, Phong and artsy, drawn by GL from the files of `fixture` and by artrender
