@@ -162,7 +162,6 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         seconds: 0.0,
     };
     let mut vertex_diagnoses: Vec<FileDiagnosis> = Vec::new();
-    let mut framed: Vec<String> = Vec::new();
     for (index, file) in checked_files.iter().enumerate() {
         let path = opts.dir.join(file);
         let shading = Shading::of_file(file).expect("a shading file");
@@ -301,7 +300,6 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         if !pair.origin.starts_with("artrender's") {
             summary.shader_files.yours.push(pair.origin.clone());
         }
-        framed.push(pair.vertex);
         summary.diagnosis.push(fragment_diagnosis);
     }
     if term.writes.contains(&"mygouraud.frag") {
@@ -320,23 +318,26 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
                     frames.message.get_or_insert(words);
                     frames.failures = 1;
                 }
-                framed.extend(["mygouraud.vert".to_string(), "mygouraud.frag".to_string()]);
                 vertex_diagnoses.extend(diagnoses);
             }
         }
         frames.seconds += started.elapsed().as_secs_f64();
     }
     summary.diagnosis.extend(vertex_diagnoses);
+    for d in &mut summary.diagnosis {
+        mark_starter(d, opts);
+    }
     if frames.checked > 0 || frames.failures > 0 {
         summary.not_run.retain(|n| n != "frames");
         summary.checks.push(frames);
     }
     summary.complete = true;
     summary.settle();
+    let checked = self::checked_files(term);
     let others: Vec<String> = term
         .writes
         .iter()
-        .filter(|f| Shading::of_file(f).is_none() && !framed.iter().any(|v| v == *f))
+        .filter(|f| !checked.contains(f))
         .map(|f| f.to_string())
         .collect();
     if !others.is_empty() {
@@ -347,6 +348,21 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         summary.passed = false;
     }
     Ok(summary)
+}
+
+/// The files of `term`'s students that `verify --glsl` checks: each Phong and toon fragment
+/// shader by its shading cases, the vertex shader beside it and the Gouraud pair by whole
+/// frames. The others (outline, normal mapping) are not checked yet.
+pub fn checked_files(term: &Term) -> Vec<&'static str> {
+    term.writes
+        .iter()
+        .copied()
+        .filter(|f| {
+            Shading::of_file(f).is_some()
+                || Shading::of_file(&f.replace(".vert", ".frag")).is_some()
+                || f.starts_with("mygouraud.")
+        })
+        .collect()
 }
 
 /// One pair's frames: its vertex file's name and what its frames showed.
@@ -517,6 +533,31 @@ fn gouraud(
         ],
         Some(words.clone()),
     )))
+}
+
+/// A file that is not right and is still the course's starter ([`crate::glsl::es::is_starter`],
+/// from its text) is the starter: the rubric's "modified in some way" is not awarded.
+fn mark_starter(d: &mut FileDiagnosis, opts: &WebglOptions) {
+    if d.verdict == "pass" {
+        return;
+    }
+    let Ok(text) = std::fs::read_to_string(opts.dir.join(&d.file)) else {
+        return;
+    };
+    if crate::glsl::es::is_starter(opts.term, &d.file, &text) == Some(true) {
+        let does = if d.file.ends_with(".frag") {
+            "its main writes the vertex colour or one colour, whatever the lights and material"
+        } else {
+            "its main computes none of what it passes on"
+        };
+        d.verdict = "starter";
+        d.slips.clear();
+        d.alternatives.clear();
+        d.sentence = format!(
+            "{}: {does}: it looks like the unmodified starter file",
+            d.file
+        );
+    }
 }
 
 /// The diagnosis line of one file: which specular model it computes, or what is wrong.

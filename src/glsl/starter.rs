@@ -22,29 +22,7 @@ const CONSTRUCTORS: [&str; 6] = ["float", "vec2", "vec3", "vec4", "mat4", "const
 /// a file students are not asked to write (the starter gives it whole) or one that cannot be read
 /// this far (its translation says why).
 pub fn is_starter(file: GlslFile, text: &str, dialect: &Dialect) -> Option<bool> {
-    let code = strip_comments(text.strip_prefix('\u{feff}').unwrap_or(text));
-    let (blanked, _) = blank_directives(&code).ok()?;
-    let mut allowed: Vec<String> = CONSTRUCTORS.iter().map(|s| s.to_string()).collect();
-    let mut functions = 0;
-    let mut body = None;
-    for (start, end) in statements(&blanked) {
-        let toks = tokens(&blanked, start, end);
-        if toks.iter().any(|t| t.text == "{") {
-            functions += 1;
-            if toks
-                .windows(2)
-                .any(|w| w[0].text == "main" && w[1].text == "(")
-            {
-                body = Some(toks);
-            }
-            continue;
-        }
-        for d in parse_statement(&blanked, start, end).ok()? {
-            if d.storage == "out" {
-                allowed.push(d.name);
-            }
-        }
-    }
+    let mut allowed: Vec<String> = Vec::new();
     match file {
         GlslFile::PhongFrag | GlslFile::ArtsyFrag => allowed.push("gl_FragColor".into()),
         GlslFile::OutlineVert => {
@@ -58,6 +36,40 @@ pub fn is_starter(file: GlslFile, text: &str, dialect: &Dialect) -> Option<bool>
             }
         }
         _ => return None,
+    }
+    let code = strip_comments(text.strip_prefix('\u{feff}').unwrap_or(text));
+    let (blanked, _) = blank_directives(&code).ok()?;
+    reads_only(&blanked, &allowed)
+}
+
+/// Whether `blanked` (a file's code with its comments and preprocessor lines blanked) defines
+/// no function but `main`, and `main` reads only its own locals, constants, constructors, the
+/// file's `out` variables and `allowed`; `None` where a declaration cannot be read.
+pub(crate) fn reads_only(blanked: &str, allowed: &[String]) -> Option<bool> {
+    let mut allowed: Vec<String> = CONSTRUCTORS
+        .iter()
+        .map(|s| s.to_string())
+        .chain(allowed.iter().cloned())
+        .collect();
+    let mut functions = 0;
+    let mut body = None;
+    for (start, end) in statements(blanked) {
+        let toks = tokens(blanked, start, end);
+        if toks.iter().any(|t| t.text == "{") {
+            functions += 1;
+            if toks
+                .windows(2)
+                .any(|w| w[0].text == "main" && w[1].text == "(")
+            {
+                body = Some(toks);
+            }
+            continue;
+        }
+        for d in parse_statement(blanked, start, end).ok()? {
+            if d.storage == "out" {
+                allowed.push(d.name);
+            }
+        }
     }
     let body = body?;
     if functions > 1 {

@@ -198,8 +198,8 @@ pub struct Term {
     pub interface: &'static [&'static [Entry]],
     /// The app's scene.
     pub scene: Option<SceneFacts>,
-    /// The rubric's rows, as the course wrote them (or the closest term's, said so).
-    pub rubric: &'static [&'static str],
+    /// The rubric, as the course wrote it (or the closest term's, said so).
+    pub rubric: TermRubric,
     /// Whether `verify --glsl` checks this term's files.
     pub verified: bool,
     /// What the course's build does to a shader before the browser compiles it.
@@ -207,6 +207,44 @@ pub struct Term {
     /// Files whose names differ from the rest of the term's: the groups their names come from
     /// first, before `interface`'s.
     pub file_names: &'static [(&'static str, &'static [&'static [Entry]])],
+}
+
+/// A term's rubric: where its rows come from, in words, and the rows.
+#[derive(Clone, Copy, Debug)]
+pub struct TermRubric {
+    /// Its name and source ("the course's rubric", or the closest known, said so).
+    pub name: &'static str,
+    /// The rows, in the course's order.
+    pub rows: &'static [RubricRow],
+}
+
+/// One row of a rubric: what the grader reads, its points, the file it is about, and the
+/// conditions on `verify`'s verdicts that award it (their grammar: `crate::grade::rubric`).
+#[derive(Clone, Copy, Debug)]
+pub struct RubricRow {
+    /// The row as the course wrote it.
+    pub name: &'static str,
+    /// Its points.
+    pub points: u32,
+    /// The file it is about.
+    pub file: &'static str,
+    /// Its conditions, all of which must hold.
+    pub requires: &'static [&'static str],
+}
+
+/// A rubric row.
+const fn row(
+    name: &'static str,
+    points: u32,
+    file: &'static str,
+    requires: &'static [&'static str],
+) -> RubricRow {
+    RubricRow {
+        name,
+        points,
+        file,
+        requires,
+    }
 }
 
 /// What the course's build does to a shader's text before WebGL2 compiles it (facts: the
@@ -270,17 +308,200 @@ const CPP_FILES: &[&str] = &[
 ];
 
 /// The C++ course's rubric, per band (see `docs/grading.md`).
-const CPP_RUBRIC: &[&str] = &[
-    "phong.frag has been modified in some way (3)",
-    "Phong shader properly implemented (5)",
-    "Phong shader functions properly after camera manipulation (2)",
-    "artsy.frag has been modified in some way (3)",
-    "Artsy shader properly implemented (5)",
-    "Artsy shader functions properly after camera manipulation (2)",
-    "outline.vert has been modified in some way (3)",
-    "Outlines are displayed on the mesh (5)",
-    "Only silhouette edges are outlined (2)",
+const CPP_RUBRIC: TermRubric = TermRubric {
+    name: "the course's rubric",
+    rows: &[
+        row(
+            "phong.frag has been modified in some way",
+            3,
+            "phong.frag",
+            &["phong.frag is not starter"],
+        ),
+        row(
+            "Phong shader properly implemented",
+            5,
+            "phong.frag",
+            &["phong.frag is pass"],
+        ),
+        row(
+            "Phong shader functions properly after camera manipulation",
+            2,
+            "phong.frag",
+            &["phong.frag is pass", "phong.vert is pass"],
+        ),
+        row(
+            "artsy.frag has been modified in some way",
+            3,
+            "artsy.frag",
+            &["artsy.frag is not starter"],
+        ),
+        row(
+            "Artsy shader properly implemented",
+            5,
+            "artsy.frag",
+            &["artsy.frag is pass"],
+        ),
+        row(
+            "Artsy shader functions properly after camera manipulation",
+            2,
+            "artsy.frag",
+            &["artsy.frag is pass", "artsy.vert is pass"],
+        ),
+        row(
+            "outline.vert has been modified in some way",
+            3,
+            "outline.vert",
+            &["outline.vert is not starter"],
+        ),
+        row(
+            "Outlines are displayed on the mesh",
+            5,
+            "outline.vert",
+            &["outline.vert displaces silhouette vertices"],
+        ),
+        row(
+            "Only silhouette edges are outlined",
+            2,
+            "outline.vert",
+            &["outline.vert displaces only silhouette vertices"],
+        ),
+    ],
+};
+
+/// Spring 2022's Phong rows (its README: per-pixel illumination, "Correctly compute different
+/// values of l to support both point and directional lights") for `file`, with the C++
+/// course's points.
+macro_rules! phong_rows {
+    ($file:literal, $what:literal) => {
+        [
+            row(concat!($file, " has been modified in some way"), 3, $file, &[concat!($file, " is not starter")]),
+            row(concat!($what, ": per-pixel illumination"), 5, $file, &[concat!($file, " is pass")]),
+            row(
+                concat!($what, ": correctly compute different values of l to support both point and directional lights"),
+                2,
+                $file,
+                &[
+                    concat!($file, " is not starter"),
+                    concat!($file, " has no slip the point light's vector for both types"),
+                    concat!($file, " has no slip the directional light's vector for both types"),
+                ],
+            ),
+        ]
+    };
+}
+
+/// Spring 2022's toon rows (its README: the diffuse and specular intensities looked up in the
+/// ramps), with the C++ course's points.
+const TOON_ROWS: [RubricRow; 3] = [
+    row("toon.frag has been modified in some way", 3, "toon.frag", &["toon.frag is not starter"]),
+    row("Toon: the diffuse and specular intensities looked up in the ramps", 5, "toon.frag", &["toon.frag is pass"]),
+    row(
+        "Toon: correctly compute different values of l to support both point and directional lights",
+        2,
+        "toon.frag",
+        &[
+            "toon.frag is not starter",
+            "toon.frag has no slip the point light's vector for both types",
+            "toon.frag has no slip the directional light's vector for both types",
+        ],
+    ),
 ];
+
+/// Spring 2023's outline rows, with their points (its README).
+const INFLATED_OUTLINE_ROWS: [RubricRow; 2] = [
+    row(
+        "Calculate the vertex position and normal in view space",
+        2,
+        "outline.vert",
+        &["outline.vert is pass"],
+    ),
+    row(
+        "Displace the view space position by the correct direction and distance",
+        2,
+        "outline.vert",
+        &["outline.vert is pass"],
+    ),
+];
+
+/// Spring 2022's rows.
+const SPRING_2022_ROWS: [RubricRow; 9] = {
+    let p = phong_rows!("phong.frag", "Phong");
+    [
+        p[0],
+        p[1],
+        p[2],
+        TOON_ROWS[0],
+        TOON_ROWS[1],
+        TOON_ROWS[2],
+        row(
+            "outline.vert has been modified in some way",
+            3,
+            "outline.vert",
+            &["outline.vert is not starter"],
+        ),
+        row(
+            "Outline: the silhouette test",
+            5,
+            "outline.vert",
+            &["outline.vert is pass"],
+        ),
+        row(
+            "Outline: the displacement",
+            2,
+            "outline.vert",
+            &["outline.vert is pass"],
+        ),
+    ]
+};
+
+/// Fall 2022's and Spring 2023's rows.
+const NORMAL_MAP_ROWS: [RubricRow; 5] = [
+    TOON_ROWS[0],
+    TOON_ROWS[1],
+    TOON_ROWS[2],
+    INFLATED_OUTLINE_ROWS[0],
+    INFLATED_OUTLINE_ROWS[1],
+];
+
+/// From Fall 2023: the students' Phong and Gouraud pairs as Spring 2022's Phong, the toon and
+/// outline rows as before.
+const OWN_PHONG_ROWS: [RubricRow; 12] = {
+    let p = phong_rows!("myphong.frag", "Phong");
+    [
+        p[0],
+        p[1],
+        p[2],
+        row(
+            "Phong shader functions properly after camera manipulation",
+            2,
+            "myphong.vert",
+            &["myphong.frag is pass", "myphong.vert is pass"],
+        ),
+        row(
+            "mygouraud.vert has been modified in some way",
+            3,
+            "mygouraud.vert",
+            &["mygouraud.vert is not starter"],
+        ),
+        row(
+            "Gouraud: per-vertex illumination, both light types",
+            5,
+            "mygouraud.vert",
+            &["mygouraud.vert is pass", "mygouraud.frag is pass"],
+        ),
+        TOON_ROWS[0],
+        TOON_ROWS[1],
+        TOON_ROWS[2],
+        row(
+            "Toon shader functions properly after camera manipulation",
+            2,
+            "toon.vert",
+            &["toon.frag is pass", "toon.vert is pass"],
+        ),
+        INFLATED_OUTLINE_ROWS[0],
+        INFLATED_OUTLINE_ROWS[1],
+    ]
+};
 
 /// The lights and material of the WebGL2 era's Phong and toon fragment shaders.
 const LIGHTING: &[Entry] = &[
@@ -795,9 +1016,21 @@ const LATER_SCENE: SceneFacts = SceneFacts {
     ..FALL_2022_SCENE
 };
 
-/// The rubric from Fall 2023, not public: the closest known, said so.
-const LATER_RUBRIC: &[&str] =
-    &["the closest rubric known: Spring 2023's, with Phong and Gouraud as Spring 2022's Phong"];
+/// Fall 2023's rubric, not public: the closest known, said so. Its toon.vert is given whole.
+const FALL_2023_RUBRIC: TermRubric = TermRubric {
+    name: "the closest rubric known (Fall 2023's is not public): Spring 2022's Phong rows for myphong.frag and the Gouraud pair, its toon rows, Spring 2023's outline rows; points as the C++ course's bands; normal mapping has no known row (add it with --rubric)",
+    rows: &[
+        OWN_PHONG_ROWS[0], OWN_PHONG_ROWS[1], OWN_PHONG_ROWS[2], OWN_PHONG_ROWS[3], OWN_PHONG_ROWS[4],
+        OWN_PHONG_ROWS[5], OWN_PHONG_ROWS[6], OWN_PHONG_ROWS[7], OWN_PHONG_ROWS[8], OWN_PHONG_ROWS[10],
+        OWN_PHONG_ROWS[11],
+    ],
+};
+
+/// The rubric from Spring 2024, not public: the closest known, said so.
+const LATER_RUBRIC: TermRubric = TermRubric {
+    name: "the closest rubric known (this term's is not public): Spring 2022's Phong rows for myphong.frag and the Gouraud pair, its toon rows, Spring 2023's outline rows; points as the C++ course's bands; normal mapping has no known row (add it with --rubric)",
+    rows: &OWN_PHONG_ROWS,
+};
 
 /// Fall 2022: normal mapping, the inflated outline, 16 lights.
 const FALL_2022: Term = Term {
@@ -818,11 +1051,10 @@ const FALL_2022: Term = Term {
     interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, TEXTURE, INFLATED_OUTLINE, NORMAL_MAP],
     file_names: &[],
     scene: Some(FALL_2022_SCENE),
-    rubric: &[
-        "Toon shading (the closest rubric known: Spring 2022's)",
-        "Outline: the vertex position and normal in view space; displaced by the right direction and distance (as Spring 2023's)",
-        "Normal mapping",
-    ],
+    rubric: TermRubric {
+        name: "the closest rubric known (Fall 2022's is not public): Spring 2022's toon rows and Spring 2023's outline rows; toon's points as the C++ course's bands; normal mapping has no known row (add it with --rubric)",
+        rows: &NORMAL_MAP_ROWS,
+    },
     verified: false,
     build: ShaderBuild::VitePluginGlsl030,
 };
@@ -880,11 +1112,10 @@ pub const TERMS: &[Term] = &[
         interface: &[SURFACE_VERTEX, LIGHTING, RAMPS, EDGE_OUTLINE],
         file_names: &[],
         scene: Some(SPRING_2022_SCENE),
-        rubric: &[
-            "Phong: per-pixel illumination, correctly computing l for both point and directional lights",
-            "Toon: the diffuse and specular intensities looked up in the ramps",
-            "Outline: the silhouette test and the displacement",
-        ],
+        rubric: TermRubric {
+            name: "Spring 2022's rubric rows (its README), with the C++ course's points: 3 for a file modified, 5 for it right, 2 for the row's own point",
+            rows: &SPRING_2022_ROWS,
+        },
         verified: false,
         build: ShaderBuild::VitePluginGlsl012,
     },
@@ -899,11 +1130,10 @@ pub const TERMS: &[Term] = &[
             Evidence::NoFile("myphong.frag"),
             Evidence::MaxLights(8),
         ],
-        rubric: &[
-            "Toon shading (the closest rubric known: Spring 2022's)",
-            "Outline: calculate the vertex position and normal in view space (2); displace the view space position by the correct direction and distance (2)",
-            "Normal mapping",
-        ],
+        rubric: TermRubric {
+            name: "Spring 2023's outline rows (its README, with their points) and the closest toon rows known, Spring 2022's, with the C++ course's points; normal mapping has no known row (add it with --rubric)",
+            rows: &NORMAL_MAP_ROWS,
+        },
         ..FALL_2022
     },
     Term {
@@ -930,7 +1160,7 @@ pub const TERMS: &[Term] = &[
             ("mygouraud.frag", &[MYPHONG_2023]),
         ],
         scene: Some(LATER_SCENE),
-        rubric: LATER_RUBRIC,
+        rubric: FALL_2023_RUBRIC,
         verified: false,
         build: ShaderBuild::VitePluginGlsl030,
     },
@@ -985,7 +1215,7 @@ pub const TERMS: &[Term] = &[
 ];
 
 /// The shader files any term's folder may hold.
-fn all_files() -> Vec<&'static str> {
+pub fn all_files() -> Vec<&'static str> {
     let mut out: Vec<&'static str> = Vec::new();
     for t in TERMS {
         for f in t.files {
@@ -1121,13 +1351,21 @@ const NOT_READ: [&str; 5] = ["node_modules", "dist", "build", "target", ".git"];
 /// The WebGL2 term whose files `dir` holds, or the first folder below it (up to four levels,
 /// in name order) that holds toon.frag or myphong.frag: that folder, the term and why.
 pub fn find_webgl(dir: &Path) -> Option<(PathBuf, &'static Term, String)> {
+    webgl_folders(dir)
+        .into_iter()
+        .find_map(|(here, term)| term.map(|(t, why)| (here, t, why)))
+}
+
+/// Every folder in `dir` and below it (up to four levels, in name order; hidden folders,
+/// `__MACOSX` and [`NOT_READ`] passed over, links not followed) that holds toon.frag or
+/// myphong.frag, each with the WebGL2 term its files show and why, where they show one.
+#[allow(clippy::type_complexity)]
+pub fn webgl_folders(dir: &Path) -> Vec<(PathBuf, Option<(&'static Term, String)>)> {
+    let mut out = Vec::new();
     let mut queue = vec![(dir.to_path_buf(), 0)];
     while let Some((here, depth)) = queue.pop() {
         if here.join("toon.frag").is_file() || here.join("myphong.frag").is_file() {
-            let folder = Folder::read(&here);
-            if let Some((term, why)) = recognise_webgl(&folder) {
-                return Some((here, term, why));
-            }
+            out.push((here.clone(), recognise_webgl(&Folder::read(&here))));
         }
         if depth == 4 {
             continue;
@@ -1136,11 +1374,14 @@ pub fn find_webgl(dir: &Path) -> Option<(PathBuf, &'static Term, String)> {
             continue;
         };
         let mut below: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_dir())
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+            .map(|e| e.path())
             .filter(|p| {
-                p.file_name()
-                    .is_some_and(|n| !NOT_READ.contains(&n.to_string_lossy().as_ref()))
+                p.file_name().is_some_and(|n| {
+                    let n = n.to_string_lossy();
+                    !NOT_READ.contains(&n.as_ref()) && !n.starts_with('.') && n != "__MACOSX"
+                })
             })
             .collect();
         // Popped from the end: reversed, so the first in name order comes first.
@@ -1148,7 +1389,7 @@ pub fn find_webgl(dir: &Path) -> Option<(PathBuf, &'static Term, String)> {
         below.reverse();
         queue.extend(below.into_iter().map(|p| (p, depth + 1)));
     }
-    None
+    out
 }
 
 /// The term named `name` (`--course`), or an error listing the names.

@@ -1,13 +1,11 @@
 //! Content hashes: a submission whose hash is the one its row in the previous `grades.json`
-//! was made for is not graded again. The hash covers what decides the verdicts: the six files'
+//! was made for is not graded again. The hash covers what decides the verdicts: the shader files'
 //! names and bytes (for an archive, the archive's bytes; for a folder without the six files,
-//! the reason), the seed, `--cases`, `--dialect`, `--backend` and artrender's version.
+//! the reason), the seed, `--cases`, `--dialect`, `--course`, `--backend` and artrender's version.
 
 use std::path::Path;
 
 use sha2::{Digest, Sha256};
-
-use super::row::FILES;
 
 /// What every hash of one grading run shares.
 #[derive(Clone, Debug)]
@@ -18,6 +16,8 @@ pub struct HashParams<'a> {
     pub cases: u32,
     /// `--dialect`.
     pub dialect: Option<&'a str>,
+    /// `--course`.
+    pub course: Option<&'a str>,
     /// `--backend`.
     pub backend: &'a str,
 }
@@ -25,11 +25,12 @@ pub struct HashParams<'a> {
 fn start(p: &HashParams<'_>) -> Sha256 {
     let mut h = Sha256::new();
     h.update(format!(
-        "artrender {}\0seed {}\0cases {}\0dialect {}\0backend {}\0",
+        "artrender {}\0seed {}\0cases {}\0dialect {}\0course {}\0backend {}\0",
         env!("CARGO_PKG_VERSION"),
         p.seed,
         p.cases,
         p.dialect.unwrap_or("detected"),
+        p.course.unwrap_or("detected"),
         p.backend
     ));
     h
@@ -39,10 +40,11 @@ fn hex(h: Sha256) -> String {
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// The hash of the six files in `dir`; a file that cannot be read hashes as its error.
-pub fn of_shaders(dir: &Path, p: &HashParams<'_>) -> String {
+/// The hash of `files` in `dir` (the C++ course's six, or a WebGL2 term's); a file that cannot
+/// be read hashes as its error.
+pub fn of_shaders(dir: &Path, files: &[&str], p: &HashParams<'_>) -> String {
     let mut h = start(p);
-    for f in FILES {
+    for f in files {
         h.update(f.as_bytes());
         match std::fs::read(dir.join(f)) {
             Ok(bytes) => {

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use super::row::{CheckOutcome, FileVerdict, Row, CHECKS, FILES};
+use super::row::{files_of, CheckOutcome, FileVerdict, Row, CHECKS};
 
 /// What one child is asked to do.
 #[derive(Clone, Debug)]
@@ -25,6 +25,8 @@ pub struct ChildJob {
     pub cases: u32,
     /// `--dialect`.
     pub dialect: Option<String>,
+    /// `--course`: the WebGL2 term the files were found to be (or given).
+    pub course: Option<String>,
     /// `--backend`.
     pub backend: String,
     /// The wall-clock limit.
@@ -62,8 +64,14 @@ pub fn run(job: &ChildJob) -> ChildEnd {
         .arg("--report")
         .arg(&job.report)
         .args(["--backend", &job.backend]);
-    if let Some(d) = &job.dialect {
-        cmd.args(["--dialect", d]);
+    match (&job.course, &job.dialect) {
+        (Some(c), _) => {
+            cmd.args(["--course", c]);
+        }
+        (None, Some(d)) => {
+            cmd.args(["--dialect", d]);
+        }
+        (None, None) => {}
     }
     if let Some(n) = job.lavapipe_threads {
         if std::env::var_os("LP_NUM_THREADS").is_none() {
@@ -214,13 +222,14 @@ fn not_graded(row: &mut Row, status: &str, problem: String) {
     *row = fresh;
 }
 
-/// A child that printed no summary but exited 2: where its error lines name files of the six,
+/// A child that printed no summary but exited 2: where its error lines name the row's files,
 /// those do not compile and the rest could not be judged; otherwise its first error is the row.
 fn from_errors(row: &mut Row, errors: &[String], stderr: &str) {
+    let files = files_of(row.term());
     let broken: Vec<(&str, &String)> = errors
         .iter()
         .filter_map(|e| {
-            FILES
+            files
                 .iter()
                 .find(|f| e.starts_with(&format!("{f}:")))
                 .map(|f| (*f, e))
@@ -238,7 +247,7 @@ fn from_errors(row: &mut Row, errors: &[String], stderr: &str) {
     row.problem = None;
     row.passed = false;
     row.checks = Vec::new();
-    row.files = FILES
+    row.files = files
         .iter()
         .map(|f| match broken.iter().find(|(b, _)| b == f) {
             Some((_, e)) => FileVerdict {
@@ -301,11 +310,35 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
     let diagnosis = s["diagnosis"].as_array().cloned().unwrap_or_default();
     let passed = s["passed"].as_bool() == Some(true) && stopped.is_empty();
     let frames_passed = checks.iter().any(|c| c.name == "frames" && c.passed);
-    row.passed = passed && checks.len() == CHECKS.len();
-    row.files = FILES
+    let term = row.term();
+    // A WebGL2 term's run passes every check it has, though the term's outline and normal
+    // mapping are not checked (the summary's `passed` is then false).
+    let checked = term.map(crate::verify_webgl::checked_files);
+    row.passed = match &checked {
+        None => passed && checks.len() == CHECKS.len(),
+        Some(_) => {
+            stopped.is_empty()
+                && !checks.is_empty()
+                && checks.iter().all(|c| c.passed)
+                && s["not_run"].as_array().is_some_and(|a| a.is_empty())
+        }
+    };
+    let row_passed = row.passed;
+    row.files = files_of(term)
         .iter()
         .map(|f| {
             let file = f.to_string();
+            if checked.as_ref().is_some_and(|c| !c.contains(f)) {
+                return FileVerdict {
+                    file,
+                    verdict: "not checked".into(),
+                    sentence: format!(
+                        "{f}: not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet"
+                    ),
+                    slips: Vec::new(),
+                    terms: Vec::new(),
+                };
+            }
             if let Some((_, e)) = stopped.iter().find(|(sf, _)| sf == f) {
                 return FileVerdict {
                     file,
@@ -326,7 +359,7 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
             }
             // No diagnosis of the file: a passing run diagnoses nothing; a run whose
             // diagnosis could not draw outline.frag judges it by the whole frames.
-            let (verdict, sentence) = if row.passed || (*f == "outline.frag" && frames_passed) {
+            let (verdict, sentence) = if row_passed || (*f == "outline.frag" && frames_passed) {
                 ("pass", format!("{f}: right on every check"))
             } else if *f == "outline.frag" {
                 (
@@ -360,6 +393,7 @@ mod tests {
             seed: 1,
             cases: 10,
             dialect: None,
+            course: None,
             backend: "auto".into(),
             timeout: Duration::from_secs(120),
             lavapipe_threads: None,

@@ -7,10 +7,11 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::row::{Row, CHECKS, FILES};
+use super::row::{files_of, ItemScore, Row, CHECKS};
 use super::rubric::Rubric;
 use crate::error::{Error, Result};
 use crate::files::{ensure_dir, write_atomic};
+use crate::glsl::terms::Term;
 
 /// The whole class.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -27,8 +28,15 @@ pub struct Class {
     pub cases: u32,
     /// `--dialect`, if given.
     pub dialect: Option<String>,
+    /// The WebGL2 term of the class (its rubric and columns); `None` for the C++ course.
+    #[serde(default)]
+    pub term: Option<String>,
     /// The rubric.
     pub rubric: Rubric,
+    /// Whether `--rubric` gave it (then every row is scored by it; otherwise a row of another
+    /// term than the class's is scored by its own term's).
+    #[serde(default)]
+    pub rubric_given: bool,
     /// The most points a submission can get.
     pub max_score: u32,
     /// Submissions graded in this run.
@@ -41,8 +49,33 @@ pub struct Class {
     pub rows: Vec<Row>,
 }
 
-/// The summary line: how many submissions pass each check and file, and the commonest slips.
-pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
+impl Class {
+    /// The class's WebGL2 term; `None` for the C++ course.
+    pub fn term(&self) -> Option<&'static Term> {
+        self.term
+            .as_deref()
+            .and_then(|n| crate::glsl::terms::by_name(n).ok())
+    }
+}
+
+/// The checks of `verify` for `term`'s files: the C++ course's four, or one a shading file
+/// and `frames`.
+pub fn checks_of(term: Option<&Term>) -> Vec<String> {
+    match term {
+        None => CHECKS.iter().map(|c| c.to_string()).collect(),
+        Some(t) => t
+            .writes
+            .iter()
+            .filter(|f| crate::harness::es_shading::Shading::of_file(f).is_some())
+            .map(|f| f.to_string())
+            .chain(["frames".to_string()])
+            .collect(),
+    }
+}
+
+/// The summary line: how many submissions pass each check and file of the class's `term`, the
+/// commonest slips and the mean score.
+pub fn summary_line(rows: &[Row], rubric: &Rubric, term: Option<&Term>) -> String {
     let n = rows.len();
     let all = rows.iter().filter(|r| r.passed).count();
     let mut parts = vec![format!(
@@ -65,20 +98,21 @@ pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
                 .join(", "),
         );
     }
-    let files: Vec<String> = FILES
+    let files: Vec<String> = files_of(term)
         .iter()
+        .filter(|f| term.is_none_or(|t| crate::verify_webgl::checked_files(t).contains(f)))
         .map(|f| {
             let k = rows.iter().filter(|r| r.verdict(f) == "pass").count();
             format!("{f} {k}")
         })
         .collect();
     parts.push(format!("passing: {}", files.join(", ")));
-    let checks: Vec<String> = CHECKS
+    let checks: Vec<String> = checks_of(term)
         .iter()
         .map(|c| {
             let k = rows
                 .iter()
-                .filter(|r| r.checks.iter().any(|k| k.name == *c && k.passed))
+                .filter(|r| r.checks.iter().any(|k| &k.name == c && k.passed))
                 .count();
             format!("{c} {k}")
         })
@@ -104,7 +138,16 @@ pub fn summary_line(rows: &[Row], rubric: &Rubric) -> String {
     }
     if n > 0 {
         let mean = rows.iter().map(|r| r.score as f64).sum::<f64>() / n as f64;
-        parts.push(format!("mean score {mean:.1} of {}", rubric.total()));
+        let by_hand = rubric.left_to_grader(term);
+        if by_hand > 0 {
+            parts.push(format!(
+                "mean score {mean:.1} of {} judged points ({by_hand} of the rubric's {} are left to the grader: files artrender does not check yet)",
+                rubric.total() - by_hand,
+                rubric.total()
+            ));
+        } else {
+            parts.push(format!("mean score {mean:.1} of {}", rubric.total()));
+        }
     }
     parts.join("; ")
 }
@@ -163,7 +206,8 @@ fn csv_legend(class: &Class) -> String {
 fn csv(class: &Class) -> String {
     let mut header: Vec<String> =
         vec!["name".into(), "status".into(), "score".into(), "max".into()];
-    header.extend(FILES.iter().map(|f| f.to_string()));
+    let files = files_of(class.term());
+    header.extend(files.iter().map(|f| f.to_string()));
     for k in 0..class.rubric.items.len() {
         header.push(item_column(k));
         header.push(format!("{} why", item_column(k)));
@@ -187,11 +231,35 @@ fn csv(class: &Class) -> String {
             r.name.clone(),
             r.status.clone(),
             r.score.to_string(),
-            class.max_score.to_string(),
+            r.max.to_string(),
         ];
-        fields.extend(FILES.iter().map(|f| r.verdict(f).to_string()));
-        for i in &r.items {
-            fields.push(i.awarded.to_string());
+        fields.extend(files.iter().map(|f| r.verdict(f).to_string()));
+        // A row scored by another term's rubric has no values in the class's item columns
+        // (its items are in the report and its diagnosis says why).
+        let own_rubric = r.items.len() != class.rubric.items.len()
+            || r.items
+                .iter()
+                .zip(&class.rubric.items)
+                .any(|(i, c)| i.name != c.name);
+        let blank = ItemScore {
+            name: String::new(),
+            awarded: 0,
+            points: 0,
+            reason: None,
+            left_to_grader: true,
+        };
+        let items: Vec<&ItemScore> = if own_rubric {
+            vec![&blank; class.rubric.items.len()]
+        } else {
+            r.items.iter().collect()
+        };
+        for i in items {
+            // An item left to the grader has no points yet: the grader's to fill in.
+            fields.push(if i.left_to_grader {
+                String::new()
+            } else {
+                i.awarded.to_string()
+            });
             fields.push(i.reason.clone().unwrap_or_default());
         }
         fields.push(r.diagnosis_lines().join(" | "));
@@ -237,9 +305,10 @@ fn href(path: &str) -> String {
 }
 
 fn html(class: &Class) -> String {
+    let files = files_of(class.term());
     let mut rows = String::new();
     for (k, r) in class.rows.iter().enumerate() {
-        let verdicts: String = FILES
+        let verdicts: String = files
             .iter()
             .map(|f| {
                 let v = r.verdict(f);
@@ -259,15 +328,16 @@ fn html(class: &Class) -> String {
                     .as_ref()
                     .map(|w| format!(": {}", escape(w)))
                     .unwrap_or_default();
+                let (class, got) = if i.left_to_grader {
+                    ("grader", "by hand".to_string())
+                } else if i.awarded == i.points {
+                    ("got", i.awarded.to_string())
+                } else {
+                    ("missed", i.awarded.to_string())
+                };
                 format!(
-                    "<li class=\"{}\">{} ({}/{}){why}</li>",
-                    if i.awarded == i.points {
-                        "got"
-                    } else {
-                        "missed"
-                    },
+                    "<li class=\"{class}\">{} ({got}/{}){why}</li>",
                     escape(&i.name),
-                    i.awarded,
                     i.points
                 )
             })
@@ -296,13 +366,14 @@ fn html(class: &Class) -> String {
             "<tr class=\"row\" id=\"row-{k}\" data-name=\"{name}\" data-status=\"{status}\" data-score=\"{score}\">\
              <td class=\"name\">{name}{found}</td><td class=\"status\">{status}</td>\
              <td class=\"score\">{score}/{max}</td>{verdicts}<td class=\"seconds\">{seconds:.1} s</td><td>{link}</td></tr>\n\
-             <tr class=\"detail\"><td colspan=\"11\"><ul class=\"diagnosis\">{diagnosis}</ul>\
+             <tr class=\"detail\"><td colspan=\"{span}\"><ul class=\"diagnosis\">{diagnosis}</ul>\
              <details><summary>rubric</summary><ul class=\"items\">{items}</ul></details>{warn}</td></tr>\n",
             name = escape(&r.name),
             status = escape(&r.status),
             score = r.score,
-            max = class.max_score,
+            max = r.max,
             seconds = r.seconds,
+            span = files.len() + 5,
             warn = if warnings.is_empty() {
                 String::new()
             } else {
@@ -314,7 +385,7 @@ fn html(class: &Class) -> String {
             },
         ));
     }
-    let head: String = FILES.iter().map(|f| format!("<th>{f}</th>")).collect();
+    let head: String = files.iter().map(|f| format!("<th>{f}</th>")).collect();
     let rubric: String = class
         .rubric
         .items
@@ -332,7 +403,11 @@ fn html(class: &Class) -> String {
         .dialect
         .as_ref()
         .map(|d| format!(", dialect {}", escape(d)))
-        .unwrap_or_default();
+        .unwrap_or_default()
+        + &class
+            .term()
+            .map(|t| format!(", {}", escape(t.title)))
+            .unwrap_or_default();
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>artrender: class report</title>
@@ -343,7 +418,8 @@ td, th {{ border-bottom: 1px solid #ddd; padding: 0.25em 0.5em; text-align: left
 tr.detail td {{ border-bottom: 2px solid #999; font-size: 0.9em; }}
 td.v.pass {{ background: #d7f5d7; }} td.v.fail {{ background: #f8d0d0; }}
 td.v.starter {{ background: #f3e6c0; }} td.v.does-not-compile {{ background: #f0b0b0; }}
-td.v.unjudged {{ background: #eee; color: #666; }}
+td.v.unjudged {{ background: #eee; color: #666; }} td.v.not-checked {{ color: #666; }}
+li.grader {{ color: #555; font-style: italic; }}
 li.missed {{ color: #900; }} .found {{ font-size: 0.8em; color: #666; }}
 .incomplete {{ color: #b00; font-weight: bold; }}
 </style></head><body>

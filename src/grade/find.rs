@@ -1,9 +1,13 @@
-//! The entries of a submissions folder, the folder inside each that holds the six files, and
-//! archives unpacked safely: never beside the input, nothing outside the destination (no `..`,
-//! no absolute paths, no links), and a bound on the unpacked size and the number of files.
+//! The entries of a submissions folder, the folder inside each that holds the shader files (the
+//! C++ course's six, or a WebGL2 term's in a student's repository), and archives unpacked
+//! safely: never beside the input, nothing outside the destination (no `..`, no absolute paths,
+//! no links), a bound on the unpacked size and the number of files, and a repository's
+//! `node_modules` and `.git` left packed.
 
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
+
+use crate::glsl::terms::Term;
 
 /// The most bytes one archive may unpack to.
 pub const MAX_UNPACKED_BYTES: u64 = 64 << 20;
@@ -112,72 +116,136 @@ fn strip_suffix_ci(name: &str, lower: &str, suffix: &str) -> Option<String> {
 
 pub use crate::glsl::find::relative;
 
-/// The folder of a submission's six files, and a note where there was a choice.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// The folder of a submission's shader files, the term they were read as, and a note where
+/// there was a choice.
+#[derive(Clone, Debug)]
 pub struct Shaders {
     /// The folder.
     pub dir: PathBuf,
     /// What was chosen and why (identical copies elsewhere), in one line.
     pub note: Option<String>,
+    /// The WebGL2 term of the files, and why it was chosen; `None` for the C++ course's six.
+    pub term: Option<(&'static Term, String)>,
 }
 
-/// Whether the six files of folders `a` and `b` hold the same bytes.
-fn same_files(a: &Path, b: &Path) -> bool {
-    crate::glsl::find::file_names().iter().all(|f| {
-        match (std::fs::read(a.join(f)), std::fs::read(b.join(f))) {
+/// Whether `files` of folders `a` and `b` hold the same bytes (a file missing from both is
+/// the same).
+fn same_files(files: &[&str], a: &Path, b: &Path) -> bool {
+    files.iter().all(
+        |f| match (std::fs::read(a.join(f)), std::fs::read(b.join(f))) {
             (Ok(x), Ok(y)) => x == y,
+            (Err(_), Err(_)) => true,
             _ => false,
-        }
-    })
+        },
+    )
 }
 
-/// The folder under `root` that holds the six files, or why there is none, in one line.
-/// Hidden folders and `__MACOSX` are not searched, nor are links followed
-/// ([`crate::glsl::find::search`]). Identical copies (`shaders/` and `build/shaders/`) are
-/// one set: the copy nearest the top is taken, with a note naming the others.
-pub fn find_shaders(root: &Path) -> Result<Shaders, String> {
+/// Of `folders`, sorted nearest the top first, the one to grade: the only one, or the first
+/// of identical copies with a note naming the others; or why none, where they differ.
+fn one_of(
+    root: &Path,
+    folders: &[PathBuf],
+    files: &[&str],
+    what: &str,
+) -> Result<Option<(PathBuf, Option<String>)>, String> {
+    let rel = |p: &Path| relative(root, p);
+    match folders {
+        [] => Ok(None),
+        [one] => Ok(Some((one.clone(), None))),
+        [first, rest @ ..] if rest.iter().all(|p| same_files(files, first, p)) => {
+            let others: Vec<String> = rest.iter().map(|p| rel(p)).collect();
+            Ok(Some((
+                first.clone(),
+                Some(format!(
+                    "{what} in {} are graded; {} {} an identical copy",
+                    rel(first),
+                    others.join(" and "),
+                    if others.len() == 1 { "holds" } else { "hold" }
+                )),
+            )))
+        }
+        all => {
+            let mut names: Vec<String> = all.iter().map(|p| rel(p)).collect();
+            names.sort();
+            Err(format!(
+                "{} folders hold {what}: {}; a submission must hold one set",
+                names.len(),
+                names.join(" and ")
+            ))
+        }
+    }
+}
+
+/// The folder under `root` of a WebGL2 term's files (`course` where given, else the term the
+/// files show): `None` where no folder holds toon.frag or myphong.frag.
+fn find_webgl_shaders(
+    root: &Path,
+    course: Option<&'static Term>,
+) -> Option<Result<Shaders, String>> {
+    let found = crate::glsl::terms::webgl_folders(root);
+    if found.is_empty() {
+        return None;
+    }
+    let mut folders: Vec<(PathBuf, &'static Term, String)> = found
+        .into_iter()
+        .filter_map(|(dir, shown)| match (course, shown) {
+            (Some(t), _) => Some((dir, t, "chosen with --course".to_string())),
+            (None, Some((t, why))) => Some((dir, t, why)),
+            (None, None) => None,
+        })
+        .collect();
+    folders.sort_by_key(|(p, _, _)| (p.components().count(), p.clone()));
+    let (_, term, why) = folders.first()?.clone();
+    let dirs: Vec<PathBuf> = folders
+        .iter()
+        .filter(|(_, t, _)| t.name == term.name)
+        .map(|(p, _, _)| p.clone())
+        .collect();
+    let what = format!("the {} course's files", term.title);
+    Some(one_of(root, &dirs, term.files, &what).map(|chosen| {
+        let (dir, note) = chosen.expect("one folder at least");
+        Shaders {
+            dir,
+            note,
+            term: Some((term, why)),
+        }
+    }))
+}
+
+/// The folder under `root` that holds a submission's files, or why there is none, in one line:
+/// the C++ course's six, or a WebGL2 term's (`course` where given). Hidden folders,
+/// `__MACOSX`, `node_modules` (and for a WebGL2 repository `dist`, `build` and the like) are not
+/// searched, nor are links followed ([`crate::glsl::find::search`]). Identical copies
+/// (`shaders/` and `build/shaders/`) are one set: the copy nearest the top is taken, with a note
+/// naming the others.
+pub fn find_shaders(root: &Path, course: Option<&'static Term>) -> Result<Shaders, String> {
+    use crate::glsl::terms::Era;
+    if let Some(t) = course.filter(|t| t.era == Era::WebGl2) {
+        return find_webgl_shaders(root, Some(t)).unwrap_or_else(|| {
+            Err(format!(
+                "no folder holds toon.frag or myphong.frag of the {} course (given with --course)",
+                t.title
+            ))
+        });
+    }
     let files = crate::glsl::find::file_names();
     let found = crate::glsl::find::search(root);
     let rel = |p: &Path| relative(root, p);
     let mut complete = found.complete();
     complete.sort_by_key(|p| (p.components().count(), p.to_path_buf()));
-    match complete.as_slice() {
-        [one] => {
-            return Ok(Shaders {
-                dir: one.to_path_buf(),
-                note: None,
-            })
-        }
-        [first, rest @ ..] if rest.iter().all(|p| same_files(first, p)) => {
-            let others: Vec<String> = rest.iter().map(|p| rel(p)).collect();
-            return Ok(Shaders {
-                dir: first.to_path_buf(),
-                note: Some(format!(
-                    "the six files in {} are graded; {} {} an identical copy",
-                    rel(first),
-                    others.join(" and "),
-                    if others.len() == 1 { "holds" } else { "hold" }
-                )),
-            });
-        }
-        [] => {}
-        complete => {
-            let mut names: Vec<String> = complete.iter().map(|p| rel(p)).collect();
-            names.sort();
-            return Err(format!(
-                "{} folders hold the six files: {}; a submission must hold one set",
-                names.len(),
-                names.join(" and ")
-            ));
-        }
+    let complete: Vec<PathBuf> = complete.iter().map(|p| p.to_path_buf()).collect();
+    if let Some((dir, note)) = one_of(root, &complete, &files, "the six files")? {
+        return Ok(Shaders {
+            dir,
+            note,
+            term: None,
+        });
     }
-    // A repository of the WebGL2 course: named as its term, not as six files missing.
-    if let Some((dir, term, why)) = crate::glsl::terms::find_webgl(root) {
-        return Err(format!(
-            "{}: {}",
-            rel(&dir),
-            crate::glsl::terms::not_verified(term, &why)
-        ));
+    // A repository of the WebGL2 course: its term's files.
+    if course.is_none() {
+        if let Some(found) = find_webgl_shaders(root, None) {
+            return found;
+        }
     }
     let Some((dir, held)) = found.fullest() else {
         return Err(format!(
@@ -226,6 +294,16 @@ pub fn unpack(archive: &Path, kind: Kind, dest: &Path) -> Result<(), String> {
             Err(e)
         }
     }
+}
+
+/// Folders of an archive that are not unpacked: a repository's packages and history (npm's
+/// `node_modules` holds links of its own, and thousands of files).
+const NOT_UNPACKED: [&str; 2] = ["node_modules", ".git"];
+
+/// Whether the member `name` lies in a folder that is not unpacked ([`NOT_UNPACKED`]).
+fn not_unpacked(name: &str) -> bool {
+    name.split(['/', '\\'])
+        .any(|part| NOT_UNPACKED.contains(&part))
 }
 
 /// Checks an archive member's path: relative, never climbing out; returns it.
@@ -323,18 +401,15 @@ fn unpack_zip(archive: &Path, dest: &Path) -> Result<(), String> {
     let file = std::fs::File::open(archive).map_err(|e| format!("cannot read: {e}"))?;
     let mut zip = zip::ZipArchive::new(file)
         .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
-    if zip.len() > MAX_ARCHIVE_ENTRIES {
-        return Err(format!(
-            "archive is too large: {} entries (at most {MAX_ARCHIVE_ENTRIES})",
-            zip.len()
-        ));
-    }
     let (mut declared, mut count, mut total) = (0u64, 0usize, 0u64);
     // Every member's path and kind first, so that a refused archive writes nothing.
     for i in 0..zip.len() {
         let f = zip
             .by_index(i)
             .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+        if not_unpacked(f.name()) {
+            continue;
+        }
         if f.is_symlink() {
             return Err(format!("archive holds a link: {}", f.name()));
         }
@@ -345,6 +420,9 @@ fn unpack_zip(archive: &Path, dest: &Path) -> Result<(), String> {
         let mut f = zip
             .by_index(i)
             .map_err(|e| format!("archive is corrupt: {}", words(&e.to_string())))?;
+        if not_unpacked(f.name()) {
+            continue;
+        }
         let rel = safe_path(f.name())?;
         let to = dest.join(rel);
         if f.is_dir() {
@@ -377,6 +455,9 @@ fn unpack_tar(archive: &Path, dest: &Path, gz: bool) -> Result<(), String> {
         for member in tar.entries().map_err(corrupt)? {
             let mut member = member.map_err(corrupt)?;
             let name = String::from_utf8_lossy(&member.path_bytes()).into_owned();
+            if not_unpacked(&name) {
+                continue;
+            }
             let kind = member.header().entry_type();
             if kind.is_symlink() || kind.is_hard_link() {
                 return Err(format!("archive holds a link: {name}"));

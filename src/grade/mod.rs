@@ -33,6 +33,8 @@ use find::{Entry, Kind};
 use row::Row;
 use rubric::Rubric;
 
+use crate::glsl::terms::Term;
+
 /// `artrender grade`'s options.
 #[derive(Args, Debug)]
 pub struct GradeArgs {
@@ -53,13 +55,17 @@ pub struct GradeArgs {
     #[arg(long, default_value_t = DEFAULT_CASES, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub cases: u32,
     /// Read every submission in this naming (course, course-2018) [default: each its own].
-    #[arg(long)]
+    #[arg(long, conflicts_with = "course")]
     pub dialect: Option<String>,
+    /// Read every submission as this term's (course, course-2018, spring-2022, ..., fall-2024)
+    /// [default: each the term its files show].
+    #[arg(long, value_name = "TERM")]
+    pub course: Option<String>,
     /// Seconds a submission may take before it is stopped and marked "timed out".
     #[arg(long, default_value_t = 120, value_parser = clap::value_parser!(u64).range(1..=86_400))]
     pub timeout: u64,
     /// A rubric as a TOML file (one `[[item]]` table an item: name, points, file, requires)
-    /// [default: the course's].
+    /// [default: the term's, from its table].
     #[arg(long, value_name = "FILE")]
     pub rubric: Option<PathBuf>,
     /// Grade every submission again, changed or not.
@@ -120,10 +126,9 @@ fn backend_name(b: BackendChoice) -> &'static str {
 pub fn run(args: &GradeArgs) -> Result<bool> {
     check_args(args)?;
     let (subs, out) = (&args.submissions, &args.output);
-    let rubric = match &args.rubric {
-        Some(p) => Rubric::from_file(p)?,
-        None => Rubric::course(),
-    };
+    // A bad rubric file is refused before anything is written; the term's is chosen once the
+    // submissions' terms are known.
+    let given_rubric = args.rubric.as_deref().map(Rubric::from_file).transpose()?;
     let entries = find::entries(subs).map_err(|source| Error::Read {
         path: subs.clone(),
         source,
@@ -136,6 +141,12 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
         plan.add(e)?;
     }
     note_same_student(&mut plan.rows);
+    let term = class_term(args, &plan.rows);
+    note_other_terms(&mut plan.rows, term);
+    let rubric = given_rubric.unwrap_or_else(|| match term {
+        Some(t) => Rubric::of_term(t),
+        None => Rubric::course(),
+    });
     let Plan {
         mut rows,
         mut pending,
@@ -172,6 +183,8 @@ pub fn run(args: &GradeArgs) -> Result<bool> {
         seed,
         cases: args.cases,
         dialect: args.dialect.clone(),
+        term: term.map(|t| t.name.to_string()),
+        rubric_given: args.rubric.is_some(),
         max_score: rubric.total(),
         rubric,
         graded,
@@ -222,7 +235,62 @@ fn check_args(args: &GradeArgs) -> Result<()> {
     if let Some(d) = &args.dialect {
         crate::glsl::dialect::Dialect::by_name(d).map_err(Error::Usage)?;
     }
+    course_of(args)?;
     Ok(())
+}
+
+/// The term `--course` names, if given.
+fn course_of(args: &GradeArgs) -> Result<Option<&'static Term>> {
+    args.course
+        .as_deref()
+        .map(crate::glsl::terms::by_name)
+        .transpose()
+        .map_err(Error::Usage)
+}
+
+/// The class's term (its rubric and columns): `--course`'s, else the WebGL2 term most of the
+/// graded rows were read as (the earliest where they tie), else `None`, the C++ course, where
+/// most rows are of the C++ course.
+fn class_term(args: &GradeArgs, rows: &[Row]) -> Option<&'static Term> {
+    use crate::glsl::terms::{Era, TERMS};
+    if let Ok(Some(t)) = course_of(args) {
+        return (t.era == Era::WebGl2).then_some(t);
+    }
+    let graded = |term: Option<&str>| {
+        rows.iter()
+            .filter(|r| r.found.is_some() && r.term.as_deref() == term)
+            .count()
+    };
+    let cpp = graded(None);
+    TERMS
+        .iter()
+        .filter(|t| t.era == Era::WebGl2)
+        .map(|t| (t, graded(Some(t.name))))
+        .filter(|(_, n)| *n > cpp)
+        .fold(
+            None,
+            |best: Option<(&'static Term, usize)>, (t, n)| match best {
+                Some((_, m)) if m >= n => best,
+                _ => Some((t, n)),
+            },
+        )
+        .map(|(t, _)| t)
+}
+
+/// A row read as another term than the class's is verified as its own files show, and scored
+/// by its own term's rubric (unless `--rubric` gave one): it says so.
+fn note_other_terms(rows: &mut [Row], class: Option<&'static Term>) {
+    let title = |t: Option<&Term>| t.map_or("the C++ course".to_string(), |t| t.title.to_string());
+    for r in rows.iter_mut().filter(|r| r.found.is_some()) {
+        if r.term.as_deref() != class.map(|t| t.name) {
+            r.notes.push(format!(
+                "read as {}, while most of the class is {}: verified and scored as {} (give --course to read every submission as one term)",
+                title(r.term()),
+                title(class),
+                title(r.term())
+            ));
+        }
+    }
 }
 
 /// The seed of the grading: `--seed`, else the previous grading's, else drawn from the clock
@@ -279,6 +347,7 @@ impl<'a> Plan<'a> {
                 seed,
                 cases: args.cases,
                 dialect: args.dialect.as_deref(),
+                course: args.course.as_deref(),
                 backend: backend_name(args.backend),
             },
             previous,
@@ -329,11 +398,11 @@ impl<'a> Plan<'a> {
         Ok(())
     }
 
-    /// A folder: the six files found in it, hashed; a folder that holds no six files but one
+    /// A folder: the shader files found in it, hashed; a folder that holds none but one
     /// archive (the student's zip in the student's folder) is that archive.
     fn add_folder(&mut self, e: &Entry) -> Result<()> {
         let root = &e.path;
-        let found = find::find_shaders(root);
+        let found = find::find_shaders(root, self.course());
         if found.is_err() {
             if let [(archive, kind)] = find::archives_in(root).as_slice() {
                 return self.add_archive(e, archive, *kind);
@@ -348,13 +417,14 @@ impl<'a> Plan<'a> {
                 self.rows.push(row);
             }
             Ok(found) => {
-                let hash = cache::of_shaders(&found.dir, &self.params);
+                let term = found.term.as_ref().map(|(t, _)| *t);
+                let hash = cache::of_shaders(&found.dir, &row::files_of(term), &self.params);
                 if let Some(row) = self.reuse(&e.file_name, &hash) {
                     self.rows.push(row);
                     self.unchanged += 1;
                     return Ok(());
                 }
-                self.grade(e, where_found(root, &found), hash, &found.dir);
+                self.grade(e, where_found(root, &found), hash, &found);
             }
         }
         Ok(())
@@ -372,7 +442,9 @@ impl<'a> Plan<'a> {
         }
         let dest = out.join("unpacked").join(&e.file_name);
         ensure_dir(&out.join("unpacked"))?;
-        let found = find::unpack(archive, kind, &dest).and_then(|()| find::find_shaders(&dest));
+        let course = self.course();
+        let found =
+            find::unpack(archive, kind, &dest).and_then(|()| find::find_shaders(&dest, course));
         match found {
             Err(problem) => {
                 let mut row = self.bad(e, problem);
@@ -384,29 +456,37 @@ impl<'a> Plan<'a> {
                 if archive != e.path {
                     at = format!("{} in {at}", find::relative(&e.path, archive));
                 }
-                self.grade(e, at, hash, &found.dir)
+                self.grade(e, at, hash, &found)
             }
         }
         Ok(())
     }
 
-    /// Queues the six files in `shaders` for a child, with a row for its verdicts.
-    fn grade(&mut self, e: &Entry, found: String, hash: String, shaders: &Path) {
+    /// The term `--course` names, if given (checked before planning).
+    fn course(&self) -> Option<&'static Term> {
+        course_of(self.args).ok().flatten()
+    }
+
+    /// Queues the files `found` for a child, with a row for its verdicts.
+    fn grade(&mut self, e: &Entry, at: String, hash: String, found: &find::Shaders) {
         let args = self.args;
-        let mut row = Row::not_graded(&e.name, &e.file_name, "graded", String::new());
-        row.found = Some(found);
+        let term = found.term.as_ref().map(|(t, _)| *t);
+        let mut row = Row::not_graded_as(&e.name, &e.file_name, "graded", String::new(), term);
+        row.found = Some(at);
         row.hash = hash;
         let timeout = Duration::from_secs(args.timeout);
+        let mut job = job_for(
+            args,
+            self.seed,
+            &args.output,
+            &e.file_name,
+            canonical(&found.dir),
+            timeout,
+        );
+        job.course = term.map(|t| t.name.to_string()).or(args.course.clone());
         self.pending.push_back(Pending {
             index: self.rows.len(),
-            job: job_for(
-                args,
-                self.seed,
-                &args.output,
-                &e.file_name,
-                canonical(shaders),
-                timeout,
-            ),
+            job,
         });
         self.rows.push(row);
     }
@@ -449,11 +529,22 @@ fn where_found(root: &Path, found: &find::Shaders) -> String {
 fn publish(out: &Path, class: &mut Class, rows: &[Row], complete: bool) -> Result<()> {
     let mut sorted: Vec<Row> = rows.to_vec();
     for r in &mut sorted {
-        r.items = class.rubric.score(r);
+        // A row of another term than the class's is scored by its own term's rubric, unless
+        // `--rubric` gave one for every row.
+        let own =
+            (!class.rubric_given && r.found.is_some() && r.term != class.term).then(|| {
+                match r.term() {
+                    Some(t) => Rubric::of_term(t),
+                    None => Rubric::course(),
+                }
+            });
+        let rubric = own.as_ref().unwrap_or(&class.rubric);
+        r.items = rubric.score(r);
         r.score = r.items.iter().map(|i| i.awarded).sum();
+        r.max = rubric.total();
     }
     sorted.sort_by(|a, b| a.name.cmp(&b.name).then(a.entry.cmp(&b.entry)));
-    class.summary = class_report::summary_line(&sorted, &class.rubric);
+    class.summary = class_report::summary_line(&sorted, &class.rubric, class.term());
     class.rows = sorted;
     class.complete = complete;
     write_class(out, class)
@@ -631,6 +722,7 @@ fn job_for(
         seed,
         cases: args.cases,
         dialect: args.dialect.clone(),
+        course: None,
         backend: backend_name(args.backend).into(),
         timeout,
         lavapipe_threads: None,
@@ -661,10 +753,12 @@ fn outcome(row: &Row) -> String {
     let failing: Vec<String> = row
         .files
         .iter()
-        .filter(|f| f.verdict != "pass")
+        .filter(|f| f.verdict != "pass" && f.verdict != "not checked")
         .map(|f| format!("{} {}", f.file, f.verdict))
         .collect();
-    if failing.is_empty() {
+    if failing.is_empty() && row.files.iter().any(|f| f.verdict == "not checked") {
+        "every file checked passes".into()
+    } else if failing.is_empty() {
         "every file passes".into()
     } else {
         failing.join(", ")
@@ -688,7 +782,7 @@ fn print_table(class: &Class) {
         println!(
             "{:<width$}  {:>7}  {:<10}  {:>6.1} s  {}",
             r.name,
-            format!("{}/{}", r.score, class.max_score),
+            format!("{}/{}", r.score, r.max),
             r.status,
             r.seconds,
             outcome(r)
@@ -698,14 +792,19 @@ fn print_table(class: &Class) {
                 println!("    {line}");
             }
         }
-        let missed: Vec<String> = r
-            .items
-            .iter()
-            .filter(|i| i.awarded < i.points)
-            .map(|i| format!("{} ({})", i.name, i.points))
-            .collect();
+        let listed = |by_hand: bool| -> Vec<String> {
+            r.items
+                .iter()
+                .filter(|i| i.awarded < i.points && i.left_to_grader == by_hand)
+                .map(|i| format!("{} ({})", i.name, i.points))
+                .collect()
+        };
+        let (missed, by_hand) = (listed(false), listed(true));
         if !missed.is_empty() && r.problem.is_none() {
             println!("    not awarded: {}", missed.join("; "));
+        }
+        if !by_hand.is_empty() && r.problem.is_none() {
+            println!("    left to the grader: {}", by_hand.join("; "));
         }
     }
 }

@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::glsl::terms::Term;
+
 /// The six files, in the course's order.
 pub const FILES: [&str; 6] = [
     "phong.vert",
@@ -14,8 +16,16 @@ pub const FILES: [&str; 6] = [
     "outline.frag",
 ];
 
-/// The verdicts a file can have.
-pub const VERDICTS: [&str; 5] = ["pass", "fail", "starter", "unjudged", "does not compile"];
+/// The verdicts a file can have: `not checked` is a file of a WebGL2 term that `verify` does
+/// not check yet (its outline and normal mapping), whose rubric rows are left to the grader.
+pub const VERDICTS: [&str; 6] = [
+    "pass",
+    "fail",
+    "starter",
+    "unjudged",
+    "does not compile",
+    "not checked",
+];
 
 /// The checks of `verify`.
 pub const CHECKS: [&str; 4] = ["shading-kernel", "fragments", "edges", "frames"];
@@ -31,6 +41,10 @@ pub struct ItemScore {
     pub points: u32,
     /// Where not awarded: why, in the diagnosis's words.
     pub reason: Option<String>,
+    /// Whether the item is about a file `verify` does not check: not awarded, for the grader
+    /// to score by hand.
+    #[serde(default)]
+    pub left_to_grader: bool,
 }
 
 /// One file's verdict in a row.
@@ -68,6 +82,9 @@ pub struct Row {
     pub name: String,
     /// The entry's file name in the submissions folder.
     pub entry: String,
+    /// The WebGL2 term its files were read as (`fall-2023`); `None` for the C++ course.
+    #[serde(default)]
+    pub term: Option<String>,
     /// Where the six files were found, relative to the entry (`.` for the entry itself).
     pub found: Option<String>,
     /// `graded`, `timed out`, `crashed`, `error` (artrender could not verify it) or
@@ -89,6 +106,9 @@ pub struct Row {
     pub report: Option<String>,
     /// The points awarded.
     pub score: u32,
+    /// The most points its rubric awards.
+    #[serde(default)]
+    pub max: u32,
     /// The rubric's items, each awarded or not with the reason.
     pub items: Vec<ItemScore>,
     /// The content hash its grading was made for (see `cache.rs`).
@@ -100,18 +120,46 @@ pub struct Row {
     pub notes: Vec<String>,
 }
 
+/// The files a row of `term` has a verdict for: those its students write; the C++ course's six
+/// for `None`.
+pub fn files_of(term: Option<&Term>) -> Vec<&'static str> {
+    match term {
+        Some(t) => t.writes.to_vec(),
+        None => FILES.to_vec(),
+    }
+}
+
 impl Row {
+    /// The WebGL2 term of the row, if any.
+    pub fn term(&self) -> Option<&'static Term> {
+        self.term
+            .as_deref()
+            .and_then(|n| crate::glsl::terms::by_name(n).ok())
+    }
+
     /// A row for a submission that could not be graded: every file unjudged, `problem` the
     /// reason.
     pub fn not_graded(name: &str, entry: &str, status: &str, problem: String) -> Row {
+        Row::not_graded_as(name, entry, status, problem, None)
+    }
+
+    /// [`Row::not_graded`] of a submission of `term` (its files, not the C++ course's six).
+    pub fn not_graded_as(
+        name: &str,
+        entry: &str,
+        status: &str,
+        problem: String,
+        term: Option<&Term>,
+    ) -> Row {
         Row {
             name: name.into(),
             entry: entry.into(),
+            term: term.map(|t| t.name.to_string()),
             found: None,
             status: status.into(),
             problem: Some(problem.clone()),
             passed: false,
-            files: FILES
+            files: files_of(term)
                 .iter()
                 .map(|f| FileVerdict {
                     file: f.to_string(),
@@ -126,6 +174,7 @@ impl Row {
             seconds: 0.0,
             report: None,
             score: 0,
+            max: 0,
             items: Vec::new(),
             hash: String::new(),
             timeout: 0,
@@ -146,7 +195,11 @@ impl Row {
     /// starter, a file not judged). A file that fails while the rubric awards every point
     /// says so, for the grader to review.
     pub fn diagnosis_lines(&self) -> Vec<String> {
-        let full = !self.items.is_empty() && self.items.iter().all(|i| i.awarded == i.points);
+        let full = self.items.iter().any(|i| !i.left_to_grader)
+            && self
+                .items
+                .iter()
+                .all(|i| i.left_to_grader || i.awarded == i.points);
         if let Some(p) = &self.problem {
             return self.notes.iter().cloned().chain([p.clone()]).collect();
         }
@@ -154,11 +207,22 @@ impl Row {
             "does not compile" => 0,
             "fail" => 1,
             "starter" => 2,
+            "not checked" => 4,
             _ => 3,
         };
         let mut files: Vec<&FileVerdict> =
             self.files.iter().filter(|f| f.verdict != "pass").collect();
         files.sort_by_key(|f| first(&f.verdict));
+        // The files not checked, in one line: the same sentence for each.
+        let (unchecked, files): (Vec<&FileVerdict>, Vec<&FileVerdict>) =
+            files.into_iter().partition(|f| f.verdict == "not checked");
+        let unchecked = (!unchecked.is_empty()).then(|| {
+            let names: Vec<String> = unchecked.iter().map(|f| f.file.clone()).collect();
+            format!(
+                "{}: not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet",
+                crate::summary::in_words(&names)
+            )
+        });
         let notes = self.notes.iter().cloned();
         notes
             .chain(files.into_iter().map(|f| {
@@ -176,6 +240,7 @@ impl Row {
                     line
                 }
             }))
+            .chain(unchecked)
             .collect()
     }
 }
@@ -205,6 +270,7 @@ mod tests {
             awarded: 5,
             points: 5,
             reason: None,
+            left_to_grader: false,
         }];
         let lines = row.diagnosis_lines();
         assert_eq!(lines.len(), 1);

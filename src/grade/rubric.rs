@@ -26,8 +26,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::row::{ItemScore, Row, CHECKS, FILES, VERDICTS};
+use super::row::{ItemScore, Row, CHECKS, VERDICTS};
 use crate::error::{Error, Result};
+use crate::glsl::terms::{all_files, Term};
 
 /// One item of a rubric.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -71,15 +72,33 @@ enum Condition {
     },
 }
 
+/// `name` as a file of some term's folder, or why not.
+fn known_file(name: &str) -> std::result::Result<&'static str, String> {
+    let files = all_files();
+    files.iter().find(|f| **f == name).copied().ok_or_else(|| {
+        format!(
+            "'{name}' is not a file of the course's terms ({})",
+            files.join(", ")
+        )
+    })
+}
+
+/// The checks of `verify`: the C++ course's, and the WebGL2 terms' (one a file it runs on
+/// shading cases, and `frames`).
+fn checks() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = CHECKS.to_vec();
+    for f in all_files() {
+        if crate::harness::es_shading::Shading::of_file(f).is_some() && !out.contains(&f) {
+            out.push(f);
+        }
+    }
+    out
+}
+
 fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
     let t = text.trim();
-    let file_of = |s: &str| -> std::result::Result<String, String> {
-        FILES
-            .iter()
-            .find(|f| **f == s)
-            .map(|f| f.to_string())
-            .ok_or_else(|| format!("'{s}' is not one of the six files ({})", FILES.join(", ")))
-    };
+    let file_of =
+        |s: &str| -> std::result::Result<String, String> { known_file(s).map(str::to_string) };
     if t == "outline.vert displaces silhouette vertices" {
         return Ok(Condition::Displaces { only: false });
     }
@@ -87,11 +106,11 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
         return Ok(Condition::Displaces { only: true });
     }
     if let Some(check) = t.strip_suffix(" passes") {
-        return match CHECKS.iter().find(|c| **c == check) {
+        return match checks().into_iter().find(|c| *c == check) {
             Some(c) => Ok(Condition::Check(c.to_string())),
             None => Err(format!(
                 "'{check}' is not a check of verify ({})",
-                CHECKS.join(", ")
+                checks().join(", ")
             )),
         };
     }
@@ -123,6 +142,7 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
             if !crate::reference::slips::CATALOGUE
                 .iter()
                 .any(|r| r.name == slip)
+                && !crate::harness::es_diagnose::slip_names().contains(&slip)
             {
                 return Err(format!("'{slip}' is not a slip of the catalogue"));
             }
@@ -141,74 +161,30 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
 }
 
 impl Rubric {
-    /// The course's rubric: per file, "modified in some way" (3), "properly implemented" (5)
-    /// and a third item (2), mapped onto the verdicts of `verify`'s diagnosis (see the
+    /// The C++ course's rubric: per file, "modified in some way" (3), "properly implemented"
+    /// (5) and a third item (2), mapped onto the verdicts of `verify`'s diagnosis (see the
     /// table of `docs/grading.md`).
     pub fn course() -> Rubric {
-        let item = |name: &str, points, file: &str, requires: &[&str]| Item {
-            name: name.into(),
-            points,
-            file: file.into(),
-            requires: requires.iter().map(|r| r.to_string()).collect(),
-        };
+        Rubric::of_term(crate::glsl::terms::of_dialect(
+            &crate::glsl::dialect::COURSE,
+        ))
+    }
+
+    /// The rubric of `term`, from its table ([`Term::rubric`]).
+    pub fn of_term(term: &Term) -> Rubric {
         Rubric {
-            name: "the course's rubric".into(),
-            items: vec![
-                item(
-                    "phong.frag has been modified in some way",
-                    3,
-                    "phong.frag",
-                    &["phong.frag is not starter"],
-                ),
-                item(
-                    "Phong shader properly implemented",
-                    5,
-                    "phong.frag",
-                    &["phong.frag is pass"],
-                ),
-                item(
-                    "Phong shader functions properly after camera manipulation",
-                    2,
-                    "phong.frag",
-                    &["phong.frag is pass", "phong.vert is pass"],
-                ),
-                item(
-                    "artsy.frag has been modified in some way",
-                    3,
-                    "artsy.frag",
-                    &["artsy.frag is not starter"],
-                ),
-                item(
-                    "Artsy shader properly implemented",
-                    5,
-                    "artsy.frag",
-                    &["artsy.frag is pass"],
-                ),
-                item(
-                    "Artsy shader functions properly after camera manipulation",
-                    2,
-                    "artsy.frag",
-                    &["artsy.frag is pass", "artsy.vert is pass"],
-                ),
-                item(
-                    "outline.vert has been modified in some way",
-                    3,
-                    "outline.vert",
-                    &["outline.vert is not starter"],
-                ),
-                item(
-                    "Outlines are displayed on the mesh",
-                    5,
-                    "outline.vert",
-                    &["outline.vert displaces silhouette vertices"],
-                ),
-                item(
-                    "Only silhouette edges are outlined",
-                    2,
-                    "outline.vert",
-                    &["outline.vert displaces only silhouette vertices"],
-                ),
-            ],
+            name: term.rubric.name.into(),
+            items: term
+                .rubric
+                .rows
+                .iter()
+                .map(|r| Item {
+                    name: r.name.into(),
+                    points: r.points,
+                    file: r.file.into(),
+                    requires: r.requires.iter().map(|c| c.to_string()).collect(),
+                })
+                .collect(),
         }
     }
 
@@ -246,12 +222,10 @@ impl Rubric {
         for spanned in raw.item {
             let at = line_of(spanned.span().start);
             let item = spanned.into_inner();
-            if !FILES.contains(&item.file.as_str()) {
+            if let Err(e) = known_file(&item.file) {
                 return Err(Error::Usage(format!(
-                    "{origin}:{at}: item '{}': file '{}' is not one of the six files ({})",
-                    item.name,
-                    item.file,
-                    FILES.join(", ")
+                    "{origin}:{at}: item '{}': file {e}",
+                    item.name
                 )));
             }
             if item.requires.is_empty() {
@@ -291,20 +265,64 @@ impl Rubric {
         self.items.iter().map(|i| i.points).sum()
     }
 
+    /// The points of the items on files that `verify` does not check in `term`: left to the
+    /// grader.
+    pub fn left_to_grader(&self, term: Option<&Term>) -> u32 {
+        let Some(term) = term else { return 0 };
+        let checked = crate::verify_webgl::checked_files(term);
+        self.items
+            .iter()
+            .filter(|i| {
+                i.requires.iter().any(|c| match parse_condition(c) {
+                    Ok(Condition::Is { file, .. }) | Ok(Condition::Slip { file, .. }) => {
+                        term.writes.contains(&file.as_str()) && !checked.contains(&file.as_str())
+                    }
+                    _ => false,
+                })
+            })
+            .map(|i| i.points)
+            .sum()
+    }
+
     /// Scores `row`: each item with the points awarded and, where none, the reason.
     pub fn score(&self, row: &Row) -> Vec<ItemScore> {
         self.items
             .iter()
             .map(|item| {
-                let reason = item.requires.iter().find_map(|c| match parse_condition(c) {
-                    Ok(c) => why_not(&c, row),
-                    Err(e) => Some(e),
+                let conditions: Vec<std::result::Result<Condition, String>> =
+                    item.requires.iter().map(|c| parse_condition(c)).collect();
+                // A condition on a file verify does not check: the grader's to score.
+                let unchecked = conditions.iter().find_map(|c| {
+                    let file = match c {
+                        Ok(Condition::Is { file, .. }) | Ok(Condition::Slip { file, .. }) => file,
+                        _ => return None,
+                    };
+                    row.files
+                        .iter()
+                        .find(|f| &f.file == file && f.verdict == "not checked")
+                });
+                if let (Some(f), None) = (unchecked, &row.problem) {
+                    return ItemScore {
+                        name: item.name.clone(),
+                        awarded: 0,
+                        points: item.points,
+                        reason: Some(format!(
+                            "left to the grader: artrender does not check {} yet",
+                            f.file
+                        )),
+                        left_to_grader: true,
+                    };
+                }
+                let reason = conditions.iter().find_map(|c| match c {
+                    Ok(c) => why_not(c, row),
+                    Err(e) => Some(e.clone()),
                 });
                 ItemScore {
                     name: item.name.clone(),
                     awarded: if reason.is_none() { item.points } else { 0 },
                     points: item.points,
                     reason,
+                    left_to_grader: false,
                 }
             })
             .collect()

@@ -54,6 +54,17 @@ struct Slip {
 }
 
 /// The catalogue.
+/// The names of the slips this diagnosis can name, each once.
+pub fn slip_names() -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = Vec::new();
+    for s in SLIPS {
+        if !names.contains(&s.name) {
+            names.push(s.name);
+        }
+    }
+    names
+}
+
 const SLIPS: &[Slip] = &[
     Slip {
         name: "the point light's vector for both types",
@@ -425,7 +436,10 @@ pub fn diagnose(
         }
     }
     let sentence = match found.as_slice() {
-        [] => "none of the known slips explains it: compare it with `artrender shaders export --glsl --course TERM`'s solution".to_string(),
+        [] => format!(
+            "none of the known slips explains it: compare it with the solution `artrender shaders export DIR --glsl --course {}` writes",
+            term.name
+        ),
         [one] => sentence(one.sentence, term, file),
         [first, ..] if slips.len() == 1 => sentence(first.sentence, term, file),
         _ => format!(

@@ -694,10 +694,24 @@ fn grade_reads_what_students_send() {
         bz["problem"].as_str().unwrap().contains("a .tar.bz2 archive, which is not read: grade reads folders, .zip, .tar, .tar.gz and .tgz archives"),
         "{bz}"
     );
+    // The WebGL2 repository in a class of the C++ course: read as its own term, scored by
+    // its term's rubric, and said so; its packages are not read.
     let webgl = row("webgl-repo");
-    assert_eq!(webgl["status"], "bad input", "{webgl}");
+    assert_eq!(webgl["status"], "graded", "{webgl}");
+    assert_eq!(webgl["term"], "spring-2022", "{webgl}");
+    assert_eq!(webgl["found"], "src/shaders", "{webgl}");
+    assert_eq!(
+        verdicts(webgl),
+        [
+            "phong.frag does not compile",
+            "toon.frag does not compile",
+            "outline.vert not checked"
+        ],
+        "{webgl}"
+    );
+    assert_eq!(webgl["max"], 30, "{webgl}");
     assert!(
-        webgl["problem"].as_str().unwrap().starts_with("src/shaders: the Spring 2022 (WebGL2) course's files (#version 300 es; students write phong.frag, toon.frag, outline.vert), as toon.frag is there"),
+        webgl["notes"].to_string().contains("read as Spring 2022 (WebGL2), while most of the class is the C++ course: verified and scored as Spring 2022 (WebGL2)"),
         "{webgl}"
     );
     for entry in ["alice", "alice.zip"] {

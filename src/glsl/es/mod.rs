@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod solution;
+pub mod starter;
 pub mod strict;
 pub mod translate;
 
@@ -15,6 +16,7 @@ use crate::glsl::translate::lex::position;
 use crate::glsl::translate::{Stage, Undefined};
 use crate::glsl::GlslWarning;
 pub use solution::{solution, solution_with};
+pub use starter::is_starter;
 use translate::Flavour;
 
 /// A term's fragment shader compiled as shading kernels, one for each value of what GLSL

@@ -177,7 +177,7 @@ fn version_line(
 }
 
 /// `code` with every preprocessor line blanked, for the statement scan.
-fn blank_directives(code: &str) -> String {
+pub(crate) fn blank_directives(code: &str) -> String {
     code.split_inclusive('\n')
         .map(|line| {
             if line.trim_start().starts_with('#') {
