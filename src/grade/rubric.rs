@@ -1,7 +1,7 @@
 //! The rubric a class is scored by: items of so many points, each awarded when all of its
-//! conditions hold on a submission's verdicts. The built-in one is the course's (three items of
-//! 10 points for each of phong.frag, artsy.frag and outline.vert); `--rubric FILE` reads another
-//! from TOML:
+//! conditions hold on a submission's verdicts. The built-in ones are each term's, from its table
+//! ([`Term::rubric`]): the C++ course's is three items of 10 points for each of phong.frag,
+//! artsy.frag and outline.vert. `--rubric FILE` reads another from TOML:
 //!
 //! ```toml
 //! [[item]]
@@ -14,13 +14,18 @@
 //! Conditions, one string each:
 //!
 //! - `FILE is VERDICT`, `FILE is not VERDICT`: the file's verdict (pass, fail, starter, unjudged,
-//!   does not compile). `is not` holds only for a judged file: an unjudged one proves nothing.
-//! - `FILE has slip NAME`, `FILE has no slip NAME`: a slip of the catalogue the diagnosis named
-//!   (`has no slip` holds only for a judged file).
-//! - `CHECK passes`: the check (shading-kernel, fragments, edges, frames) ran and passed.
+//!   does not compile, not checked). `is not` holds only for a judged file: an unjudged one
+//!   proves nothing.
+//! - `FILE has slip NAME`, `FILE has no slip NAME`: a slip the diagnosis named, of the C++
+//!   catalogue or of the WebGL2 terms' (`has no slip` holds only for a judged file).
+//! - `CHECK passes`: the check (shading-kernel, fragments, edges, frames, or a WebGL2 term's
+//!   shading check, named by its file) ran and passed.
 //! - `outline.vert displaces silhouette vertices`: silhouette vertices are moved (an outline
 //!   shows); `outline.vert displaces only silhouette vertices`: every silhouette vertex and no
 //!   other is moved (the silhouette decision is right).
+//!
+//! An item with a condition on a file `verify` does not check (`not checked`) is left to the
+//! grader: no points, and the reason says so.
 
 use std::path::Path;
 
@@ -115,9 +120,14 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
         };
     }
     if let Some((file, rest)) = t.split_once(' ') {
-        let (negated, verdict) = match rest.strip_prefix("is not ") {
-            Some(v) => (true, Some(v)),
-            None => (false, rest.strip_prefix("is ")),
+        // `is not checked` is the verdict "not checked"; `is not not checked` its negation.
+        let (negated, verdict) = match rest.strip_prefix("is ") {
+            Some(v) if VERDICTS.contains(&v) => (false, Some(v)),
+            Some(v) => match v.strip_prefix("not ") {
+                Some(v) => (true, Some(v)),
+                None => (false, Some(v)),
+            },
+            None => (false, None),
         };
         if let Some(verdict) = verdict {
             let file = file_of(file)?;
@@ -439,6 +449,34 @@ mod tests {
         }
     }
 
+    /// Every term's rubric: conditions that parse, on files its students write (or the C++
+    /// course's six), and the totals `docs/grading.md` gives.
+    #[test]
+    fn every_terms_rubric_is_valid_and_its_total_documented() {
+        use crate::glsl::terms::{Era, TERMS};
+        let totals = [30, 30, 30, 14, 14, 34, 36, 36];
+        assert_eq!(TERMS.len(), totals.len());
+        for (term, total) in TERMS.iter().zip(totals) {
+            let r = Rubric::of_term(term);
+            assert_eq!(r.total(), total, "{}", term.name);
+            for item in &r.items {
+                assert!(term.files.contains(&item.file.as_str()), "{}", item.name);
+                for c in &item.requires {
+                    match parse_condition(c).unwrap() {
+                        Condition::Is { file, .. } | Condition::Slip { file, .. } => {
+                            let own = match term.era {
+                                Era::Cpp => term.files.contains(&file.as_str()),
+                                Era::WebGl2 => term.writes.contains(&file.as_str()),
+                            };
+                            assert!(own, "{}: {c}", term.name);
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn conditions_parse_and_refuse() {
         assert_eq!(
@@ -455,6 +493,9 @@ mod tests {
         );
         assert!(parse_condition("phong.frag has slip half-vector-from-one").is_ok());
         assert!(parse_condition("phong.frag has slip bogus").is_err());
+        assert!(parse_condition("toon.frag has slip the loop over MAX_LIGHTS").is_ok());
+        assert!(parse_condition("myphong.frag passes").is_ok());
+        assert!(parse_condition("outline.vert is not checked").is_ok());
         assert!(parse_condition("phong.fragment is pass").is_err());
         assert!(parse_condition("phong.frag is great").is_err());
         assert!(parse_condition("everything works").is_err());

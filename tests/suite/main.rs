@@ -25,6 +25,7 @@ mod glsl;
 mod glsl_folders;
 mod glsl_gl;
 mod grade;
+mod grade_webgl;
 mod harness;
 mod inputs;
 mod layers;
