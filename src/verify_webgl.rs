@@ -148,7 +148,13 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         .filter(|f| Shading::of_file(f).is_some())
         .collect();
     summary.not_run = checked_files.iter().map(|f| f.to_string()).collect();
+    let gouraud_written = term.writes.contains(&GOURAUD_VERTEX);
+    if gouraud_written {
+        summary.not_run.push(GOURAUD_VERTEX.into());
+    }
     summary.not_run.push("frames".into());
+    // The cases are shared among the fragment shaders and the Gouraud vertex shader.
+    let shares = checked_files.len() + usize::from(gouraud_written);
     let ramps = ramp_pairs()?;
     let mut frames = CheckSummary {
         name: "frames".into(),
@@ -195,7 +201,7 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         summary
             .warnings
             .extend(warnings.iter().map(|w| w.to_string()));
-        let cases = cases_for(opts, index as u64, checked_files.len());
+        let cases = cases_for(opts, index as u64, shares);
         if opts.progress {
             eprintln!("{file}: {} cases", cases.len());
         }
@@ -318,10 +324,12 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
                     frames.message.get_or_insert(words);
                     frames.failures = 1;
                 }
+                frames.seconds += started.elapsed().as_secs_f64();
+                let mut diagnoses = diagnoses;
+                per_vertex(gpu, opts, shares, &mut summary, &mut diagnoses)?;
                 vertex_diagnoses.extend(diagnoses);
             }
         }
-        frames.seconds += started.elapsed().as_secs_f64();
     }
     summary.diagnosis.extend(vertex_diagnoses);
     for d in &mut summary.diagnosis {
@@ -363,6 +371,87 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
                 || f.starts_with("mygouraud.")
         })
         .collect()
+}
+
+/// The Gouraud vertex shader the per-vertex check runs.
+const GOURAUD_VERTEX: &str = "mygouraud.vert";
+
+/// The per-vertex check of the Gouraud vertex shader ([`check_gouraud_vertex`]) on its share of
+/// the cases, as a check of the summary; where it fails, the file's diagnosis (of `diagnoses`,
+/// the frames') is its failure, whatever the frames found.
+fn per_vertex(
+    gpu: &Gpu,
+    opts: &WebglOptions,
+    shares: usize,
+    summary: &mut Summary,
+    diagnoses: &mut [FileDiagnosis],
+) -> Result<()> {
+    use crate::harness::es_gouraud::check_gouraud_vertex;
+    let path = opts.dir.join(GOURAUD_VERTEX);
+    let origin = path.display().to_string();
+    let Ok(source) = std::fs::read_to_string(&path) else {
+        // The frames said it cannot be read.
+        return Ok(());
+    };
+    let started = Instant::now();
+    let n = (opts.cases as usize * CASES_PER_UNIT).div_ceil(shares.max(1));
+    let seed = opts.seed ^ ((shares as u64) << 40);
+    if opts.progress {
+        eprintln!("{GOURAUD_VERTEX}: {n} vertices");
+    }
+    let verdict =
+        match check_gouraud_vertex(gpu, opts.term, GOURAUD_VERTEX, &origin, &source, seed, n) {
+            Ok(v) => v,
+            Err(e) => {
+                summary.stopped.push(StoppedFile {
+                    file: GOURAUD_VERTEX.into(),
+                    error: e.to_string(),
+                    checks: vec![GOURAUD_VERTEX.into()],
+                });
+                return Ok(());
+            }
+        };
+    summary.not_run.retain(|c| c != GOURAUD_VERTEX);
+    let message = verdict.failure.as_ref().map(|f| {
+        format!(
+            "{} of {} vertices carry a colour outside the reference's bounds by either specular model; of those with the fewest lights, the first: {f}",
+            verdict.failing, verdict.checked
+        )
+    });
+    summary.checks.push(CheckSummary {
+        name: GOURAUD_VERTEX.into(),
+        unit: "vertices".into(),
+        checked: verdict.checked as u64,
+        failures: u64::from(verdict.failing > 0),
+        ambiguous: 0,
+        message: message.clone(),
+        record: None,
+        failure: None,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    let Some(d) = diagnoses.iter_mut().find(|d| d.file == GOURAUD_VERTEX) else {
+        return Ok(());
+    };
+    match message {
+        Some(message) => {
+            d.verdict = "fail";
+            d.sentence =
+                format!("{GOURAUD_VERTEX}: the lit colour a vertex carries is wrong: {message}");
+        }
+        None if d.verdict == "pass" => {
+            let rest = d
+                .sentence
+                .strip_prefix(&format!("{GOURAUD_VERTEX}: "))
+                .unwrap_or(&d.sentence)
+                .to_string();
+            d.sentence = format!(
+                "{GOURAUD_VERTEX}: the lit colour each of {} random vertices carries is within the reference's bounds, and {rest}",
+                verdict.checked
+            );
+        }
+        None => {}
+    }
+    Ok(())
 }
 
 /// One pair's frames: its vertex file's name and what its frames showed.

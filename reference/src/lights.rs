@@ -15,7 +15,7 @@
 //!
 //! [`crate::lights_bounds`] bounds each function here under the same name.
 
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
 use crate::blinn_phong;
 use crate::ramp::{diffuse_ramp_coord, sample_ramp, specular_ramp_coord, Ramp};
@@ -151,6 +151,44 @@ pub struct Fragment {
     pub normal: [f32; 3],
     /// `vertColor` (RGBA).
     pub colour: [f32; 4],
+}
+
+/// A vertex as the Gouraud vertex shader reads it: its attributes in object space and the
+/// model's matrices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vertex {
+    /// The position attribute, object space.
+    pub position: [f32; 3],
+    /// The normal attribute, object space, not necessarily unit.
+    pub normal: [f32; 3],
+    /// The colour attribute (RGBA).
+    pub colour: [f32; 4],
+    /// The model matrix, column-major.
+    pub model: [[f32; 4]; 4],
+    /// The normal matrix (the model matrix's inverse transpose), column-major.
+    pub normal_matrix: [[f32; 4]; 4],
+}
+
+/// The vertex in world space, as the fragment a Phong shader would light there:
+/// (model · (p, 1)).xyz, (normalMatrix · (n, 0)).xyz, and the colour.
+pub fn world_fragment(vertex: &Vertex) -> Fragment {
+    let p = Mat4::from_cols_array_2d(&vertex.model) * Vec3::from(vertex.position).extend(1.0);
+    let n = Mat4::from_cols_array_2d(&vertex.normal_matrix) * Vec3::from(vertex.normal).extend(0.0);
+    Fragment {
+        position: p.truncate().into(),
+        normal: n.truncate().into(),
+        colour: vertex.colour,
+    }
+}
+
+/// The colour a Gouraud vertex carries (RGBA, not clamped): the illumination at the world
+/// vertex times its colour. The texture is the fragment shader's.
+pub fn gouraud_vertex_colour(lighting: &Lighting, vertex: &Vertex) -> Vec4 {
+    fragment_colour(
+        illumination(lighting, &world_fragment(vertex)),
+        vertex.colour,
+        None,
+    )
 }
 
 /// The direction from `position` towards the light: normalize(light − p) for a point light,

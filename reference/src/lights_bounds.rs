@@ -9,7 +9,7 @@
 
 use crate::bounds::{self, sum_of_products};
 use crate::interval::{self as iv, Interval};
-use crate::lights::{Fragment, Light, LightKind, Lighting, SpecularModel};
+use crate::lights::{Fragment, Light, LightKind, Lighting, SpecularModel, Vertex};
 use crate::ramp::Ramp;
 
 /// Bounds of `light_vector(light, position)` for a position in the interval box: the
@@ -97,12 +97,11 @@ pub fn specular_intensity(specular_base: Interval, shininess: f32) -> Interval {
 /// bound's γ (the factor count is the terms' largest).
 fn sum_over_lights(
     lighting: &Lighting,
-    fragment: &Fragment,
+    (p, normal): ([Interval; 3], [Interval; 3]),
     intensities: impl Fn(LightTermsBounds) -> ([Interval; 3], [Interval; 3]),
 ) -> [Interval; 3] {
     let m = &lighting.material;
-    let p = iv::vec(fragment.position);
-    let n = iv::normalize(iv::vec(fragment.normal));
+    let n = iv::normalize(normal);
     let e = eye_vector(lighting.eye_position, p);
     let one = Interval::point(1.0);
     let mut terms: [Vec<[Interval; 3]>; 3] = Default::default();
@@ -133,11 +132,43 @@ fn sum_over_lights(
     })
 }
 
+/// A fragment's position and normal as the point intervals the shader reads.
+fn at(fragment: &Fragment) -> ([Interval; 3], [Interval; 3]) {
+    (iv::vec(fragment.position), iv::vec(fragment.normal))
+}
+
+/// Bounds of `world_fragment(vertex)`'s position and normal: each component a dot product of
+/// four ([`iv::mat4_mul_vec4`], any order, fused or not), of the model matrix with (p, 1) and
+/// of the normal matrix with (n, 0); a shader that takes `mat3(normalMatrix) * n` computes three
+/// of the four products, within the same bound (the fourth is exactly 0).
+pub fn world_fragment(vertex: &Vertex) -> ([Interval; 3], [Interval; 3]) {
+    let v = |a: [f32; 3], w: f32| {
+        let [x, y, z] = iv::vec(a);
+        [x, y, z, Interval::point(w)]
+    };
+    let p = iv::mat4_mul_vec4(&vertex.model, v(vertex.position, 1.0));
+    let n = iv::mat4_mul_vec4(&vertex.normal_matrix, v(vertex.normal, 0.0));
+    ([p[0], p[1], p[2]], [n[0], n[1], n[2]])
+}
+
+/// Bounds of `gouraud_vertex_colour(lighting, vertex)`, per channel (RGBA): [`illumination`]'s
+/// at the world vertex's bounds, times the vertex colour.
+pub fn gouraud_vertex_colour(lighting: &Lighting, vertex: &Vertex) -> [Interval; 4] {
+    let s = lighting.material.shininess;
+    let illumination = sum_over_lights(lighting, world_fragment(vertex), |t| {
+        (
+            [diffuse_intensity(t.n_dot_l); 3],
+            [specular_intensity(t.specular_base, s); 3],
+        )
+    });
+    fragment_colour(illumination, vertex.colour, None)
+}
+
 /// Bounds of `illumination(lighting, fragment)`, per channel. Preconditions as for the scalar
 /// function.
 pub fn illumination(lighting: &Lighting, fragment: &Fragment) -> [Interval; 3] {
     let s = lighting.material.shininess;
-    sum_over_lights(lighting, fragment, |t| {
+    sum_over_lights(lighting, at(fragment), |t| {
         (
             [diffuse_intensity(t.n_dot_l); 3],
             [specular_intensity(t.specular_base, s); 3],
@@ -192,7 +223,7 @@ pub fn toon_illumination_with(
     coordinates: ToonCoordinates,
 ) -> [Interval; 3] {
     let s = lighting.material.shininess;
-    sum_over_lights(lighting, fragment, |t| {
+    sum_over_lights(lighting, at(fragment), |t| {
         let u_diffuse = (coordinates.diffuse)(t.n_dot_l);
         let u_specular = (coordinates.specular)(t.specular_base, s);
         (

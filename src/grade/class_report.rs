@@ -59,14 +59,16 @@ impl Class {
 }
 
 /// The checks of `verify` for `term`'s files: the C++ course's four, or one a shading file
-/// and `frames`.
+/// (and the Gouraud vertex shader's per-vertex check) and `frames`.
 pub fn checks_of(term: Option<&Term>) -> Vec<String> {
     match term {
         None => CHECKS.iter().map(|c| c.to_string()).collect(),
         Some(t) => t
             .writes
             .iter()
-            .filter(|f| crate::harness::es_shading::Shading::of_file(f).is_some())
+            .filter(|f| {
+                crate::harness::es_shading::Shading::of_file(f).is_some() || **f == "mygouraud.vert"
+            })
             .map(|f| f.to_string())
             .chain(["frames".to_string()])
             .collect(),

@@ -89,11 +89,13 @@ fn known_file(name: &str) -> std::result::Result<&'static str, String> {
 }
 
 /// The checks of `verify`: the C++ course's, and the WebGL2 terms' (one a file it runs on
-/// shading cases, and `frames`).
+/// shading cases or per vertex, and `frames`).
 fn checks() -> Vec<&'static str> {
     let mut out: Vec<&'static str> = CHECKS.to_vec();
     for f in all_files() {
-        if crate::harness::es_shading::Shading::of_file(f).is_some() && !out.contains(&f) {
+        let checked =
+            crate::harness::es_shading::Shading::of_file(f).is_some() || f == "mygouraud.vert";
+        if checked && !out.contains(&f) {
             out.push(f);
         }
     }

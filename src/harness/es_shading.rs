@@ -8,21 +8,21 @@
 //! which. Every case is run with NaN for what GLSL leaves undefined, and a tenth of them again
 //! with a number ([`Undefined`]): a colour that depends on it is wrong on some GPU.
 
-use wgpu::util::DeviceExt;
-
-use crate::error::Result;
-use crate::glsl::es::translate::CASE_VEC4S;
+use crate::error::{Error, Result};
 use crate::glsl::es::EsKernels;
 use crate::glsl::kernel::{record_kernel_draw, KernelLayout};
 use crate::glsl::translate::Undefined;
 use crate::gpu::program::StageModule;
 use crate::gpu::render::{ramp_bind_group, ramp_sampler, ramp_texture, read_texture, target};
 use crate::gpu::Gpu;
-use crate::harness::lights::LightsCase;
+use crate::harness::lights::{LightsCase, CASE_WORDS};
 use crate::reference::interval::Interval;
 use crate::reference::lights::SpecularModel;
 use crate::reference::ramp::Ramp;
 use crate::reference::slips::holds;
+
+/// Cases written at a time into a small buffer before they are copied into the GPU's.
+const FILL_BLOCK: usize = 64;
 
 /// The width of the case grid: case i is pixel (i mod WIDTH, i / WIDTH).
 pub const WIDTH: u32 = 256;
@@ -64,7 +64,12 @@ pub struct EsKernel {
     cases_layout: wgpu::BindGroupLayout,
     ramp_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
+    /// How many `uvec4`s one case takes.
+    case_vec4s: u32,
 }
+
+/// Writes case `index`'s words into a slot of the kernel's buffer.
+pub type FillCase<'a> = dyn Fn(usize, &mut [u32]) + Sync + 'a;
 
 impl EsKernel {
     /// The pipelines of `kernels`.
@@ -85,6 +90,7 @@ impl EsKernel {
             cases_layout: layout.cases,
             ramp_layout: layout.ramps,
             sampler: ramp_sampler(&gpu.device),
+            case_vec4s: kernels.case_vec4s,
         })
     }
 
@@ -98,7 +104,7 @@ impl EsKernel {
     fn rows_per_draw(&self) -> u32 {
         let limits = self.gpu.device.limits();
         let by_binding = limits.max_storage_buffer_binding_size
-            / (u64::from(WIDTH) * u64::from(CASE_VEC4S) * 16);
+            / (u64::from(WIDTH) * u64::from(self.case_vec4s) * 16);
         (by_binding as u32)
             .min(limits.max_texture_dimension_2d)
             .max(1)
@@ -107,51 +113,102 @@ impl EsKernel {
     /// The colour of every case, for each value of [`Undefined`] (in [`Undefined::ALL`]'s
     /// order), with the ramps `(diffuse, specular)`.
     pub fn run(&self, cases: &[LightsCase], ramps: (&Ramp, &Ramp)) -> Result<Vec<Vec<[f32; 4]>>> {
+        let fill = |i: usize, slot: &mut [u32]| {
+            let case = &cases[i];
+            slot[..CASE_WORDS].copy_from_slice(&case.words());
+            // With the texture off, a lookup of it gives whatever the texture unit holds (the
+            // app's unit 0 is the diffuse ramp): a colour a file must not let through.
+            if case.texture.is_none() {
+                slot[160..164].copy_from_slice(&UNSET_TEXTURE.map(f32::to_bits));
+            }
+        };
+        self.run_with(cases.len(), &fill, ramps)
+    }
+
+    /// The colour of each of `n` cases whose words `fill` writes, for each value of
+    /// [`Undefined`], with the ramps `(diffuse, specular)`.
+    pub fn run_with(
+        &self,
+        n: usize,
+        fill: &FillCase<'_>,
+        ramps: (&Ramp, &Ramp),
+    ) -> Result<Vec<Vec<[f32; 4]>>> {
         let d = ramp_texture(&self.gpu, ramps.0);
         let s = ramp_texture(&self.gpu, ramps.1);
         let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
         let per_draw = (self.rows_per_draw() * WIDTH) as usize;
-        let mut out = vec![Vec::with_capacity(cases.len()); self.pipelines.len()];
-        for chunk in cases.chunks(per_draw) {
-            for (k, colours) in self.draw(chunk, &ramps)?.into_iter().enumerate() {
+        let mut out = vec![Vec::with_capacity(n); self.pipelines.len()];
+        let mut first = 0;
+        while first < n {
+            let count = per_draw.min(n - first);
+            let part = |i: usize, slot: &mut [u32]| fill(first + i, slot);
+            for (k, colours) in self.draw(count, &part, &ramps)?.into_iter().enumerate() {
                 out[k].extend(colours);
             }
+            first += count;
         }
         Ok(out)
     }
 
-    /// One full-screen draw of each pipeline over `cases` (padded to whole rows with copies of
+    /// One full-screen draw of each pipeline over `n` cases (padded to whole rows with copies of
     /// the first case, whose pixels are not read).
-    fn draw(&self, cases: &[LightsCase], ramps: &wgpu::BindGroup) -> Result<Vec<Vec<[f32; 4]>>> {
+    fn draw(
+        &self,
+        n: usize,
+        fill: &FillCase<'_>,
+        ramps: &wgpu::BindGroup,
+    ) -> Result<Vec<Vec<[f32; 4]>>> {
         let gpu = &self.gpu;
         gpu.check_alive()?;
         let device = &gpu.device;
-        let rows = (cases.len() as u32).div_ceil(WIDTH).max(1);
-        let per_case = (CASE_VEC4S * 4) as usize;
-        let mut words = vec![0u32; (rows * WIDTH) as usize * per_case];
-        // Written on two cores: a draw's cases are hundreds of megabytes.
-        let half = (rows * WIDTH) as usize / 2 + 1;
-        std::thread::scope(|scope| {
-            for (part, out) in words.chunks_mut(half * per_case).enumerate() {
-                scope.spawn(move || {
-                    for (k, slot) in out.chunks_mut(per_case).enumerate() {
-                        let case = cases.get(part * half + k).unwrap_or(&cases[0]);
-                        slot.copy_from_slice(&case.words());
-                        // With the texture off, a lookup of it gives whatever the texture unit
-                        // holds (the app's unit 0 is the diffuse ramp): a colour a file must
-                        // not let through.
-                        if case.texture.is_none() {
-                            slot[160..164].copy_from_slice(&UNSET_TEXTURE.map(f32::to_bits));
-                        }
-                    }
-                });
-            }
-        });
-        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        let rows = (n as u32).div_ceil(WIDTH).max(1);
+        let per_case = (self.case_vec4s * 4) as usize;
+        let total = (rows * WIDTH) as usize * per_case;
+        // Written straight into the buffer's mapping, on two cores: a draw's cases are
+        // hundreds of megabytes, and a copy of them costs as much as writing them.
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("es kernel cases"),
-            contents: bytemuck::cast_slice(&words),
+            size: (total * 4) as u64,
             usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: true,
         });
+        {
+            let mut mapped = buffer
+                .get_mapped_range_mut(..)
+                .map_err(|e| Error::Gpu(format!("buffer mapping failed: {e}")))?;
+            let cases = (rows * WIDTH) as usize;
+            let blocks = cases.div_ceil(FILL_BLOCK);
+            // Two workers fill blocks of cases, each the other block; this thread copies each
+            // into the mapping while it is in the cache.
+            let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, Vec<u32>)>(4);
+            std::thread::scope(|scope| {
+                for part in 0..2 {
+                    let tx = tx.clone();
+                    scope.spawn(move || {
+                        for b in (part..blocks).step_by(2) {
+                            let at = b * FILL_BLOCK;
+                            let m = FILL_BLOCK.min(cases - at);
+                            let mut block = vec![0u32; m * per_case];
+                            for (k, slot) in block.chunks_mut(per_case).enumerate() {
+                                let i = at + k;
+                                fill(if i < n { i } else { 0 }, slot);
+                            }
+                            if tx.send((at, block)).is_err() {
+                                return;
+                            }
+                        }
+                    });
+                }
+                drop(tx);
+                let mut out = mapped.slice(..);
+                for (at, block) in rx {
+                    let bytes = at * per_case * 4..at * per_case * 4 + block.len() * 4;
+                    out.slice(bytes)
+                        .copy_from_slice(bytemuck::cast_slice(&block));
+                }
+            });
+        }
+        buffer.unmap();
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("es kernel cases"),
             layout: &self.cases_layout,
@@ -191,7 +248,7 @@ impl EsKernel {
         for (k, texture) in textures.iter().enumerate() {
             let bytes = read_texture(gpu, &mut encoder, texture, size, 16)?;
             let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
-            colours.truncate(cases.len());
+            colours.truncate(n);
             if k > 0 {
                 let drawn = ((tenth * WIDTH) as usize).min(colours.len());
                 colours[drawn..].copy_from_slice(&out[0][drawn..]);
@@ -324,6 +381,36 @@ pub fn judge(
     bits: u32,
     full: bool,
 ) -> Tally {
+    judge_by(
+        cases,
+        colours,
+        Judged {
+            bounds: &|case, model| bounds(case, model, shading, ramps, bits),
+            lights: &|case| case.count,
+            describe: &|case| case.describe_with(false),
+        },
+        full,
+    )
+}
+
+/// How [`judge_by`] reads a case: its bounds under a specular model, its number of lights and
+/// its words for a failure.
+pub struct Judged<'a, C> {
+    /// The bounds of the case's colour under a specular model.
+    pub bounds: &'a (dyn Fn(&C, SpecularModel) -> [Interval; 4] + Sync),
+    /// How many lights it has (the failure shown is one with the fewest).
+    pub lights: &'a (dyn Fn(&C) -> usize + Sync),
+    /// The case in words.
+    pub describe: &'a (dyn Fn(&C) -> String + Sync),
+}
+
+/// [`judge`] of cases of any kind, read through `judged`.
+pub fn judge_by<C>(
+    cases: &[C],
+    colours: &[Vec<[f32; 4]>],
+    judged: Judged<'_, C>,
+    full: bool,
+) -> Tally {
     let alive_only = !full;
     let mut tally = Tally {
         checked: cases.len(),
@@ -336,7 +423,7 @@ pub fn judge(
             if alive_only && tally.failing[m] > 0 {
                 continue;
             }
-            let b = bounds(case, *model, shading, ramps, bits);
+            let b = (judged.bounds)(case, *model);
             let wrong = colours.iter().enumerate().find_map(|(u, c)| {
                 let k = (0..4).find(|&k| !holds(b[k], c[i][k]))?;
                 Some((u, k, c[i][k]))
@@ -345,7 +432,7 @@ pub fn judge(
                 continue;
             };
             tally.failing[m] += 1;
-            if simplest[m].is_none_or(|f| case.count < cases[f.case].count) {
+            if simplest[m].is_none_or(|f| (judged.lights)(case) < (judged.lights)(&cases[f.case])) {
                 simplest[m] = Some(Failed {
                     case: i,
                     undefined: u,
@@ -366,7 +453,7 @@ pub fn judge(
             continue;
         };
         let case = &cases[i];
-        let b = bounds(case, MODELS[m], shading, ramps, bits);
+        let b = (judged.bounds)(case, MODELS[m]);
         // Only where the run with a number for GLSL's undefined results fails and the NaN
         // run does not, the colour depends on what GLSL leaves undefined.
         let undefined = match Undefined::ALL.get(u) {
@@ -383,7 +470,7 @@ pub fn judge(
             b[k].lo,
             b[k].hi,
             model_words(MODELS[m]),
-            case.describe_with(false)
+            (judged.describe)(case)
         ));
     }
     tally

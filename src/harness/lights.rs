@@ -128,6 +128,33 @@ impl LightsCase {
     /// `k_lights`, not of a student's file, which chooses its own).
     pub fn describe_with(&self, model: bool) -> String {
         let v = |a: [f32; 3]| format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2]);
+        format!(
+            "{}; {}the fragment at {}, normal {}, colour ({:.4}, {:.4}, {:.4}, {:.4}); {}",
+            self.describe_lighting(),
+            match (model, self.specular_model) {
+                (false, _) => "",
+                (true, SpecularModel::Reflection) => "specular by the reflection vector; ",
+                (true, SpecularModel::HalfVector) => "specular by the half vector; ",
+            },
+            v(self.fragment.position),
+            v(self.fragment.normal),
+            self.fragment.colour[0],
+            self.fragment.colour[1],
+            self.fragment.colour[2],
+            self.fragment.colour[3],
+            match self.texture {
+                Some(t) => format!(
+                    "texture ({:.4}, {:.4}, {:.4}, {:.4})",
+                    t[0], t[1], t[2], t[3]
+                ),
+                None => "no texture".into(),
+            },
+        )
+    }
+
+    /// The lights, the material and the eye in words.
+    pub fn describe_lighting(&self) -> String {
+        let v = |a: [f32; 3]| format!("({:.4}, {:.4}, {:.4})", a[0], a[1], a[2]);
         let lights: Vec<String> = self.lights[..self.count]
             .iter()
             .map(|l| {
@@ -145,38 +172,33 @@ impl LightsCase {
             })
             .collect();
         format!(
-            "{}: {}; ka {}, kd {}, ks {}, shininess {:.3}; eye at {}; {}the fragment at {}, normal {}, colour ({:.4}, {:.4}, {:.4}, {:.4}); {}",
-            if self.count == 1 { "1 light".to_string() } else { format!("{} lights", self.count) },
+            "{}: {}; ka {}, kd {}, ks {}, shininess {:.3}; eye at {}",
+            if self.count == 1 {
+                "1 light".to_string()
+            } else {
+                format!("{} lights", self.count)
+            },
             lights.join("; "),
             v(self.material.ambient),
             v(self.material.diffuse),
             v(self.material.specular),
             self.material.shininess,
             v(self.eye_position),
-            match (model, self.specular_model) {
-                (false, _) => "",
-                (true, SpecularModel::Reflection) => "specular by the reflection vector; ",
-                (true, SpecularModel::HalfVector) => "specular by the half vector; ",
-            },
-            v(self.fragment.position),
-            v(self.fragment.normal),
-            self.fragment.colour[0],
-            self.fragment.colour[1],
-            self.fragment.colour[2],
-            self.fragment.colour[3],
-            match self.texture {
-                Some(t) => format!("texture ({:.4}, {:.4}, {:.4}, {:.4})", t[0], t[1], t[2], t[3]),
-                None => "no texture".into(),
-            },
         )
     }
 }
 
 /// `n` random cases from `seed` (see the module's comment for what varies).
 pub fn random_cases(seed: u64, n: usize) -> Vec<LightsCase> {
-    let mut rng = Rng::new(seed ^ 0x11_6475);
     let mut out = Vec::with_capacity(n);
-    while out.len() < n {
+    out.extend(case_stream(seed).take(n));
+    out
+}
+
+/// The random cases of `seed`, one after another: [`random_cases`]`(seed, n)` is its first `n`.
+pub fn case_stream(seed: u64) -> impl Iterator<Item = LightsCase> {
+    let mut rng = Rng::new(seed ^ 0x11_6475);
+    std::iter::from_fn(move || loop {
         let mut u = || rng.unit();
         let mut r = |lo: f32, hi: f32| lo + (hi - lo) * u();
         let position = [r(-1.0, 1.0), r(-1.0, 1.0), r(-1.0, 1.0)];
@@ -224,10 +246,9 @@ pub fn random_cases(seed: u64, n: usize) -> Vec<LightsCase> {
                 .then(|| [r(0.0, 1.0), r(0.0, 1.0), r(0.0, 1.0), r(0.5, 1.0)]),
         };
         if well_defined(&case) {
-            out.push(case);
+            return Some(case);
         }
-    }
-    out
+    })
 }
 
 /// The reference's preconditions, with room: the normal, each light vector, the eye vector and

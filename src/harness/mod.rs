@@ -11,6 +11,7 @@ pub mod diagnose;
 pub mod edges;
 pub mod es_diagnose;
 pub mod es_frames;
+pub mod es_gouraud;
 pub mod es_render;
 pub mod es_shading;
 pub mod failures;

@@ -233,3 +233,89 @@ gpu_test!(
     frames_hold_vertex_shaders_to_the_solution,
     super::frames_hold_vertex_shaders
 );
+
+/// Edits of a Gouraud vertex shader, each a slip a teaching assistant expects, that the
+/// per-vertex check must catch: what the vertex carries is wrong, whatever the frames show.
+const GOURAUD_SLIPS: &[(&str, &str, &str)] = &[
+    (
+        "the normal not taken through the normal matrix",
+        "(normalMatrix * vec4(normalModel, 0.0)).xyz",
+        "(modelMatrix * vec4(normalModel, 0.0)).xyz",
+    ),
+    (
+        "the position left in object space",
+        "(modelMatrix * vec4(positionModel, 1.0)).xyz",
+        "positionModel",
+    ),
+    (
+        "the position in view space",
+        "(modelMatrix * vec4(positionModel, 1.0)).xyz",
+        "(viewMatrix * modelMatrix * vec4(positionModel, 1.0)).xyz",
+    ),
+    (
+        "the diffuse term not clamped",
+        "max(dot(n, l), 0.0)",
+        "dot(n, l)",
+    ),
+    (
+        "the vertex colour dropped",
+        "interpColor = color;",
+        "interpColor = vec4(1.0);",
+    ),
+    (
+        "the loop over MAX_LIGHTS",
+        "i < numLights",
+        "i < MAX_LIGHTS",
+    ),
+];
+
+/// Fall 2024's Gouraud vertex shader per vertex: artrender's solution passes with each specular
+/// model, a helper function and `mat3(normalMatrix)` (the same maths written another way) pass,
+/// and each slip of [`GOURAUD_SLIPS`] fails.
+fn gouraud_vertices(gpu: &Gpu) {
+    use artrender::harness::es_gouraud::check_gouraud_vertex;
+    let term = by_name("fall-2024").unwrap();
+    let file = "mygouraud.vert";
+    let solution_of = |model| artrender::glsl::es::solution_with(term, file, model).unwrap();
+    let check = |source: &str| check_gouraud_vertex(gpu, term, file, file, source, 9, 20_000);
+    for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
+        let v = check(&solution_of(model)).unwrap();
+        assert_eq!(v.model, Some(model), "{:?}", v.failure);
+    }
+    let solution = solution_of(SpecularModel::Reflection);
+    for (what, from, to) in [
+        (
+            "mat3 of the normal matrix",
+            "(normalMatrix * vec4(normalModel, 0.0)).xyz",
+            "mat3(normalMatrix) * normalModel",
+        ),
+        (
+            "the world position through a helper",
+            "(modelMatrix * vec4(positionModel, 1.0)).xyz",
+            "toWorld(positionModel)",
+        ),
+    ] {
+        assert!(solution.contains(from), "{what}: no {from:?}");
+        let mut text = solution.replace(from, to);
+        if to.starts_with("toWorld") {
+            text = text.replacen(
+                "void main",
+                "vec3 toWorld(vec3 p) { return (modelMatrix * vec4(p, 1.0)).xyz; }\nvoid main",
+                1,
+            );
+        }
+        let v = check(&text).unwrap();
+        assert!(v.model.is_some(), "{what}: {:?}", v.failure);
+    }
+    for (what, from, to) in GOURAUD_SLIPS {
+        assert!(solution.contains(from), "{what}: no {from:?}");
+        let v = check(&solution.replace(from, to)).unwrap();
+        assert_eq!(v.model, None, "{what} passes");
+        assert!(v.failing > 0 && v.failure.is_some(), "{what}");
+    }
+}
+
+gpu_test!(
+    the_gouraud_vertex_shader_is_held_per_vertex,
+    super::gouraud_vertices
+);

@@ -29,6 +29,40 @@ pub struct EsKernels {
     pub modules: Vec<(Undefined, naga::Module)>,
     /// What was accepted with a warning.
     pub warnings: Vec<GlslWarning>,
+    /// How many `uvec4`s one case takes in the kernels' buffer.
+    pub case_vec4s: u32,
+}
+
+/// Compiles `source`, the term's Gouraud vertex shader `file` read from `origin`, as per-vertex
+/// kernels of a target `width` pixels wide ([`Flavour::VertexKernel`]), one for each value of
+/// what GLSL leaves undefined. GLSL ES's own rules are checked where the file is compiled to be
+/// drawn ([`compile_program`]), before this.
+pub fn compile_vertex_kernels(
+    term: &Term,
+    file: &str,
+    origin: &str,
+    source: &str,
+    width: u32,
+) -> Result<EsKernels> {
+    let refused = |e: crate::glsl::translate::TranslateError| Error::Shader {
+        location: format!("{origin}:{}:{}", e.line, e.column),
+        message: e.message,
+    };
+    let mut modules = Vec::new();
+    for undefined in Undefined::ALL {
+        let flavour = Flavour::VertexKernel { width, undefined };
+        let t = translate::translate(source, term, file, flavour).map_err(refused)?;
+        modules.push((
+            undefined,
+            parse_translated(origin, &t, Stage::Fragment, None)?,
+        ));
+    }
+    Ok(EsKernels {
+        file: file.to_string(),
+        modules,
+        warnings: Vec::new(),
+        case_vec4s: translate::VERTEX_CASE_VEC4S,
+    })
 }
 
 /// Compiles `source`, the term's fragment shader `file` read from `origin` (the path shown
@@ -79,6 +113,7 @@ pub fn compile_kernels(
         file: file.to_string(),
         modules,
         warnings,
+        case_vec4s: translate::CASE_VEC4S,
     })
 }
 

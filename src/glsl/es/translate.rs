@@ -50,6 +50,16 @@ pub enum Flavour {
         /// The value of what GLSL leaves undefined.
         undefined: Undefined,
     },
+    /// A vertex shader's per-vertex kernel, with `undefined` the value of what GLSL leaves
+    /// undefined: the shader's `main` run in a full-screen pass, one vertex a pixel, its
+    /// attributes and uniforms set from a buffer of [`VERTEX_CASE_VEC4S`] a vertex, and the
+    /// colour it passes on (the varying of [`Role::VertexColour`]) written out as bit patterns.
+    VertexKernel {
+        /// The width of the target in pixels.
+        width: u32,
+        /// The value of what GLSL leaves undefined.
+        undefined: Undefined,
+    },
     /// The student's expressions as written, for the strict checks: no instrumentation, the
     /// surface texture a texture binding like the ramps.
     Check,
@@ -63,6 +73,11 @@ pub enum Flavour {
 /// How many `uvec4`s the scene's buffer of [`Flavour::Render`] holds: a case's 41, then the
 /// model, view, projection and normal matrices, four columns each.
 pub const SCENE_VEC4S: u32 = CASE_VEC4S + 16;
+
+/// How many `uvec4`s one vertex takes in [`Flavour::VertexKernel`]'s buffer: the scene's
+/// [`SCENE_VEC4S`] (a case, then the model, view, projection and normal matrices), then the
+/// position and the normal attributes.
+pub const VERTEX_CASE_VEC4S: u32 = SCENE_VEC4S + 2;
 
 /// The location of a vertex input or a varying by its role; `None` for another role.
 pub fn location(role: Role) -> Option<u32> {
@@ -92,6 +107,9 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::ViewMatrix => (CASE_VEC4S + 4, "mat4"),
         Role::ProjectionMatrix => (CASE_VEC4S + 8, "mat4"),
         Role::NormalMatrix => (CASE_VEC4S + 12, "mat4"),
+        Role::PositionAttribute => (SCENE_VEC4S, "xyz"),
+        Role::NormalAttribute => (SCENE_VEC4S + 1, "xyz"),
+        Role::ColourAttribute => (39, "xyzw"),
         _ => return None,
     })
 }
@@ -267,13 +285,21 @@ pub fn translate(
             message: "no default precision for float: a GLSL ES fragment shader needs `precision mediump float;` (or highp) before it declares a float, as the course's files have".into(),
         });
     }
-    let kernel = matches!(flavour, Flavour::Kernel { .. });
+    let per_vertex = matches!(flavour, Flavour::VertexKernel { .. });
+    let kernel = per_vertex || matches!(flavour, Flavour::Kernel { .. });
     let render = flavour == Flavour::Render;
-    if !fragment && flavour != Flavour::Render {
+    if !fragment && !render && !per_vertex {
         return Err(TranslateError {
             line: 1,
             column: 1,
-            message: "a vertex shader is translated only to be drawn".into(),
+            message: "a vertex shader is translated only to be drawn or run per vertex".into(),
+        });
+    }
+    if fragment && per_vertex {
+        return Err(TranslateError {
+            line: 1,
+            column: 1,
+            message: "a fragment shader has no per-vertex kernel".into(),
         });
     }
     let vertex = file.strip_suffix(".frag").map_or_else(
@@ -391,7 +417,23 @@ pub fn translate(
                             names(Storage::Attribute)
                         )));
                     };
-                    parts.push(d.with_location(at));
+                    match entry {
+                        Some(e) if per_vertex => {
+                            parts.push(plain);
+                            fed.push((d, e.role));
+                        }
+                        _ => parts.push(d.with_location(at)),
+                    }
+                }
+                "out" if per_vertex => {
+                    let role = term
+                        .entry_in(file, &d.name)
+                        .filter(|e| e.storage == Storage::Varying)
+                        .map(|e| e.role);
+                    if role == Some(Role::VertexColour) {
+                        output = Some(d);
+                    }
+                    parts.push(plain);
                 }
                 "out" if !fragment => {
                     let at = term
@@ -474,12 +516,24 @@ pub fn translate(
             message: "no fragment output (`out vec4 fragColor;`)".into(),
         });
     }
+    if per_vertex && output.is_none() {
+        let name = term
+            .name_in(file, Role::VertexColour)
+            .unwrap_or("the colour");
+        return Err(TranslateError {
+            line: 1,
+            column: 1,
+            message: format!(
+                "no `out vec4 {name};`: the Gouraud vertex shader passes the lit colour on in it"
+            ),
+        });
+    }
 
     let mut prelude: Vec<String> = vec!["#define GL_ES 1".into()];
     if render {
         prelude.push("#define main artrender_student_main".into());
     }
-    if let Flavour::Kernel { undefined, .. } = flavour {
+    if let Flavour::Kernel { undefined, .. } | Flavour::VertexKernel { undefined, .. } = flavour {
         prelude.push("#define main artrender_student_main".into());
         prelude.extend(undefined_prelude(undefined));
         prelude.push("vec4 artrender_texture_colour;".into());
@@ -515,6 +569,15 @@ pub fn translate(
                 }
             }
         }
+        // A vertex shader's position output is a plain variable of the kernel.
+        if per_vertex {
+            prelude.push("vec4 artrender_position;".into());
+            for t in tokens(&blanked, 0, blanked.len()) {
+                if t.text == "gl_Position" {
+                    replacements.push((t.at, t.at + t.text.len(), "artrender_position".into()));
+                }
+            }
+        }
         for (at, text) in instrument::insertions(&blanked) {
             replacements.push((at, at, text.to_string()));
         }
@@ -524,7 +587,10 @@ pub fn translate(
     }
 
     let appended = match flavour {
-        Flavour::Kernel { width, .. } => appended_main(&fed, output, Some(width)),
+        Flavour::Kernel { width, .. } => appended_main(&fed, output, Some((width, CASE_VEC4S))),
+        Flavour::VertexKernel { width, .. } => {
+            appended_main(&fed, output, Some((width, VERTEX_CASE_VEC4S)))
+        }
         Flavour::Render => appended_main(&fed, output, None),
         Flavour::Check => String::new(),
     };
@@ -562,11 +628,16 @@ pub fn translate(
     ))
 }
 
-/// The appended `main`. In a kernel (`width` given): reads the pixel's case, sets every
-/// variable the student's file declares from it, runs the student's `main` and writes the
-/// colour's bits. To render (`None`): sets the uniforms from the scene's buffer, runs the
-/// student's `main`, and in a vertex stage (no `output`) moves the clip depth to WebGPU's range.
-fn appended_main(fed: &[(&Decl, Role)], output: Option<&Decl>, width: Option<u32>) -> String {
+/// The appended `main`. In a kernel (`kernel` the target's width and the `uvec4`s of a case):
+/// reads the pixel's case, sets every variable the student's file declares from it, runs the
+/// student's `main` and writes the colour's bits. To render (`None`): sets the uniforms from the
+/// scene's buffer, runs the student's `main`, and in a vertex stage (no `output`) moves the clip
+/// depth to WebGPU's range.
+fn appended_main(
+    fed: &[(&Decl, Role)],
+    output: Option<&Decl>,
+    kernel: Option<(u32, u32)>,
+) -> String {
     let mut sets = String::new();
     for (d, role) in fed {
         let value = |at: String, swizzle: &str| -> String {
@@ -591,19 +662,19 @@ fn appended_main(fed: &[(&Decl, Role)], output: Option<&Decl>, width: Option<u32
                 d.name,
                 value(format!("artrender_at + {at}u"), swizzle)
             ));
-        } else if *role == Role::TexCoord {
+        } else if matches!(role, Role::TexCoord | Role::TexCoordAttribute) {
             // The coordinate only reaches the surface texture, whose colour is the case's.
             sets.push_str(&format!("    {} = vec2(0.5);\n", d.name));
         }
     }
     let buffer = "#undef main\n\
          layout(set = 0, binding = 0, std430) readonly buffer ArtrenderCases { uvec4 artrender_cases[]; };\n";
-    match (width, output) {
-        (Some(width), Some(output)) => format!(
+    match (kernel, output) {
+        (Some((width, stride)), Some(output)) => format!(
             "{buffer}\
              layout(location = 0) out uvec4 artrender_color;\n\
              void main() {{\n\
-             \x20   uint artrender_at = (uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)) * {CASE_VEC4S}u;\n\
+             \x20   uint artrender_at = (uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)) * {stride}u;\n\
              \x20   artrender_texture_colour = uintBitsToFloat(artrender_cases[artrender_at + 40u]);\n\
              {sets}\
              \x20   artrender_student_main();\n\
