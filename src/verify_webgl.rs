@@ -40,30 +40,34 @@ pub struct WebglOptions {
 }
 
 /// The cases of one of `files` files' check: `--cases` × [`CASES_PER_UNIT`] shared among
-/// the files, drawn in two halves on two cores; every case's texture off where the term has
-/// no texture.
-fn cases_for(opts: &WebglOptions, file_index: u64, files: usize) -> Vec<LightsCase> {
+/// the files, drawn in two halves on two cores and kept apart (one copy of hundreds of
+/// megabytes fewer); every case's texture off where the term has no texture.
+fn cases_for(opts: &WebglOptions, file_index: u64, files: usize) -> Vec<Vec<LightsCase>> {
     use crate::glsl::terms::Role;
     let n = (opts.cases as usize * CASES_PER_UNIT).div_ceil(files.max(1));
     let textured = opts.term.name_of(Role::SurfaceTexture).is_some();
     let seed = opts.seed ^ (file_index << 40);
     let halves = [n.div_ceil(2), n / 2];
-    let mut cases: Vec<LightsCase> = std::thread::scope(|scope| {
+    std::thread::scope(|scope| {
         let jobs: Vec<_> = halves
             .iter()
             .enumerate()
-            .map(|(k, &m)| scope.spawn(move || random_cases(seed ^ ((k as u64) << 32), m)))
+            .map(|(k, &m)| {
+                scope.spawn(move || {
+                    let mut cases = random_cases(seed ^ ((k as u64) << 32), m);
+                    if !textured {
+                        for c in &mut cases {
+                            c.texture = None;
+                        }
+                    }
+                    cases
+                })
+            })
             .collect();
         jobs.into_iter()
-            .flat_map(|j| j.join().expect("a case-drawing thread"))
+            .map(|j| j.join().expect("a case-drawing thread"))
             .collect()
-    });
-    if !textured {
-        for c in &mut cases {
-            c.texture = None;
-        }
-    }
-    cases
+    })
 }
 
 /// The ramps a toon shader is judged with: the diagnosis's (smooth, strictly increasing, each
@@ -79,20 +83,19 @@ fn ramp_pairs() -> Result<Vec<(Ramp, Ramp)>> {
     ])
 }
 
-/// Runs and judges one compiled file on `cases`, split between the ramp pairs, judged on both
-/// cores.
+/// Runs and judges one compiled file on `parts` of its cases (the halves [`cases_for`] drew),
+/// each with the next of the ramp pairs in turn, judged on both cores.
 fn run_file(
     gpu: &Gpu,
     kernel: &EsKernel,
     file: &str,
     shading: Shading,
-    cases: &[LightsCase],
+    parts: &[Vec<LightsCase>],
     ramps: &[(Ramp, Ramp)],
 ) -> Result<EsVerdict> {
     let bits = crate::harness::sub_texel_bits(&gpu.info);
-    let per_pair = cases.len().div_ceil(ramps.len()).max(1);
     let mut runs = Vec::new();
-    for (part, (d, s)) in cases.chunks(per_pair).zip(ramps) {
+    for (part, (d, s)) in parts.iter().zip(ramps.iter().cycle()) {
         runs.push((part, (d, s), kernel.run(part, (d, s))?));
     }
     // The reference's bounds are the cost: each half of every part on its own core.
@@ -203,7 +206,8 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
             .extend(warnings.iter().map(|w| w.to_string()));
         let cases = cases_for(opts, index as u64, shares);
         if opts.progress {
-            eprintln!("{file}: {} cases", cases.len());
+            let n: usize = cases.iter().map(Vec::len).sum();
+            eprintln!("{file}: {n} cases");
         }
         let ramps_used = if shading == Shading::Toon {
             &ramps[..]
