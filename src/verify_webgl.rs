@@ -403,7 +403,7 @@ fn per_vertex(
     if opts.progress {
         eprintln!("{GOURAUD_VERTEX}: {n} vertices");
     }
-    let verdict =
+    let (verdict, found) =
         match check_gouraud_vertex(gpu, opts.term, GOURAUD_VERTEX, &origin, &source, seed, n) {
             Ok(v) => v,
             Err(e) => {
@@ -436,13 +436,18 @@ fn per_vertex(
     let Some(d) = diagnoses.iter_mut().find(|d| d.file == GOURAUD_VERTEX) else {
         return Ok(());
     };
-    match message {
-        Some(message) => {
+    match (message, found) {
+        (_, Some(found)) if !found.slips.is_empty() => {
+            d.verdict = "fail";
+            d.slips = found.slips;
+            d.sentence = format!("{GOURAUD_VERTEX}: {}", found.sentence);
+        }
+        (Some(message), _) => {
             d.verdict = "fail";
             d.sentence =
                 format!("{GOURAUD_VERTEX}: the lit colour a vertex carries is wrong: {message}");
         }
-        None if d.verdict == "pass" => {
+        (None, _) if d.verdict == "pass" => {
             let rest = d
                 .sentence
                 .strip_prefix(&format!("{GOURAUD_VERTEX}: "))
@@ -453,7 +458,7 @@ fn per_vertex(
                 verdict.checked
             );
         }
-        None => {}
+        (None, _) => {}
     }
     Ok(())
 }

@@ -1357,8 +1357,9 @@ pub fn find_webgl(dir: &Path) -> Option<(PathBuf, &'static Term, String)> {
 }
 
 /// Every folder in `dir` and below it (up to four levels, in name order; hidden folders,
-/// `__MACOSX` and [`NOT_READ`] passed over, links not followed) that holds toon.frag or
-/// myphong.frag, each with the WebGL2 term its files show and why, where they show one.
+/// `__MACOSX` and a repository's `node_modules`, `dist`, `build`, `target` and `.git` passed
+/// over, links not followed) that holds toon.frag or myphong.frag, each with the WebGL2 term its
+/// files show and why, where they show one.
 #[allow(clippy::type_complexity)]
 pub fn webgl_folders(dir: &Path) -> Vec<(PathBuf, Option<(&'static Term, String)>)> {
     let mut out = Vec::new();

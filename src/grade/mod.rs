@@ -39,7 +39,8 @@ use crate::glsl::terms::Term;
 #[derive(Args, Debug)]
 pub struct GradeArgs {
     /// The submissions: a folder holding one entry per student (a folder with the six files,
-    /// possibly nested, or a .zip or .tar.gz of one).
+    /// possibly nested, or a student's repository of the WebGL2 course, or a .zip or .tar.gz of
+    /// one).
     pub submissions: PathBuf,
     /// The output folder (created if missing; never inside SUBMISSIONS).
     #[arg(short, long, default_value = "artrender-grades")]
@@ -377,7 +378,7 @@ impl<'a> Plan<'a> {
         (!short && !gone).then(|| row.clone())
     }
 
-    /// The row of an entry that is no submission, or whose six files cannot be had.
+    /// The row of an entry that is no submission, or whose shader files cannot be had.
     fn bad(&self, e: &Entry, problem: String) -> Row {
         let mut row = Row::not_graded(&e.name, &e.file_name, "bad input", problem.clone());
         row.hash = cache::of_problem(&problem, &self.params);
@@ -431,7 +432,7 @@ impl<'a> Plan<'a> {
     }
 
     /// An archive (the entry, or the one archive in the entry's folder): hashed as a file,
-    /// then unpacked under the output folder and the six files found there.
+    /// then unpacked under the output folder and the shader files found there.
     fn add_archive(&mut self, e: &Entry, archive: &Path, kind: Kind) -> Result<()> {
         let out = &self.args.output;
         let hash = cache::of_file(archive, &self.params);
@@ -514,7 +515,7 @@ fn note_same_student(rows: &mut [Row]) {
     }
 }
 
-/// Where a submission's six files were found, for its row: the folder, and the note on a
+/// Where a submission's shader files were found, for its row: the folder, and the note on a
 /// choice made between identical copies.
 fn where_found(root: &Path, found: &find::Shaders) -> String {
     let at = find::relative(root, &found.dir);

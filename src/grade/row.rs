@@ -1,7 +1,7 @@
 //! One submission's row of the class report: the files it is judged on (the C++ course's six,
 //! or those a WebGL2 term's students write) and the checks, each file's verdict, each check's
-//! outcome and each rubric item's score. The rubric
-//! scores a row; the class report writes the rows.
+//! outcome and each rubric item's score. The rubric scores a row; the class report writes the
+//! rows.
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,5 @@
-//! What is wrong with a failing WebGL2 fragment shader, in the course's words.
+//! What is wrong with a failing WebGL2 fragment shader, or Gouraud vertex shader, in the
+//! course's words.
 //!
 //! Most slips a teaching assistant of the WebGL2 course expects compute the right lighting of
 //! other inputs: the point light's vector for a directional light is the right vector of a
@@ -16,7 +17,7 @@ use crate::harness::es_shading::{EsKernel, Shading, UNSET_TEXTURE};
 use crate::harness::lights::{random_cases, LightsCase};
 use crate::reference::bounds::diffuse_ramp_coord;
 use crate::reference::interval::Interval;
-use crate::reference::lights::{LightKind, SpecularModel, MAX_LIGHTS};
+use crate::reference::lights::{LightKind, SpecularModel, Vertex, MAX_LIGHTS};
 use crate::reference::lights_bounds::{
     fragment_colour, specular_intensity, toon_illumination_with, ToonCoordinates,
 };
@@ -57,9 +58,14 @@ struct Slip {
 /// The names of the slips this diagnosis can name, each once.
 pub fn slip_names() -> Vec<&'static str> {
     let mut names: Vec<&'static str> = Vec::new();
-    for s in SLIPS {
-        if !names.contains(&s.name) {
-            names.push(s.name);
+    let all = SLIPS
+        .iter()
+        .map(|s| s.name)
+        .chain([UNNORMALISED.0])
+        .chain(VERTEX_SLIPS.iter().map(|s| s.0));
+    for name in all {
+        if !names.contains(&name) {
+            names.push(name);
         }
     }
     names
@@ -298,6 +304,19 @@ fn permuted(ramp: &Ramp, p: [usize; 3]) -> Ramp {
     )
 }
 
+/// The case's reflectances and intensities with their channels permuted by `p`.
+fn permute_channels(c: &mut LightsCase, p: [usize; 3]) {
+    let perm = |v: [f32; 3]| [v[p[0]], v[p[1]], v[p[2]]];
+    c.material.ambient = perm(c.material.ambient);
+    c.material.diffuse = perm(c.material.diffuse);
+    c.material.specular = perm(c.material.specular);
+    for l in &mut c.lights {
+        l.ambient = perm(l.ambient);
+        l.diffuse = perm(l.diffuse);
+        l.specular = perm(l.specular);
+    }
+}
+
 /// Bounds of the colour under `change` of one case, specular by `model`.
 fn bounds_of(
     change: Change,
@@ -321,15 +340,7 @@ fn bounds_of(
             right(&c, ramps)
         }
         Change::Channels(p) => {
-            let perm = |v: [f32; 3]| [v[p[0]], v[p[1]], v[p[2]]];
-            c.material.ambient = perm(c.material.ambient);
-            c.material.diffuse = perm(c.material.diffuse);
-            c.material.specular = perm(c.material.specular);
-            for l in &mut c.lights {
-                l.ambient = perm(l.ambient);
-                l.diffuse = perm(l.diffuse);
-                l.specular = perm(l.specular);
-            }
+            permute_channels(&mut c, p);
             let (d, s) = (permuted(ramps.0, p), permuted(ramps.1, p));
             right(&c, (&d, &s))
         }
@@ -442,6 +453,151 @@ pub fn diagnose(
         ),
         [one] => sentence(one.sentence, term, file),
         [first, ..] if slips.len() == 1 => sentence(first.sentence, term, file),
+        _ => format!(
+            "one of these explains it equally well: {}",
+            slips.join("; ")
+        ),
+    };
+    Ok(EsDiagnosis { slips, sentence })
+}
+
+/// The Gouraud vertex shader's own slips: the vertex taken to world space wrongly, each a
+/// change of the vertex (its name, its sentence, the change).
+#[allow(clippy::type_complexity)]
+const VERTEX_SLIPS: &[(&str, &str, fn(&mut Vertex))] = &[
+    (
+        "the normal through the model matrix",
+        "the normal is taken to world space by {model}, which turns it wrongly where the model is stretched: n = normalize(({normal_matrix} * vec4({normal_attribute}, 0.0)).xyz)",
+        |v| v.normal_matrix = v.model,
+    ),
+    (
+        "the position left in object space",
+        "the lighting uses the object-space position {position_attribute}: the world position is ({model} * vec4({position_attribute}, 1.0)).xyz",
+        |v| v.model = glam::Mat4::IDENTITY.to_cols_array_2d(),
+    ),
+];
+
+/// [`sentence`] of the Gouraud vertex shader `file`: the world position is the shader's own
+/// `p`, the colour its colour attribute, the colour it writes its output.
+fn vertex_sentence(text: &str, term: &Term, file: &str) -> String {
+    let name = |role: Role, fallback: &'static str| term.name_in(file, role).unwrap_or(fallback);
+    let model = name(Role::ModelMatrix, "modelMatrix");
+    let position = name(Role::PositionAttribute, "position");
+    let out = text
+        .replace("{position}", "p")
+        .replace("{colour}", name(Role::ColourAttribute, "color"))
+        .replace("fragColor", name(Role::VertexColour, "vertColor"))
+        .replace("{model}", model)
+        .replace("{normal_matrix}", name(Role::NormalMatrix, "normalMatrix"))
+        .replace("{normal_attribute}", name(Role::NormalAttribute, "normal"))
+        .replace("{position_attribute}", position)
+        .replace(
+            "interpolated normal is not normalised: {normal} is not of unit length between the vertices, so n = normalize({normal})",
+            &format!(
+                "normal is not normalised: the normal matrix does not keep lengths, so n = normalize(({} * vec4({}, 0.0)).xyz)",
+                name(Role::NormalMatrix, "normalMatrix"),
+                name(Role::NormalAttribute, "normal")
+            ),
+        );
+    let out = sentence(&out, term, file);
+    if text.contains("{position}") {
+        format!("{out}, with p the world position, ({model} * vec4({position}, 1.0)).xyz")
+    } else {
+        out
+    }
+}
+
+/// Diagnoses the failing Gouraud vertex shader `file` of `term`, compiled as the per-vertex
+/// `kernel`, on a batch of `seed`: the catalogue's slips that apply to a vertex (no texture,
+/// no ramps), the vertex shader's own (the normal through the model matrix, the position left
+/// in object space), and the probe of the normal's length.
+pub fn diagnose_vertex(
+    kernel: &EsKernel,
+    term: &Term,
+    file: &str,
+    seed: u64,
+) -> Result<EsDiagnosis> {
+    use crate::harness::es_gouraud::{random_gouraud_cases, GouraudCase};
+    // World normals of unit length, so that a shader that does not normalise is right on the
+    // batch, and wrong on the same vertices with normals 1.7 times as long (the probe).
+    let mut cases = random_gouraud_cases(seed ^ 0xd1a6, BATCH);
+    for c in &mut cases {
+        let world = glam::Vec3::from(crate::reference::lights::world_fragment(&c.vertex).normal);
+        c.vertex.normal = (glam::Vec3::from(c.vertex.normal) / world.length()).into();
+        c.case.fragment = crate::reference::lights::world_fragment(&c.vertex);
+    }
+    let longer: Vec<GouraudCase> = cases
+        .iter()
+        .map(|c| {
+            let mut c = c.clone();
+            c.vertex.normal = c.vertex.normal.map(|x| 1.7 * x);
+            c
+        })
+        .collect();
+    let all: Vec<&GouraudCase> = cases.iter().chain(&longer).collect();
+    let ramp = Ramp::grey([0, 255]);
+    let fill = |i: usize, slot: &mut [u32]| all[i].write(slot);
+    let colours = kernel.run_with(all.len(), &fill, (&ramp, &ramp))?;
+    let (unit, long) = colours[0].split_at(BATCH);
+    // Whether every colour lies within the bounds of the changed vertex under one model.
+    let explains =
+        |cases: &[GouraudCase], colours: &[[f32; 4]], change: &dyn Fn(&mut GouraudCase)| {
+            [SpecularModel::Reflection, SpecularModel::HalfVector]
+                .iter()
+                .any(|model| {
+                    cases.iter().zip(colours).all(|(g, colour)| {
+                        let mut c = g.clone();
+                        c.case.specular_model = *model;
+                        change(&mut c);
+                        let b = crate::reference::lights_bounds::gouraud_vertex_colour(
+                            &c.case.lighting(),
+                            &c.vertex,
+                        );
+                        (0..4).all(|k| holds(b[k], colour[k]))
+                    })
+                })
+        };
+    let right = |_: &mut GouraudCase| {};
+    if explains(&cases, unit, &right) && !explains(&longer, long, &right) {
+        return Ok(EsDiagnosis {
+            slips: vec![UNNORMALISED.0],
+            sentence: vertex_sentence(UNNORMALISED.1, term, file),
+        });
+    }
+    let mut found: Vec<(&'static str, &'static str)> = Vec::new();
+    for slip in SLIPS.iter().filter(|s| !s.toon && !s.texture) {
+        let change: Box<dyn Fn(&mut GouraudCase)> = match slip.change {
+            Change::Case(f) => Box::new(move |c: &mut GouraudCase| {
+                f(&mut c.case);
+                c.vertex.colour = c.case.fragment.colour;
+            }),
+            Change::Channels(p) => {
+                Box::new(move |c: &mut GouraudCase| permute_channels(&mut c.case, p))
+            }
+            _ => continue,
+        };
+        if explains(&cases, unit, &*change) {
+            found.push((slip.name, slip.sentence));
+        }
+    }
+    for (name, text, change) in VERTEX_SLIPS {
+        let change = |c: &mut GouraudCase| change(&mut c.vertex);
+        if explains(&cases, unit, &change) {
+            found.push((name, text));
+        }
+    }
+    let mut slips: Vec<&'static str> = Vec::new();
+    for (name, _) in &found {
+        if !slips.contains(name) {
+            slips.push(name);
+        }
+    }
+    let sentence = match found.as_slice() {
+        [] => format!(
+            "none of the known slips explains it: compare it with the solution `artrender shaders export DIR --glsl --course {}` writes",
+            term.name
+        ),
+        [(_, one), ..] if slips.len() == 1 => vertex_sentence(one, term, file),
         _ => format!(
             "one of these explains it equally well: {}",
             slips.join("; ")

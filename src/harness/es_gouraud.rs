@@ -14,6 +14,7 @@ use glam::{DMat4, DQuat, DVec3};
 use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
+use crate::harness::es_diagnose::EsDiagnosis;
 use crate::harness::es_shading::{judge_by, EsKernel, EsVerdict, Judged, Tally, WIDTH};
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
@@ -146,7 +147,8 @@ pub fn random_gouraud_cases(seed: u64, n: usize) -> Vec<GouraudCase> {
 }
 
 /// Compiles the term's Gouraud vertex shader `file` (`source`, read from `origin`) as per-vertex
-/// kernels and judges `n` random vertices of `seed` under both specular models, on both cores.
+/// kernels and judges `n` random vertices of `seed` under both specular models, on both cores;
+/// where it fails, its diagnosis ([`crate::harness::es_diagnose::diagnose_vertex`]).
 #[allow(clippy::too_many_arguments)]
 pub fn check_gouraud_vertex(
     gpu: &Gpu,
@@ -156,7 +158,7 @@ pub fn check_gouraud_vertex(
     source: &str,
     seed: u64,
     n: usize,
-) -> Result<EsVerdict> {
+) -> Result<(EsVerdict, Option<EsDiagnosis>)> {
     let kernels = crate::glsl::es::compile_vertex_kernels(term, file, origin, source, WIDTH)?;
     let kernel = EsKernel::new(gpu, &kernels)?;
     // Drawn, and judged, in two halves on two cores, each kept where it was drawn.
@@ -214,7 +216,14 @@ pub fn check_gouraud_vertex(
     } else {
         quick
     };
-    Ok(tally.verdict(file))
+    let verdict = tally.verdict(file);
+    let diagnosis = match verdict.model {
+        Some(_) => None,
+        None => Some(crate::harness::es_diagnose::diagnose_vertex(
+            &kernel, term, file, seed,
+        )?),
+    };
+    Ok((verdict, diagnosis))
 }
 
 #[cfg(test)]

@@ -235,49 +235,70 @@ gpu_test!(
 );
 
 /// Edits of a Gouraud vertex shader, each a slip a teaching assistant expects, that the
-/// per-vertex check must catch: what the vertex carries is wrong, whatever the frames show.
-const GOURAUD_SLIPS: &[(&str, &str, &str)] = &[
+/// per-vertex check must catch (what the vertex carries is wrong, whatever the frames show),
+/// with the slip the diagnosis names, where it names one.
+const GOURAUD_SLIPS: &[(&str, &str, &str, Option<&str>)] = &[
     (
         "the normal not taken through the normal matrix",
         "(normalMatrix * vec4(normalModel, 0.0)).xyz",
         "(modelMatrix * vec4(normalModel, 0.0)).xyz",
+        Some("the normal through the model matrix"),
     ),
     (
         "the position left in object space",
         "(modelMatrix * vec4(positionModel, 1.0)).xyz",
         "positionModel",
+        Some("the position left in object space"),
     ),
     (
         "the position in view space",
         "(modelMatrix * vec4(positionModel, 1.0)).xyz",
         "(viewMatrix * modelMatrix * vec4(positionModel, 1.0)).xyz",
+        None,
     ),
     (
         "the diffuse term not clamped",
         "max(dot(n, l), 0.0)",
         "dot(n, l)",
+        None,
     ),
     (
         "the vertex colour dropped",
         "interpColor = color;",
         "interpColor = vec4(1.0);",
+        Some("the vertex colour dropped"),
     ),
     (
         "the loop over MAX_LIGHTS",
         "i < numLights",
         "i < MAX_LIGHTS",
+        Some("the loop over MAX_LIGHTS"),
+    ),
+    (
+        "the normal not normalised",
+        "vec3 n = normalize((normalMatrix * vec4(normalModel, 0.0)).xyz);",
+        "vec3 n = (normalMatrix * vec4(normalModel, 0.0)).xyz;",
+        Some("the normal not normalised"),
+    ),
+    (
+        "the channels swizzled",
+        "interpColor.rgb *= illumination;",
+        "interpColor.rbg *= illumination;",
+        Some("the channels swizzled (rbg)"),
     ),
 ];
 
 /// Fall 2024's Gouraud vertex shader per vertex: artrender's solution passes with each specular
 /// model, a helper function and `mat3(normalMatrix)` (the same maths written another way) pass,
-/// and each slip of [`GOURAUD_SLIPS`] fails.
+/// and each slip of [`GOURAUD_SLIPS`] fails, diagnosed by its name where the catalogue has it.
 fn gouraud_vertices(gpu: &Gpu) {
     use artrender::harness::es_gouraud::check_gouraud_vertex;
     let term = by_name("fall-2024").unwrap();
     let file = "mygouraud.vert";
     let solution_of = |model| artrender::glsl::es::solution_with(term, file, model).unwrap();
-    let check = |source: &str| check_gouraud_vertex(gpu, term, file, file, source, 9, 20_000);
+    let check = |source: &str| {
+        check_gouraud_vertex(gpu, term, file, file, source, 9, 20_000).map(|(v, _)| v)
+    };
     for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
         let v = check(&solution_of(model)).unwrap();
         assert_eq!(v.model, Some(model), "{:?}", v.failure);
@@ -307,11 +328,15 @@ fn gouraud_vertices(gpu: &Gpu) {
         let v = check(&text).unwrap();
         assert!(v.model.is_some(), "{what}: {:?}", v.failure);
     }
-    for (what, from, to) in GOURAUD_SLIPS {
+    for (what, from, to, named) in GOURAUD_SLIPS {
         assert!(solution.contains(from), "{what}: no {from:?}");
-        let v = check(&solution.replace(from, to)).unwrap();
+        let text = solution.replace(from, to);
+        let (v, found) = check_gouraud_vertex(gpu, term, file, file, &text, 9, 20_000).unwrap();
         assert_eq!(v.model, None, "{what} passes");
         assert!(v.failing > 0 && v.failure.is_some(), "{what}");
+        let found = found.expect("a diagnosis of a failing file");
+        let expected: Vec<&str> = named.iter().copied().collect();
+        assert_eq!(found.slips, expected, "{what}: {}", found.sentence);
     }
 }
 
