@@ -390,7 +390,8 @@ fn per_vertex(
     summary: &mut Summary,
     diagnoses: &mut [FileDiagnosis],
 ) -> Result<()> {
-    use crate::harness::es_gouraud::check_gouraud_vertex;
+    use crate::harness::es_diagnose::diagnose_vertex;
+    use crate::harness::es_gouraud::{check_gouraud_vertex, gouraud_kernel};
     let path = opts.dir.join(GOURAUD_VERTEX);
     let origin = path.display().to_string();
     let Ok(source) = std::fs::read_to_string(&path) else {
@@ -403,18 +404,22 @@ fn per_vertex(
     if opts.progress {
         eprintln!("{GOURAUD_VERTEX}: {n} vertices");
     }
-    let (verdict, found) =
-        match check_gouraud_vertex(gpu, opts.term, GOURAUD_VERTEX, &origin, &source, seed, n) {
-            Ok(v) => v,
-            Err(e) => {
-                summary.stopped.push(StoppedFile {
-                    file: GOURAUD_VERTEX.into(),
-                    error: e.to_string(),
-                    checks: vec![GOURAUD_VERTEX.into()],
-                });
-                return Ok(());
-            }
-        };
+    let kernel = match gouraud_kernel(gpu, opts.term, GOURAUD_VERTEX, &origin, &source) {
+        Ok(k) => k,
+        Err(e) => {
+            summary.stopped.push(StoppedFile {
+                file: GOURAUD_VERTEX.into(),
+                error: e.to_string(),
+                checks: vec![GOURAUD_VERTEX.into()],
+            });
+            return Ok(());
+        }
+    };
+    let verdict = check_gouraud_vertex(&kernel, GOURAUD_VERTEX, seed, n)?;
+    let found = match verdict.model {
+        Some(_) => None,
+        None => Some(diagnose_vertex(&kernel, opts.term, GOURAUD_VERTEX, seed)?),
+    };
     summary.not_run.retain(|c| c != GOURAUD_VERTEX);
     let message = verdict.failure.as_ref().map(|f| {
         format!(

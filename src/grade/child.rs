@@ -340,10 +340,17 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
                 };
             }
             if let Some((_, e)) = stopped.iter().find(|(sf, _)| sf == f) {
+                // A file that is not there was not written: unjudged, and no rubric item
+                // counts it as modified (one that does not compile was written).
+                let missing = e.contains(": cannot be read: ");
                 return FileVerdict {
                     file,
-                    verdict: "does not compile".into(),
-                    sentence: e.clone(),
+                    verdict: if missing { "unjudged" } else { "does not compile" }.into(),
+                    sentence: if missing && e.contains("No such file") {
+                        format!("{f}: not in the submission's folder, so not judged")
+                    } else {
+                        e.clone()
+                    },
                     slips: Vec::new(),
                     terms: Vec::new(),
                 };

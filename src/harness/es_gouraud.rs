@@ -14,7 +14,6 @@ use glam::{DMat4, DQuat, DVec3};
 use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
-use crate::harness::es_diagnose::EsDiagnosis;
 use crate::harness::es_shading::{judge_by, EsKernel, EsVerdict, Judged, Tally, WIDTH};
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
@@ -146,21 +145,27 @@ pub fn random_gouraud_cases(seed: u64, n: usize) -> Vec<GouraudCase> {
     out
 }
 
-/// Compiles the term's Gouraud vertex shader `file` (`source`, read from `origin`) as per-vertex
-/// kernels and judges `n` random vertices of `seed` under both specular models, on both cores;
-/// where it fails, its diagnosis ([`crate::harness::es_diagnose::diagnose_vertex`]).
-#[allow(clippy::too_many_arguments)]
-pub fn check_gouraud_vertex(
+/// The term's Gouraud vertex shader `file` (`source`, read from `origin`) compiled as per-vertex
+/// kernels ([`crate::glsl::es::compile_vertex_kernels`]) and their pipelines.
+pub fn gouraud_kernel(
     gpu: &Gpu,
     term: &Term,
     file: &str,
     origin: &str,
     source: &str,
+) -> Result<EsKernel> {
+    let kernels = crate::glsl::es::compile_vertex_kernels(term, file, origin, source, WIDTH)?;
+    EsKernel::new(gpu, &kernels)
+}
+
+/// Judges the Gouraud vertex shader `file`, compiled as `kernel` ([`gouraud_kernel`]), on `n`
+/// random vertices of `seed` under both specular models, on both cores.
+pub fn check_gouraud_vertex(
+    kernel: &EsKernel,
+    file: &str,
     seed: u64,
     n: usize,
-) -> Result<(EsVerdict, Option<EsDiagnosis>)> {
-    let kernels = crate::glsl::es::compile_vertex_kernels(term, file, origin, source, WIDTH)?;
-    let kernel = EsKernel::new(gpu, &kernels)?;
+) -> Result<EsVerdict> {
     // Drawn, and judged, in two halves on two cores, each kept where it was drawn.
     let halves: Vec<Vec<GouraudCase>> = std::thread::scope(|scope| {
         let jobs: Vec<_> = [n.div_ceil(2), n / 2]
@@ -216,14 +221,7 @@ pub fn check_gouraud_vertex(
     } else {
         quick
     };
-    let verdict = tally.verdict(file);
-    let diagnosis = match verdict.model {
-        Some(_) => None,
-        None => Some(crate::harness::es_diagnose::diagnose_vertex(
-            &kernel, term, file, seed,
-        )?),
-    };
-    Ok((verdict, diagnosis))
+    Ok(tally.verdict(file))
 }
 
 #[cfg(test)]

@@ -703,13 +703,21 @@ fn grade_reads_what_students_send() {
     assert_eq!(
         verdicts(webgl),
         [
-            "phong.frag does not compile",
+            "phong.frag unjudged",
             "toon.frag does not compile",
             "outline.vert not checked"
         ],
         "{webgl}"
     );
     assert_eq!(webgl["max"], 30, "{webgl}");
+    // The missing phong.frag is not counted as modified; the toon.frag that does not compile is.
+    let missing = &webgl["files"][0]["sentence"];
+    assert_eq!(
+        missing, "phong.frag: not in the submission's folder, so not judged",
+        "{webgl}"
+    );
+    assert_eq!(webgl["items"][0]["awarded"], 0, "{webgl}");
+    assert_eq!(webgl["items"][3]["awarded"], 3, "{webgl}");
     assert!(
         webgl["notes"].to_string().contains("read as Spring 2022 (WebGL2), while most of the class is the C++ course: verified and scored as Spring 2022 (WebGL2)"),
         "{webgl}"

@@ -292,13 +292,22 @@ const GOURAUD_SLIPS: &[(&str, &str, &str, Option<&str>)] = &[
 /// model, a helper function and `mat3(normalMatrix)` (the same maths written another way) pass,
 /// and each slip of [`GOURAUD_SLIPS`] fails, diagnosed by its name where the catalogue has it.
 fn gouraud_vertices(gpu: &Gpu) {
-    use artrender::harness::es_gouraud::check_gouraud_vertex;
+    use artrender::harness::es_diagnose::diagnose_vertex;
+    use artrender::harness::es_gouraud::{check_gouraud_vertex, gouraud_kernel};
     let term = by_name("fall-2024").unwrap();
     let file = "mygouraud.vert";
     let solution_of = |model| artrender::glsl::es::solution_with(term, file, model).unwrap();
-    let check = |source: &str| {
-        check_gouraud_vertex(gpu, term, file, file, source, 9, 20_000).map(|(v, _)| v)
+    // The verdict of `source`, and where it fails, the diagnosis.
+    let check_and_diagnose = |source: &str| -> artrender::error::Result<_> {
+        let kernel = gouraud_kernel(gpu, term, file, file, source)?;
+        let v = check_gouraud_vertex(&kernel, file, 9, 20_000)?;
+        let found = match v.model {
+            Some(_) => None,
+            None => Some(diagnose_vertex(&kernel, term, file, 9)?),
+        };
+        Ok((v, found))
     };
+    let check = |source: &str| check_and_diagnose(source).map(|(v, _)| v);
     for model in [SpecularModel::Reflection, SpecularModel::HalfVector] {
         let v = check(&solution_of(model)).unwrap();
         assert_eq!(v.model, Some(model), "{:?}", v.failure);
@@ -331,7 +340,7 @@ fn gouraud_vertices(gpu: &Gpu) {
     for (what, from, to, named) in GOURAUD_SLIPS {
         assert!(solution.contains(from), "{what}: no {from:?}");
         let text = solution.replace(from, to);
-        let (v, found) = check_gouraud_vertex(gpu, term, file, file, &text, 9, 20_000).unwrap();
+        let (v, found) = check_and_diagnose(&text).unwrap();
         assert_eq!(v.model, None, "{what} passes");
         assert!(v.failing > 0 && v.failure.is_some(), "{what}");
         let found = found.expect("a diagnosis of a failing file");
