@@ -13,7 +13,9 @@ use crate::gpu::Gpu;
 use crate::harness::diagnose::{diagnostic_ramps, FileDiagnosis};
 use crate::harness::es_diagnose::{diagnose, EsDiagnosis};
 use crate::harness::es_frames::{check_frames, FramesOutcome};
-use crate::harness::es_shading::{judge, model_words, EsKernel, EsVerdict, Shading, Tally, WIDTH};
+use crate::harness::es_shading::{
+    judge, judge_on_two_cores, model_words, EsKernel, EsVerdict, Shading, Tally, WIDTH,
+};
 use crate::harness::lights::{random_cases, LightsCase};
 use crate::reference::ramp::Ramp;
 use crate::summary::{in_words, CheckSummary, StoppedFile, Summary};
@@ -98,28 +100,13 @@ fn run_file(
     for (part, (d, s)) in parts.iter().zip(ramps.iter().cycle()) {
         runs.push((part, (d, s), kernel.run(part, (d, s))?));
     }
-    // The reference's bounds are the cost: each half of every part on its own core.
     let pass = |full: bool| -> Tally {
         let mut tally = Tally::default();
         for (part, ramps, colours) in &runs {
-            let half = part.len().div_ceil(2).max(1);
-            std::thread::scope(|scope| {
-                let jobs: Vec<_> = part
-                    .chunks(half)
-                    .enumerate()
-                    .map(|(k, chunk)| {
-                        let colours: Vec<Vec<[f32; 4]>> = colours
-                            .iter()
-                            .map(|c| c[k * half..k * half + chunk.len()].to_vec())
-                            .collect();
-                        let ramps = *ramps;
-                        scope.spawn(move || judge(chunk, &colours, shading, ramps, bits, full))
-                    })
-                    .collect();
-                for job in jobs {
-                    tally.add(job.join().expect("a judging thread"));
-                }
-            });
+            let ramps = *ramps;
+            tally.add(judge_on_two_cores(part, colours, &|chunk, colours| {
+                judge(chunk, colours, shading, ramps, bits, full)
+            }));
         }
         tally
     };

@@ -14,7 +14,9 @@ use glam::{DMat4, DQuat, DVec3};
 use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
-use crate::harness::es_shading::{judge_by, EsKernel, EsVerdict, Judged, Tally, WIDTH};
+use crate::harness::es_shading::{
+    judge_by, judge_on_two_cores, EsKernel, EsVerdict, Judged, Tally, WIDTH,
+};
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
 use crate::reference::interval::Interval;
@@ -191,28 +193,22 @@ pub fn check_gouraud_vertex(
     let colours = kernel.run_with(n, &fill, (&ramp, &ramp))?;
     let pass = |full: bool| -> Tally {
         let mut tally = Tally::default();
-        std::thread::scope(|scope| {
-            let mut from = 0;
-            let mut jobs = Vec::new();
-            for half in &halves {
-                let colours: Vec<Vec<[f32; 4]>> = colours
-                    .iter()
-                    .map(|c| c[from..from + half.len()].to_vec())
-                    .collect();
-                from += half.len();
-                jobs.push(scope.spawn(move || {
-                    let judged = Judged {
-                        bounds: &|c: &GouraudCase, m| c.bounds(m),
-                        lights: &|c: &GouraudCase| c.case.count,
-                        describe: &|c: &GouraudCase| c.describe(),
-                    };
-                    judge_by(half, &colours, judged, full)
-                }));
-            }
-            for job in jobs {
-                tally.add(job.join().expect("a judging thread"));
-            }
-        });
+        let mut from = 0;
+        for half in &halves {
+            let colours: Vec<Vec<[f32; 4]>> = colours
+                .iter()
+                .map(|c| c[from..from + half.len()].to_vec())
+                .collect();
+            from += half.len();
+            tally.add(judge_on_two_cores(half, &colours, &|chunk, colours| {
+                let judged = Judged {
+                    bounds: &|c: &GouraudCase, m| c.bounds(m),
+                    lights: &|c: &GouraudCase| c.case.count,
+                    describe: &|c: &GouraudCase| c.describe(),
+                };
+                judge_by(chunk, colours, judged, full)
+            }));
+        }
         tally
     };
     let quick = pass(false);

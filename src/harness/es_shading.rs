@@ -393,6 +393,37 @@ pub fn judge(
     )
 }
 
+/// Judges a part of the cases with their colours (per value of [`Undefined`], per case).
+pub type JudgePart<'a, C> = dyn Fn(&[C], &[Vec<[f32; 4]>]) -> Tally + Sync + 'a;
+
+/// Judges `cases` and their `colours` (per value of [`Undefined`], per case) on two cores:
+/// each half by `judge`, their tallies added. The reference's bounds are the cost of a check.
+pub fn judge_on_two_cores<C: Sync>(
+    cases: &[C],
+    colours: &[Vec<[f32; 4]>],
+    judge: &JudgePart<'_, C>,
+) -> Tally {
+    let half = cases.len().div_ceil(2).max(1);
+    let mut tally = Tally::default();
+    std::thread::scope(|scope| {
+        let jobs: Vec<_> = cases
+            .chunks(half)
+            .enumerate()
+            .map(|(k, chunk)| {
+                let colours: Vec<Vec<[f32; 4]>> = colours
+                    .iter()
+                    .map(|c| c[k * half..k * half + chunk.len()].to_vec())
+                    .collect();
+                scope.spawn(move || judge(chunk, &colours))
+            })
+            .collect();
+        for job in jobs {
+            tally.add(job.join().expect("a judging thread"));
+        }
+    });
+    tally
+}
+
 /// How [`judge_by`] reads a case: its bounds under a specular model, its number of lights and
 /// its words for a failure.
 pub struct Judged<'a, C> {

@@ -44,25 +44,41 @@ pub fn compile_vertex_kernels(
     source: &str,
     width: u32,
 ) -> Result<EsKernels> {
-    let refused = |e: crate::glsl::translate::TranslateError| Error::Shader {
+    Ok(EsKernels {
+        file: file.to_string(),
+        modules: kernel_modules(term, (file, origin, source), |undefined| {
+            Flavour::VertexKernel { width, undefined }
+        })?,
+        warnings: Vec::new(),
+        case_vec4s: translate::VERTEX_CASE_VEC4S,
+    })
+}
+
+/// An error of the translation at the student's `origin:line:column`.
+fn refused(origin: &str) -> impl Fn(crate::glsl::translate::TranslateError) -> Error + '_ {
+    move |e| Error::Shader {
         location: format!("{origin}:{}:{}", e.line, e.column),
         message: e.message,
-    };
+    }
+}
+
+/// The kernel `flavour` gives for each value of what GLSL leaves undefined, translated from the
+/// term's `file` (`source`, read from `origin`) and validated.
+fn kernel_modules(
+    term: &Term,
+    (file, origin, source): (&str, &str, &str),
+    flavour: impl Fn(Undefined) -> Flavour,
+) -> Result<Vec<(Undefined, naga::Module)>> {
     let mut modules = Vec::new();
     for undefined in Undefined::ALL {
-        let flavour = Flavour::VertexKernel { width, undefined };
-        let t = translate::translate(source, term, file, flavour).map_err(refused)?;
+        let t = translate::translate(source, term, file, flavour(undefined))
+            .map_err(refused(origin))?;
         modules.push((
             undefined,
             parse_translated(origin, &t, Stage::Fragment, None)?,
         ));
     }
-    Ok(EsKernels {
-        file: file.to_string(),
-        modules,
-        warnings: Vec::new(),
-        case_vec4s: translate::VERTEX_CASE_VEC4S,
-    })
+    Ok(modules)
 }
 
 /// Compiles `source`, the term's fragment shader `file` read from `origin` (the path shown
@@ -76,12 +92,9 @@ pub fn compile_kernels(
     source: &str,
     width: u32,
 ) -> Result<EsKernels> {
-    let refused = |e: crate::glsl::translate::TranslateError| Error::Shader {
-        location: format!("{origin}:{}:{}", e.line, e.column),
-        message: e.message,
-    };
     // The student's expressions as written, for the checks of GLSL ES's own rules.
-    let checked = translate::translate(source, term, file, Flavour::Check).map_err(refused)?;
+    let checked =
+        translate::translate(source, term, file, Flavour::Check).map_err(refused(origin))?;
     let module = parse_translated(origin, &checked, Stage::Fragment, None)?;
     for c in strict::implicit_conversions(&module, &checked.text) {
         let (line, column) = position(&checked.text, c.at);
@@ -100,18 +113,12 @@ pub fn compile_kernels(
             message: w.message.clone(),
         })
         .collect();
-    let mut modules = Vec::new();
-    for undefined in Undefined::ALL {
-        let t = translate::translate(source, term, file, Flavour::Kernel { width, undefined })
-            .map_err(refused)?;
-        modules.push((
-            undefined,
-            parse_translated(origin, &t, Stage::Fragment, None)?,
-        ));
-    }
     Ok(EsKernels {
         file: file.to_string(),
-        modules,
+        modules: kernel_modules(term, (file, origin, source), |undefined| Flavour::Kernel {
+            width,
+            undefined,
+        })?,
         warnings,
         case_vec4s: translate::CASE_VEC4S,
     })
@@ -139,12 +146,8 @@ pub fn compile_program(
 ) -> Result<EsProgram> {
     let stage =
         |(file, origin, source): (&str, &str, &str), stage: Stage| -> Result<naga::Module> {
-            let t = translate::translate(source, term, file, Flavour::Render).map_err(|e| {
-                Error::Shader {
-                    location: format!("{origin}:{}:{}", e.line, e.column),
-                    message: e.message,
-                }
-            })?;
+            let t = translate::translate(source, term, file, Flavour::Render)
+                .map_err(refused(origin))?;
             let module = parse_translated(origin, &t, stage, None)?;
             for c in strict::implicit_conversions(&module, &t.text) {
                 let (line, column) = position(&t.text, c.at);
