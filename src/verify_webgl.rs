@@ -110,13 +110,7 @@ fn run_file(
         }
         tally
     };
-    let quick = pass(false);
-    let tally = if quick.needs_full() {
-        pass(true)
-    } else {
-        quick
-    };
-    Ok(tally.verdict(file))
+    Ok(Tally::of(pass).verdict(file))
 }
 
 /// Verifies the term's files in `opts.dir` on `gpu`.

@@ -211,13 +211,7 @@ pub fn check_gouraud_vertex(
         }
         tally
     };
-    let quick = pass(false);
-    let tally = if quick.needs_full() {
-        pass(true)
-    } else {
-        quick
-    };
-    Ok(tally.verdict(file))
+    Ok(Tally::of(pass).verdict(file))
 }
 
 #[cfg(test)]

@@ -335,6 +335,17 @@ impl Tally {
         self.failing.iter().all(|&f| f > 0)
     }
 
+    /// The tally of `pass` (a judging, `full` or not; see [`judge`]): the quick pass, and the
+    /// full one only where both models failed it.
+    pub fn of(pass: impl Fn(bool) -> Tally) -> Tally {
+        let quick = pass(false);
+        if quick.needs_full() {
+            pass(true)
+        } else {
+            quick
+        }
+    }
+
     /// The verdict: the model every case holds to, else the one the file comes closest to
     /// and its first failure.
     pub fn verdict(&self, file: &str) -> EsVerdict {
@@ -534,11 +545,6 @@ pub fn check_file(
     }
     let colours = kernel.run(&cases, ramps)?;
     let bits = crate::harness::sub_texel_bits(&gpu.info);
-    let quick = judge(&cases, &colours, shading, ramps, bits, false);
-    let tally = if quick.needs_full() {
-        judge(&cases, &colours, shading, ramps, bits, true)
-    } else {
-        quick
-    };
+    let tally = Tally::of(|full| judge(&cases, &colours, shading, ramps, bits, full));
     Ok(tally.verdict(file))
 }
