@@ -696,8 +696,13 @@ fn print_summary(
         // A file that does not compile is an input error, whatever the other checks found:
         // its own line, as when it stops the run, after what it stopped.
         for s in &summary.stopped {
+            let what = if s.error.contains(": cannot be read: ") {
+                "cannot be read"
+            } else {
+                "does not compile"
+            };
             eprintln!(
-                "{} does not compile: {} did not run; the other checks did",
+                "{} {what}: {} did not run; the other checks did",
                 s.file,
                 s.checks.join(", ")
             );

@@ -213,11 +213,12 @@ impl Summary {
             .stopped
             .iter()
             .map(|s| {
-                format!(
-                    "{} does not compile, so {} did not run",
-                    s.file,
-                    in_words(&s.checks)
-                )
+                let what = if s.error.contains(": cannot be read: ") {
+                    "cannot be read"
+                } else {
+                    "does not compile"
+                };
+                format!("{} {what}, so {} did not run", s.file, in_words(&s.checks))
             })
             .collect();
         if self.complete {

@@ -136,9 +136,14 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
     if gouraud_written {
         summary.not_run.push(GOURAUD_VERTEX.into());
     }
+    let outline_written = checks_inflated_outline(term);
+    if outline_written {
+        summary.not_run.push(OUTLINE.into());
+    }
     summary.not_run.push("frames".into());
-    // The cases are shared among the fragment shaders and the Gouraud vertex shader.
-    let shares = checked_files.len() + usize::from(gouraud_written);
+    // The cases are shared among the fragment shaders, the Gouraud vertex shader and the
+    // outline.
+    let shares = checked_files.len() + usize::from(gouraud_written) + usize::from(outline_written);
     let ramps = ramp_pairs()?;
     let mut frames = CheckSummary {
         name: "frames".into(),
@@ -317,6 +322,9 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         }
     }
     summary.diagnosis.extend(vertex_diagnoses);
+    if outline_written {
+        outline(gpu, opts, shares, &mut summary)?;
+    }
     for d in &mut summary.diagnosis {
         mark_starter(d, opts);
     }
@@ -335,8 +343,9 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         .collect();
     if !others.is_empty() {
         summary.unverified.push(format!(
-            "{} not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet",
-            in_words(&others)
+            "{} not checked: {}",
+            in_words(&others),
+            not_checked_because(&others)
         ));
         summary.passed = false;
     }
@@ -345,7 +354,8 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
 
 /// The files of `term`'s students that `verify --glsl` checks: each Phong and toon fragment
 /// shader by its shading cases, the vertex shader beside it and the Gouraud pair by whole
-/// frames. The others (outline, normal mapping) are not checked yet.
+/// frames, the inflated outline per vertex. The others (normal mapping, Spring 2022's
+/// edge-mesh outline) are not checked yet.
 pub fn checked_files(term: &Term) -> Vec<&'static str> {
     term.writes
         .iter()
@@ -354,8 +364,127 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
             Shading::of_file(f).is_some()
                 || Shading::of_file(&f.replace(".vert", ".frag")).is_some()
                 || f.starts_with("mygouraud.")
+                || (*f == OUTLINE && checks_inflated_outline(term))
         })
         .collect()
+}
+
+/// Why `files` (of the files a term's students write, those [`checked_files`] leaves out) are
+/// not checked, in words: "artrender does not check normal mapping yet".
+pub fn not_checked_because(files: &[String]) -> String {
+    let what: Vec<&str> = [
+        (files.iter().any(|f| f == OUTLINE), "the edge-mesh outline"),
+        (
+            files.iter().any(|f| f.starts_with("normal.")),
+            "normal mapping",
+        ),
+    ]
+    .into_iter()
+    .filter_map(|(unchecked, what)| unchecked.then_some(what))
+    .collect();
+    format!("artrender does not check {} yet", what.join(" or "))
+}
+
+/// The outline's vertex shader.
+const OUTLINE: &str = "outline.vert";
+
+/// Whether the term's students write the inflated outline (Fall 2022 on), which the
+/// per-vertex check runs; Spring 2022's outline is the edge mesh's.
+fn checks_inflated_outline(term: &Term) -> bool {
+    use crate::glsl::terms::Role;
+    term.writes.contains(&OUTLINE) && term.name_in(OUTLINE, Role::LeftNormal).is_none()
+}
+
+/// The per-vertex check of the inflated outline ([`check_outline_vertex`]) on its share of the
+/// cases, as a check of the summary and the file's diagnosis.
+///
+/// [`check_outline_vertex`]: crate::harness::es_outline::check_outline_vertex
+fn outline(gpu: &Gpu, opts: &WebglOptions, shares: usize, summary: &mut Summary) -> Result<()> {
+    use crate::harness::es_outline::{check_outline_vertex, diagnose_outline, outline_kernel};
+    let path = opts.dir.join(OUTLINE);
+    let origin = path.display().to_string();
+    let stop = |summary: &mut Summary, error: String| {
+        summary.stopped.push(StoppedFile {
+            file: OUTLINE.into(),
+            error,
+            checks: vec![OUTLINE.into()],
+        });
+    };
+    let source = match std::fs::read_to_string(&path) {
+        Ok(s) => s,
+        Err(e) => {
+            stop(summary, format!("{origin}: cannot be read: {e}"));
+            return Ok(());
+        }
+    };
+    summary.shader_files.yours.push(origin.clone());
+    let started = Instant::now();
+    let n = (opts.cases as usize * CASES_PER_UNIT).div_ceil(shares.max(1));
+    let seed = opts.seed ^ (((shares + 1) as u64) << 40);
+    if opts.progress {
+        eprintln!("{OUTLINE}: {n} vertices");
+    }
+    let kernel = match outline_kernel(gpu, opts.term, (OUTLINE, &origin, &source)) {
+        Ok(k) => k,
+        Err(e) => {
+            stop(summary, e.to_string());
+            return Ok(());
+        }
+    };
+    let verdict = check_outline_vertex(&kernel, seed, n)?;
+    summary.not_run.retain(|c| c != OUTLINE);
+    let message = (verdict.failing > 0).then(|| {
+        format!(
+            "{} of {} vertices are drawn outside the reference's bounds; the first: {}",
+            verdict.failing,
+            verdict.checked,
+            verdict.failure.as_deref().unwrap_or("")
+        )
+    });
+    summary.checks.push(CheckSummary {
+        name: OUTLINE.into(),
+        unit: "vertices".into(),
+        checked: verdict.checked as u64,
+        failures: u64::from(verdict.failing > 0),
+        ambiguous: verdict.undefined as u64,
+        message: message.clone(),
+        record: None,
+        failure: None,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    let diagnosis = match &message {
+        None => FileDiagnosis {
+            file: OUTLINE.into(),
+            verdict: "pass",
+            slips: Vec::new(),
+            alternatives: Vec::new(),
+            sentence: format!(
+                "{OUTLINE}: the clip position of each of {} random vertices is within the reference's bounds of the mesh inflated in view space ({} of them face the camera exactly, where the direction is undefined and any position is accepted)",
+                verdict.checked, verdict.undefined
+            ),
+            terms: Vec::new(),
+            pictures: None,
+        },
+        Some(message) => {
+            let found = diagnose_outline(&kernel, opts.term, OUTLINE, seed)?;
+            let sentence = if found.slips.is_empty() {
+                format!("{OUTLINE}: the outline's vertices are in the wrong place: {message}; {}", found.sentence)
+            } else {
+                format!("{OUTLINE}: {}", found.sentence)
+            };
+            FileDiagnosis {
+                file: OUTLINE.into(),
+                verdict: "fail",
+                slips: found.slips,
+                alternatives: Vec::new(),
+                sentence,
+                terms: Vec::new(),
+                pictures: None,
+            }
+        }
+    };
+    summary.diagnosis.push(diagnosis);
+    Ok(())
 }
 
 /// The Gouraud vertex shader the per-vertex check runs.

@@ -293,6 +293,40 @@ pub fn mat4_mul_vec4(m: &[[f32; 4]; 4], v: [Interval; 4]) -> [Interval; 4] {
     std::array::from_fn(|row| dot(std::array::from_fn(|col| Interval::point(m[col][row])), v))
 }
 
+/// `m₁ · m₂ · … · v` for column-major 4 × 4 matrices of f32 and a vector of intervals, in any
+/// association a shader may write (`P * V * x` is `(P · V) · x` in GLSL, `P * (V * x)` another
+/// order), each sum in any order, fused or not.
+///
+/// The bound is the exact product's range widened by ((1 + γ₄)ᵏ − 1)·|m₁|·…·|mₖ|·|v| for k
+/// matrices: a product of two factors each within (1 + γ₄)ᵃ − 1 and (1 + γ₄)ᵇ − 1 of its exact
+/// value, relative to the product of the absolute values, is within (1 + γ₄)ᵃ⁺ᵇ⁺¹ − 1 once
+/// rounded (Higham, §3.5), whatever tree the products form. The exact range is computed in f64
+/// (2⁻⁴⁰ of the magnitude more covers its own rounding), and every result may lose 2⁻¹²⁶ per
+/// operation where it passes through the denormal range.
+pub fn mat4_chain_vec4(matrices: &[&[[f32; 4]; 4]], v: [Interval; 4]) -> [Interval; 4] {
+    let mut exact = v;
+    let mut magnitude = v.map(Interval::mag);
+    for m in matrices.iter().rev() {
+        exact = std::array::from_fn(|row| {
+            let mut sum = Interval::new(0.0, 0.0);
+            for (col, column) in m.iter().enumerate() {
+                let p = Interval::point(column[row]).mul_exact(exact[col]);
+                sum = Interval::new(sum.lo + p.lo, sum.hi + p.hi);
+            }
+            sum
+        });
+        magnitude = std::array::from_fn(|row| {
+            (0..4)
+                .map(|col| f64::from(m[col][row]).abs() * magnitude[col])
+                .sum()
+        });
+    }
+    let k = matrices.len() as i32;
+    let relative = (1.0 + gamma(4)).powi(k) - 1.0 + 1.0 / (1u64 << 40) as f64;
+    let floor = F32_MIN_NORMAL * 8.0 * f64::from(k);
+    std::array::from_fn(|i| exact[i].widen(relative * magnitude[i] + floor).round_out())
+}
+
 /// How far `x` lies outside the interval, in ULP of the nearer bound (0 inside).
 pub fn ulps_outside(i: Interval, x: f32) -> f64 {
     let x = f64::from(x);

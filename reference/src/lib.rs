@@ -9,6 +9,7 @@
 //! | [`ramp`] | `shaders/ramp.wgsl` | toon ramp coordinates, filtered lookup, the artsy colour |
 //! | [`lights`], [`lights_bounds`] | (the course's `phong.frag`, `toon.frag` since 2022) | world-space Phong and toon with several point and directional lights |
 //! | [`silhouette`] | `shaders/silhouette.wgsl` | Card & Mitchell silhouette test and displacement |
+//! | [`inflate`], [`inflate_bounds`] | (the course's `outline.vert` since Fall 2022) | the outline inflated in view space |
 //! | [`camera`] | (uniforms) | look-at, perspective, normal matrix, orbit |
 //! | [`mesh`], [`edge_mesh`] | (vertex buffers) | triangle meshes and their edge quads |
 //! | [`counter`] | `shaders/counter.wgsl` | shading cases made from a key and an index |
@@ -24,6 +25,8 @@ pub mod cases;
 pub mod counter;
 pub mod edge_mesh;
 pub mod filter;
+pub mod inflate;
+pub mod inflate_bounds;
 pub mod interval;
 mod lanes;
 pub mod lights;

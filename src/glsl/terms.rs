@@ -1416,7 +1416,7 @@ pub fn of_dialect(dialect: &Dialect) -> &'static Term {
 /// files (`render`, `stages`, `grade`): what it is, why, and what is checked.
 pub fn not_verified(term: &Term, why: &str) -> String {
     format!(
-        "the {} course's files ({}; students write {}), as {why}; this takes only the C++ course's six files (2017 to 2021): `verify --glsl` checks this term's Phong, toon and Gouraud shaders",
+        "the {} course's files ({}; students write {}), as {why}; this takes only the C++ course's six files (2017 to 2021): `verify --glsl` checks this term's Phong, toon and Gouraud shaders and its inflated outline",
         term.title,
         term.version,
         term.writes.join(", ")

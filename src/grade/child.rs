@@ -333,7 +333,8 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
                     file,
                     verdict: "not checked".into(),
                     sentence: format!(
-                        "{f}: not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet"
+                        "{f}: not checked: {}",
+                        crate::verify_webgl::not_checked_because(&[f.to_string()])
                     ),
                     slips: Vec::new(),
                     terms: Vec::new(),
@@ -345,7 +346,12 @@ fn from_summary(row: &mut Row, s: &Value, shaders: &Path) {
                 let missing = e.contains(": cannot be read: ");
                 return FileVerdict {
                     file,
-                    verdict: if missing { "unjudged" } else { "does not compile" }.into(),
+                    verdict: if missing {
+                        "unjudged"
+                    } else {
+                        "does not compile"
+                    }
+                    .into(),
                     sentence: if missing && e.contains("No such file") {
                         format!("{f}: not in the submission's folder, so not judged")
                     } else {

@@ -220,8 +220,9 @@ impl Row {
         let unchecked = (!unchecked.is_empty()).then(|| {
             let names: Vec<String> = unchecked.iter().map(|f| f.file.clone()).collect();
             format!(
-                "{}: not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet",
-                crate::summary::in_words(&names)
+                "{}: not checked: {}",
+                crate::summary::in_words(&names),
+                crate::verify_webgl::not_checked_because(&names)
             )
         });
         let notes = self.notes.iter().cloned();

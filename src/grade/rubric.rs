@@ -155,6 +155,7 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
                 .iter()
                 .any(|r| r.name == slip)
                 && !crate::harness::es_diagnose::slip_names().contains(&slip)
+                && !crate::harness::es_outline::slip_names().contains(&slip)
             {
                 return Err(format!("'{slip}' is not a slip of the catalogue"));
             }

@@ -156,7 +156,12 @@ pub fn gouraud_kernel(
     origin: &str,
     source: &str,
 ) -> Result<EsKernel> {
-    let kernels = crate::glsl::es::compile_vertex_kernels(term, file, origin, source, WIDTH)?;
+    let kernels = crate::glsl::es::compile_vertex_kernels(
+        term,
+        (file, origin, source),
+        WIDTH,
+        crate::glsl::es::VertexOutput::Colour,
+    )?;
     EsKernel::new(gpu, &kernels)
 }
 

@@ -12,6 +12,7 @@ pub mod edges;
 pub mod es_diagnose;
 pub mod es_frames;
 pub mod es_gouraud;
+pub mod es_outline;
 pub mod es_render;
 pub mod es_shading;
 pub mod failures;

@@ -217,7 +217,7 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
     assert_eq!(lines[2], format!("shader files: {}", shaders.display()));
     assert_eq!(
         lines.last().copied(),
-        Some("artrender: not verified: outline.vert not checked: artrender checks this term's Phong, toon and Gouraud shaders, not its outline and normal mapping yet"),
+        Some("artrender: not verified: outline.vert not checked: artrender does not check the edge-mesh outline yet"),
         "{stderr}"
     );
     for file in ["phong.frag", "toon.frag"] {
@@ -234,13 +234,17 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         "const int MAX_LIGHTS = 8;\nout vec4 fragColor;",
     );
     es_shader(&later, "normal.frag", "uniform int useNormalMap;");
-    // Its toon.frag writes no colour: it fails (exit 1).
-    let (code, _, stderr) = verify(&later, &[]);
+    let s23 = artrender::glsl::terms::by_name("spring-2023").unwrap();
+    let outline = artrender::glsl::es::solution(s23, "outline.vert").unwrap();
+    std::fs::write(later.join("outline.vert"), outline).unwrap();
+    // Its toon.frag writes no colour: it fails (exit 1); its outline passes.
+    let (code, stdout, stderr) = verify(&later, &[]);
     assert_eq!(code, Some(1), "{stderr}");
     assert!(
         stderr.contains("course: Spring 2023 (WebGL2) (spring-2023): "),
         "{stderr}"
     );
+    assert!(stdout.contains("pass: outline.vert: "), "{stdout}");
 
     // A C++ folder: the term and why, then the checks; --course chooses one.
     let cpp = root.join("cpp");

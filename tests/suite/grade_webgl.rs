@@ -17,8 +17,8 @@ use serde_json::Value;
 
 use crate::common::cli::temp_dir;
 
-/// A file of ours for the files artrender does not check (the outline and normal mapping):
-/// they only need to be there, as in a student's repository.
+/// A file of ours for the files artrender has no solution of (normal mapping, Spring 2022's
+/// outline): they only need to be there, as in a student's repository.
 const UNCHECKED: &str = "#version 300 es\nprecision mediump float;\nvoid main() {\n    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);\n}\n";
 
 /// Writes `term`'s files into `dir`: artrender's solution of each file the students write (the
@@ -148,8 +148,7 @@ fn items(row: &Value) -> (Vec<String>, Vec<String>, Vec<String>) {
     (got, missed, by_hand)
 }
 
-/// The outline rows (Spring 2023's): artrender does not check outline.vert, so they are the
-/// grader's.
+/// The outline rows (Spring 2023's).
 const OUTLINE_ROWS: [&str; 2] = [
     "Calculate the vertex position and normal in view space",
     "Displace the view space position by the correct direction and distance",
@@ -199,11 +198,14 @@ fn grade_a_class_of_webgl2_repositories() {
     write_repo(
         &class.join("fay"),
         f24,
-        &[(
-            "mygouraud.vert",
-            "interpColor.rgb *= illumination;",
-            "interpColor.rbg *= illumination;",
-        )],
+        &[
+            (
+                "mygouraud.vert",
+                "interpColor.rgb *= illumination;",
+                "interpColor.rbg *= illumination;",
+            ),
+            ("outline.vert", "    viewNormal.z = 0.0;\n", ""),
+        ],
     );
     write_repo(&class.join("gus"), by_name("spring-2022").unwrap(), &[]);
     write_repo(&class.join("hal"), f24, &[]);
@@ -234,9 +236,7 @@ fn grade_a_class_of_webgl2_repositories() {
     let g: Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(g["term"], "fall-2024", "the class's term: {stderr}");
     let max = g["max_score"].as_u64().unwrap();
-    let outline = OUTLINE_ROWS.map(String::from).to_vec();
-
-    // Right: every item artrender judges is awarded; the outline's are the grader's. The
+    // Right: every item is awarded (no term has a normal-mapping row). The
     // copies in node_modules, dist and .git are not read, and the link is not followed.
     for name in ["ana", "dee", "ivy"] {
         let r = row(&g, name);
@@ -244,8 +244,8 @@ fn grade_a_class_of_webgl2_repositories() {
         assert_eq!(r["passed"], true, "{r}");
         let (got, missed, by_hand) = items(r);
         assert!(missed.is_empty(), "{name}: {missed:?}");
-        assert_eq!(by_hand, outline, "{name}");
-        assert_eq!(r["score"].as_u64().unwrap(), max - 4, "{name}: {r}");
+        assert!(by_hand.is_empty(), "{name}: {by_hand:?}");
+        assert_eq!(r["score"].as_u64().unwrap(), max, "{name}: {r}");
         assert!(!got.is_empty());
         for file in [
             "myphong.vert",
@@ -254,10 +254,11 @@ fn grade_a_class_of_webgl2_repositories() {
             "mygouraud.frag",
             "toon.vert",
             "toon.frag",
+            "outline.vert",
         ] {
             assert_eq!(verdict(r, file), "pass", "{name} {file}");
         }
-        for file in ["outline.vert", "normal.vert", "normal.frag"] {
+        for file in ["normal.vert", "normal.frag"] {
             assert_eq!(verdict(r, file), "not checked", "{name} {file}");
         }
     }
@@ -321,14 +322,21 @@ fn grade_a_class_of_webgl2_repositories() {
         "{eve}"
     );
 
-    // A wrong Gouraud vertex shader: it fails, its fragment shader passes.
+    // A wrong Gouraud vertex shader: it fails, its fragment shader passes. A wrong outline:
+    // named, and both outline rows lost.
     let fay = row(&g, "fay");
     assert_eq!(verdict(fay, "mygouraud.vert"), "fail", "{fay}");
     assert_eq!(verdict(fay, "mygouraud.frag"), "pass", "{fay}");
-    assert_eq!(
-        items(fay).1,
-        ["Gouraud: per-vertex illumination, both light types"]
+    assert_eq!(verdict(fay, "outline.vert"), "fail", "{fay}");
+    assert!(
+        fay["files"]
+            .to_string()
+            .contains("the view normal's z left in"),
+        "{fay}"
     );
+    let mut lost = vec!["Gouraud: per-vertex illumination, both light types"];
+    lost.extend(OUTLINE_ROWS);
+    assert_eq!(items(fay).1, lost);
 
     // Spring 2022's repository in a Fall 2024 class: its own term, rubric and note.
     let gus = row(&g, "gus");
@@ -350,7 +358,7 @@ fn grade_a_class_of_webgl2_repositories() {
         "{hal}"
     );
 
-    // The class's columns are the term's files; the summary says what is the grader's.
+    // The class's columns are the term's files; no row of the term's rubric is the grader's.
     let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
@@ -358,7 +366,8 @@ fn grade_a_class_of_webgl2_repositories() {
         "{header}"
     );
     let summary = g["summary"].as_str().unwrap();
-    assert!(summary.contains("left to the grader"), "{summary}");
+    assert!(!summary.contains("left to the grader"), "{summary}");
+    assert!(summary.contains("of 36"), "{summary}");
     assert!(summary.contains("checks passed: myphong.frag"), "{summary}");
 
     // Again: nothing changed, nothing graded.

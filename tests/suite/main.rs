@@ -40,3 +40,4 @@ mod verify;
 mod viewer;
 mod webgl;
 mod webgl_compilers;
+mod webgl_outline;

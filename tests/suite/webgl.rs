@@ -54,7 +54,8 @@ gpu_test!(the_solutions_pass, super::solutions_pass);
 /// with its specular model, or failing.
 fn fixtures_get_their_verdicts(gpu: &Gpu) {
     let smooth = diagnostic_ramps();
-    for f in FIXTURES {
+    // The outline's fixtures are `webgl_outline.rs`'s.
+    for f in FIXTURES.iter().filter(|f| !f.is_vertex()) {
         let text = f.text();
         let compiled = compile_kernels(f.term(), f.file, f.file, &text, 256);
         match (f.expect, compiled) {

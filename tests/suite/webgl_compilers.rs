@@ -11,8 +11,11 @@ use std::process::Command;
 
 use artrender::assets::resolve_model;
 use artrender::glsl::es::build::course_build;
-use artrender::glsl::es::{compile_kernels, compile_program};
+use artrender::glsl::es::{
+    compile_kernels, compile_program, compile_stage, compile_vertex_kernels, VertexOutput,
+};
 use artrender::glsl::terms::Role;
+use artrender::glsl::translate::Stage;
 use artrender::harness::diagnose::diagnostic_ramps;
 use artrender::harness::es_render::{course_scene, draw};
 use artrender::reference::lights::{Light, LightKind};
@@ -39,7 +42,7 @@ fn built(f: &Fixture) -> (String, String) {
     let build = f.term().build;
     (
         course_build(&f.vertex(), build),
-        course_build(&f.text(), build),
+        course_build(&f.fragment(), build),
     )
 }
 
@@ -172,7 +175,21 @@ fn chromium_mesa_and_artrender_accept_the_same_fixtures() {
     for (f, browser) in FIXTURES.iter().zip(&chromium) {
         let (vert, frag) = built(f);
         let mesa = gles.program(f.name, &vert, &frag).err();
-        let ours = compile_kernels(f.term(), f.file, f.file, &f.text(), 256).err();
+        let ours = if f.is_vertex() {
+            let text = f.text();
+            compile_stage(f.term(), (f.file, f.file, &text), Stage::Vertex)
+                .and_then(|_| {
+                    compile_vertex_kernels(
+                        f.term(),
+                        (f.file, f.file, &text),
+                        256,
+                        VertexOutput::Position,
+                    )
+                })
+                .err()
+        } else {
+            compile_kernels(f.term(), f.file, f.file, &f.text(), 256).err()
+        };
         let refused = matches!(f.expect, Expect::Refused(_));
         let line = format!(
             "{}: expected {}; Chromium {}; Mesa {}; artrender {}",

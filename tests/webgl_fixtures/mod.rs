@@ -55,10 +55,29 @@ impl Fixture {
         text
     }
 
-    /// The vertex shader it is linked with: artrender's, in the term's names.
+    /// The vertex shader it is linked with: artrender's, in the term's names; the fixture
+    /// itself where it is a vertex shader.
     pub(crate) fn vertex(&self) -> String {
+        if self.is_vertex() {
+            return self.text();
+        }
         let vert = self.file.replace(".frag", ".vert");
         solution(self.term(), &vert).expect("a vertex solution")
+    }
+
+    /// The fragment shader it is linked with: the fixture, or where it is a vertex shader,
+    /// artrender's fragment shader of the pair, in the term's names.
+    pub(crate) fn fragment(&self) -> String {
+        if !self.is_vertex() {
+            return self.text();
+        }
+        let frag = self.file.replace(".vert", ".frag");
+        solution(self.term(), &frag).expect("a fragment solution")
+    }
+
+    /// Whether the fixture is a vertex shader (the outline's).
+    pub(crate) fn is_vertex(&self) -> bool {
+        self.file.ends_with(".vert")
     }
 }
 
@@ -66,6 +85,7 @@ use Expect::*;
 use SpecularModel::{HalfVector, Reflection};
 
 const S22: &str = "spring-2022";
+const F22: &str = "fall-2022";
 
 /// The half vector instead of the reflection vector.
 const HALF: &[(&str, &str)] = &[
@@ -187,4 +207,26 @@ pub(crate) const FIXTURES: &[Fixture] = &[
     Fixture { name: "the texture dropped", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "")], expect: Fails("the texture left out") },
     Fixture { name: "the texture replacing the colour", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *= texture(textureImage, uv);", "if (useTexture != 0) fragColor = texture(textureImage, uv);")], expect: Fails("the texture replacing the colour") },
     Fixture { name: "the texture always on", term: "fall-2022", file: "toon.frag", edits: &[("if (useTexture != 0) fragColor *=", "fragColor *=")], expect: Fails("the texture always on") },
+    // The inflated outline (a vertex shader, linked with artrender's outline.frag).
+    Fixture { name: "the outline solution", term: F22, file: "outline.vert", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Fall 2024's outline", term: "fall-2024", file: "outline.vert", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the outline by viewMatrix * modelMatrix", term: F22, file: "outline.vert", edits: &[("vec4 viewPosition = viewMatrix * vec4(worldPosition, 1);", "vec4 viewPosition = viewMatrix * modelMatrix * vec4(position, 1);")], expect: Passes(Reflection) },
+    Fixture { name: "the outline without the world normal normalised", term: F22, file: "outline.vert", edits: &[("normalize((normalMatrix * vec4(normal, 0)).xyz)", "(normalMatrix * vec4(normal, 0)).xyz")], expect: Passes(Reflection) },
+    Fixture { name: "the outline by a vec2 direction", term: F22, file: "outline.vert", edits: &[("    viewNormal.z = 0.0;\n    viewNormal = normalize(viewNormal);\n", ""), ("viewPosition.xyz += thickness * viewNormal;", "viewPosition.xy += thickness * normalize(viewNormal.xy);")], expect: Passes(Reflection) },
+    Fixture { name: "the outline by mat3(viewMatrix)", term: F22, file: "outline.vert", edits: &[("(viewMatrix * vec4(worldNormal, 0)).xyz", "mat3(viewMatrix) * worldNormal")], expect: Passes(Reflection) },
+    Fixture { name: "the outline through a helper function", term: F22, file: "outline.vert", edits: &[("void main()", "vec3 outward(vec3 n) { return normalize(vec3(n.xy, 0.0)); }\n\nvoid main()"), ("    viewNormal.z = 0.0;\n    viewNormal = normalize(viewNormal);\n", "    viewNormal = outward(viewNormal);\n")], expect: Passes(Reflection) },
+    Fixture { name: "the outline projected from a rebuilt vec4", term: F22, file: "outline.vert", edits: &[("gl_Position = projectionMatrix * viewPosition;", "gl_Position = projectionMatrix * vec4(viewPosition.xyz, 1.0);")], expect: Passes(Reflection) },
+    Fixture { name: "the outline's thickness an int", term: F22, file: "outline.vert", edits: &[("viewPosition.xyz += thickness * viewNormal;", "viewPosition.xyz += 1 * viewNormal;")], expect: Refused("implicit") },
+    Fixture { name: "the view normal's z left in", term: F22, file: "outline.vert", edits: &[("    viewNormal.z = 0.0;\n", "")], expect: Fails("the view normal's z left in") },
+    Fixture { name: "the mesh inflated in world space", term: F22, file: "outline.vert", edits: &[("    viewPosition.xyz += thickness * viewNormal;\n", ""), ("vec4 viewPosition = viewMatrix * vec4(worldPosition, 1);", "vec4 viewPosition = viewMatrix * vec4(worldPosition + thickness * worldNormal, 1);")], expect: Fails("the view normal's z left in") },
+    Fixture { name: "normalize(v); thrown away", term: F22, file: "outline.vert", edits: &[("viewNormal = normalize(viewNormal);", "normalize(viewNormal);")], expect: Fails("the direction not normalised") },
+    Fixture { name: "the normal to view space with w = 1", term: F22, file: "outline.vert", edits: &[("vec4(worldNormal, 0)", "vec4(worldNormal, 1)")], expect: Fails("the normal taken to view space as a point") },
+    Fixture { name: "the normal through viewMatrix * normalMatrix", term: F22, file: "outline.vert", edits: &[("(viewMatrix * vec4(worldNormal, 0)).xyz", "(viewMatrix * normalMatrix * vec4(normal, 0)).xyz")], expect: Fails("the normal through viewMatrix * normalMatrix") },
+    Fixture { name: "the outline moved in clip space", term: F22, file: "outline.vert", edits: &[("    viewPosition.xyz += thickness * viewNormal;\n", ""), ("gl_Position = projectionMatrix * viewPosition;", "gl_Position = projectionMatrix * viewPosition;\n    gl_Position.xy += thickness * viewNormal.xy;")], expect: Fails("the vertex moved after the projection") },
+    Fixture { name: "the world normal as the view direction", term: F22, file: "outline.vert", edits: &[("(viewMatrix * vec4(worldNormal, 0)).xyz", "worldNormal")], expect: Fails("the world normal used in view space") },
+    Fixture { name: "the mesh inflated in object space", term: F22, file: "outline.vert", edits: &[("    viewPosition.xyz += thickness * viewNormal;\n", ""), ("(modelMatrix * vec4(position, 1)).xyz", "(modelMatrix * vec4(position + thickness * normalize(normal), 1)).xyz")], expect: Fails("the mesh inflated in object space") },
+    Fixture { name: "the normal through the model matrix", term: F22, file: "outline.vert", edits: &[("(normalMatrix * vec4(normal, 0))", "(modelMatrix * vec4(normal, 0))")], expect: Fails("the normal through the model matrix") },
+    Fixture { name: "the outline's model matrix left out", term: F22, file: "outline.vert", edits: &[("(modelMatrix * vec4(position, 1)).xyz", "position"), ("normalize((normalMatrix * vec4(normal, 0)).xyz)", "normalize(normal)")], expect: Fails("the model matrix left out") },
+    Fixture { name: "the thickness hard-coded", term: F22, file: "outline.vert", edits: &[("viewPosition.xyz += thickness * viewNormal;", "viewPosition.xyz += 0.02 * viewNormal;")], expect: Fails("the thickness hard-coded") },
+    Fixture { name: "Fall 2024's outline with the thickness hard-coded", term: "fall-2024", file: "outline.vert", edits: &[("viewPosition.xyz += outlineThickness * viewNormal;", "viewPosition.xyz += 0.05 * viewNormal;")], expect: Fails("the thickness hard-coded") },
 ];

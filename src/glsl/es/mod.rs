@@ -18,6 +18,7 @@ use crate::glsl::GlslWarning;
 pub use solution::{solution, solution_with};
 pub use starter::is_starter;
 use translate::Flavour;
+pub use translate::VertexOutput;
 
 /// A term's fragment shader compiled as shading kernels, one for each value of what GLSL
 /// leaves undefined.
@@ -33,21 +34,24 @@ pub struct EsKernels {
     pub case_vec4s: u32,
 }
 
-/// Compiles `source`, the term's Gouraud vertex shader `file` read from `origin`, as per-vertex
-/// kernels of a target `width` pixels wide ([`Flavour::VertexKernel`]), one for each value of
-/// what GLSL leaves undefined. GLSL ES's own rules are checked where the file is compiled to be
-/// drawn ([`compile_program`]), before this.
+/// Compiles `source`, the term's vertex shader `file` read from `origin`, as per-vertex
+/// kernels of a target `width` pixels wide that write `output` ([`Flavour::VertexKernel`]),
+/// one for each value of what GLSL leaves undefined. GLSL ES's own rules are checked where the
+/// file is compiled to be drawn ([`compile_program`]), before this.
 pub fn compile_vertex_kernels(
     term: &Term,
-    file: &str,
-    origin: &str,
-    source: &str,
+    (file, origin, source): (&str, &str, &str),
     width: u32,
+    output: VertexOutput,
 ) -> Result<EsKernels> {
     Ok(EsKernels {
         file: file.to_string(),
         modules: kernel_modules(term, (file, origin, source), |undefined| {
-            Flavour::VertexKernel { width, undefined }
+            Flavour::VertexKernel {
+                width,
+                undefined,
+                output,
+            }
         })?,
         warnings: Vec::new(),
         case_vec4s: translate::VERTEX_CASE_VEC4S,
@@ -144,25 +148,30 @@ pub fn compile_program(
     vertex: (&str, &str, &str),
     fragment: (&str, &str, &str),
 ) -> Result<EsProgram> {
-    let stage =
-        |(file, origin, source): (&str, &str, &str), stage: Stage| -> Result<naga::Module> {
-            let t = translate::translate(source, term, file, Flavour::Render)
-                .map_err(refused(origin))?;
-            let module = parse_translated(origin, &t, stage, None)?;
-            for c in strict::implicit_conversions(&module, &t.text) {
-                let (line, column) = position(&t.text, c.at);
-                if let Some(line) = t.original_line(line) {
-                    return Err(Error::Shader {
-                        location: format!("{origin}:{line}:{column}"),
-                        message: c.message(),
-                    });
-                }
-            }
-            Ok(module)
-        };
     Ok(EsProgram {
-        vertex: stage(vertex, Stage::Vertex)?,
-        fragment: stage(fragment, Stage::Fragment)?,
+        vertex: compile_stage(term, vertex, Stage::Vertex)?,
+        fragment: compile_stage(term, fragment, Stage::Fragment)?,
         files: (vertex.0.to_string(), fragment.0.to_string()),
     })
+}
+
+/// The term's `file` (the path shown in messages, and its text) compiled to be drawn as
+/// `stage`, validated and held to GLSL ES's own rules.
+pub fn compile_stage(
+    term: &Term,
+    (file, origin, source): (&str, &str, &str),
+    stage: Stage,
+) -> Result<naga::Module> {
+    let t = translate::translate(source, term, file, Flavour::Render).map_err(refused(origin))?;
+    let module = parse_translated(origin, &t, stage, None)?;
+    for c in strict::implicit_conversions(&module, &t.text) {
+        let (line, column) = position(&t.text, c.at);
+        if let Some(line) = t.original_line(line) {
+            return Err(Error::Shader {
+                location: format!("{origin}:{line}:{column}"),
+                message: c.message(),
+            });
+        }
+    }
+    Ok(module)
 }

@@ -1,13 +1,13 @@
 //! artrender's own solutions of the WebGL2 course's fragment shaders, one template for each
 //! (`shaders/glsl_es/`), made each term's file by the term's table.
 
-use crate::glsl::terms::{Role, Term, TERMS};
+use crate::glsl::terms::{Era, Role, Term, TERMS};
 use crate::glsl::translate::lex::{strip_comments, tokens};
 use crate::reference::lights::SpecularModel;
 
 /// artrender's own solution of the term's `file`: a Phong or toon fragment shader
 /// (`phong.frag`, `myphong.frag`, `toon.frag`), their vertex shader (`phong.vert`,
-/// `myphong.vert`, `toon.vert`), or the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`): the template of `shaders/glsl_es/` in the term's names, with
+/// `myphong.vert`, `toon.vert`), the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`), or the inflated outline (`outline.vert`, and `outline.frag`, which the course gives, Fall 2022 on): the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
     solution_with(term, file, SpecularModel::Reflection)
@@ -15,6 +15,9 @@ pub fn solution(term: &Term, file: &str) -> Option<String> {
 
 /// [`solution`] with the specular term by `model`.
 pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<String> {
+    // The inflated outline is the WebGL2 course's from Fall 2022; Spring 2022's outline is the
+    // edge mesh's, and the C++ course's another file.
+    let inflated = term.era == Era::WebGl2 && term.name_in(file, Role::LeftNormal).is_none();
     let template = match file {
         "phong.frag" | "myphong.frag" => include_str!("../../../shaders/glsl_es/phong.frag"),
         "toon.frag" => include_str!("../../../shaders/glsl_es/toon.frag"),
@@ -23,6 +26,12 @@ pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<St
         }
         "mygouraud.vert" => include_str!("../../../shaders/glsl_es/gouraud.vert"),
         "mygouraud.frag" => include_str!("../../../shaders/glsl_es/gouraud.frag"),
+        "outline.vert" if inflated => {
+            include_str!("../../../shaders/glsl_es/outline.vert")
+        }
+        "outline.frag" if inflated => {
+            include_str!("../../../shaders/glsl_es/outline.frag")
+        }
         _ => return None,
     };
     const MARK: &str = " // artrender:texture";

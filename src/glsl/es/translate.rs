@@ -52,13 +52,15 @@ pub enum Flavour {
     },
     /// A vertex shader's per-vertex kernel, with `undefined` the value of what GLSL leaves
     /// undefined: the shader's `main` run in a full-screen pass, one vertex a pixel, its
-    /// attributes and uniforms set from a buffer of [`VERTEX_CASE_VEC4S`] a vertex, and the
-    /// colour it passes on (the varying of [`Role::VertexColour`]) written out as bit patterns.
+    /// attributes and uniforms set from a buffer of [`VERTEX_CASE_VEC4S`] a vertex, and what
+    /// `output` names written out as bit patterns.
     VertexKernel {
         /// The width of the target in pixels.
         width: u32,
         /// The value of what GLSL leaves undefined.
         undefined: Undefined,
+        /// What the kernel writes.
+        output: VertexOutput,
     },
     /// The student's expressions as written, for the strict checks: no instrumentation, the
     /// surface texture a texture binding like the ramps.
@@ -68,6 +70,16 @@ pub enum Flavour {
     /// textures bound as the ramps are; a vertex stage's clip depth taken from GL's −w..w to
     /// WebGPU's 0..w.
     Render,
+}
+
+/// What a per-vertex kernel writes of the vertex shader's results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VertexOutput {
+    /// The colour it passes on: the varying of [`Role::VertexColour`] (a Gouraud shader's lit
+    /// colour).
+    Colour,
+    /// `gl_Position`, the clip position (the outline's).
+    Position,
 }
 
 /// How many `uvec4`s the scene's buffer of [`Flavour::Render`] holds: a case's 41, then the
@@ -100,6 +112,7 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::SpecularReflectance => (34, "xyz"),
         Role::EyePosition => (35, "xyz"),
         Role::UseTexture => (36, "x"),
+        Role::Thickness => (36, "y"),
         Role::WorldPosition => (37, "xyz"),
         Role::WorldNormal => (38, "xyz"),
         Role::VertexColour => (39, "xyzw"),
@@ -430,7 +443,15 @@ pub fn translate(
                         .entry_in(file, &d.name)
                         .filter(|e| e.storage == Storage::Varying)
                         .map(|e| e.role);
-                    if role == Some(Role::VertexColour) {
+                    if role == Some(Role::VertexColour)
+                        && matches!(
+                            flavour,
+                            Flavour::VertexKernel {
+                                output: VertexOutput::Colour,
+                                ..
+                            }
+                        )
+                    {
                         output = Some(d);
                     }
                     parts.push(plain);
@@ -516,7 +537,14 @@ pub fn translate(
             message: "no fragment output (`out vec4 fragColor;`)".into(),
         });
     }
-    if per_vertex && output.is_none() {
+    let writes_colour = matches!(
+        flavour,
+        Flavour::VertexKernel {
+            output: VertexOutput::Colour,
+            ..
+        }
+    );
+    if writes_colour && output.is_none() {
         let name = term
             .name_in(file, Role::VertexColour)
             .unwrap_or("the colour");
@@ -572,9 +600,11 @@ pub fn translate(
         // A vertex shader's position output is a plain variable of the kernel.
         if per_vertex {
             prelude.push("vec4 artrender_position;".into());
+            // A name with a swizzle (`gl_Position.xy`) is one token: its name is before the dot.
             for t in tokens(&blanked, 0, blanked.len()) {
-                if t.text == "gl_Position" {
-                    replacements.push((t.at, t.at + t.text.len(), "artrender_position".into()));
+                if t.text.split('.').next() == Some("gl_Position") {
+                    let end = t.at + "gl_Position".len();
+                    replacements.push((t.at, end, "artrender_position".into()));
                 }
             }
         }
@@ -586,12 +616,22 @@ pub fn translate(
         replacements.sort_by_key(|(s, e, r)| (*s, *e, r != ")"));
     }
 
+    let written = output.map(|d| d.name.as_str());
     let appended = match flavour {
-        Flavour::Kernel { width, .. } => appended_main(&fed, output, Some((width, CASE_VEC4S))),
+        Flavour::Kernel { width, .. } => appended_main(&fed, written, Some((width, CASE_VEC4S))),
+        Flavour::VertexKernel {
+            width,
+            output: VertexOutput::Position,
+            ..
+        } => appended_main(
+            &fed,
+            Some("artrender_position"),
+            Some((width, VERTEX_CASE_VEC4S)),
+        ),
         Flavour::VertexKernel { width, .. } => {
-            appended_main(&fed, output, Some((width, VERTEX_CASE_VEC4S)))
+            appended_main(&fed, written, Some((width, VERTEX_CASE_VEC4S)))
         }
-        Flavour::Render => appended_main(&fed, output, None),
+        Flavour::Render => appended_main(&fed, written, None),
         Flavour::Check => String::new(),
     };
 
@@ -635,7 +675,7 @@ pub fn translate(
 /// depth to WebGPU's range.
 fn appended_main(
     fed: &[(&Decl, Role)],
-    output: Option<&Decl>,
+    output: Option<&str>,
     kernel: Option<(u32, u32)>,
 ) -> String {
     let mut sets = String::new();
@@ -678,9 +718,8 @@ fn appended_main(
              \x20   artrender_texture_colour = uintBitsToFloat(artrender_cases[artrender_at + 40u]);\n\
              {sets}\
              \x20   artrender_student_main();\n\
-             \x20   artrender_color = floatBitsToUint({});\n\
-             }}\n",
-            output.name
+             \x20   artrender_color = floatBitsToUint({output});\n\
+             }}\n"
         ),
         (_, output) => format!(
             "{buffer}\
