@@ -137,7 +137,8 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
         summary.not_run.push(GOURAUD_VERTEX.into());
     }
     let outline_written = checks_inflated_outline(term);
-    if outline_written {
+    let edge_outline_written = checks_edge_outline(term);
+    if outline_written || edge_outline_written {
         summary.not_run.push(OUTLINE.into());
     }
     summary.not_run.push("frames".into());
@@ -325,6 +326,9 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
     if outline_written {
         outline(gpu, opts, shares, &mut summary)?;
     }
+    if edge_outline_written {
+        edge_outline(gpu, opts, &mut summary)?;
+    }
     for d in &mut summary.diagnosis {
         mark_starter(d, opts);
     }
@@ -354,8 +358,8 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
 
 /// The files of `term`'s students that `verify --glsl` checks: each Phong and toon fragment
 /// shader by its shading cases, the vertex shader beside it and the Gouraud pair by whole
-/// frames, the inflated outline per vertex. The others (normal mapping, Spring 2022's
-/// edge-mesh outline) are not checked yet.
+/// frames, the outline per vertex (inflated, or Spring 2022's edge mesh). Normal mapping is
+/// not checked yet.
 pub fn checked_files(term: &Term) -> Vec<&'static str> {
     term.writes
         .iter()
@@ -364,7 +368,7 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
             Shading::of_file(f).is_some()
                 || Shading::of_file(&f.replace(".vert", ".frag")).is_some()
                 || f.starts_with("mygouraud.")
-                || (*f == OUTLINE && checks_inflated_outline(term))
+                || *f == OUTLINE
         })
         .collect()
 }
@@ -372,21 +376,22 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
 /// Why `files` (of the files a term's students write, those [`checked_files`] leaves out) are
 /// not checked, in words: "artrender does not check normal mapping yet".
 pub fn not_checked_because(files: &[String]) -> String {
-    let what: Vec<&str> = [
-        (files.iter().any(|f| f == OUTLINE), "the edge-mesh outline"),
-        (
-            files.iter().any(|f| f.starts_with("normal.")),
-            "normal mapping",
-        ),
-    ]
-    .into_iter()
-    .filter_map(|(unchecked, what)| unchecked.then_some(what))
-    .collect();
-    format!("artrender does not check {} yet", what.join(" or "))
+    let what = if files.iter().all(|f| f.starts_with("normal.")) {
+        "normal mapping"
+    } else {
+        "these files"
+    };
+    format!("artrender does not check {what} yet")
 }
 
 /// The outline's vertex shader.
 const OUTLINE: &str = "outline.vert";
+
+/// Whether the term's students write Spring 2022's outline, the edge mesh's.
+fn checks_edge_outline(term: &Term) -> bool {
+    use crate::glsl::terms::Role;
+    term.writes.contains(&OUTLINE) && term.name_in(OUTLINE, Role::LeftNormal).is_some()
+}
 
 /// Whether the term's students write the inflated outline (Fall 2022 on), which the
 /// per-vertex check runs; Spring 2022's outline is the edge mesh's.
@@ -575,6 +580,102 @@ fn per_vertex(
         }
         (None, _) => {}
     }
+    Ok(())
+}
+
+/// The edge check of Spring 2022's outline ([`check_edge_outline`]) on 2 × `--cases` random
+/// views of the built-in models (the sphere, the cube and the torus), as a check of the
+/// summary and the file's diagnosis.
+///
+/// [`check_edge_outline`]: crate::harness::es_edges::check_edge_outline
+fn edge_outline(gpu: &Gpu, opts: &WebglOptions, summary: &mut Summary) -> Result<()> {
+    use crate::assets::models::{builtin, BUILTIN_MODELS};
+    use crate::harness::es_edges::{check_edge_outline, diagnose_edge_outline};
+    use crate::harness::es_outline::outline_kernel;
+    use crate::reference::edge_mesh::EdgeMesh;
+    let path = opts.dir.join(OUTLINE);
+    let origin = path.display().to_string();
+    let stop = |summary: &mut Summary, error: String| {
+        summary.stopped.push(StoppedFile {
+            file: OUTLINE.into(),
+            error,
+            checks: vec![OUTLINE.into()],
+        });
+    };
+    let source = match std::fs::read_to_string(&path) {
+        Ok(s) => s,
+        Err(e) => {
+            stop(summary, format!("{origin}: cannot be read: {e}"));
+            return Ok(());
+        }
+    };
+    summary.shader_files.yours.push(origin.clone());
+    let started = Instant::now();
+    let views = (opts.cases as usize * 2).max(4);
+    if opts.progress {
+        eprintln!(
+            "{OUTLINE}: {views} views of the sphere's, the cube's and the torus's edge meshes"
+        );
+    }
+    let kernel = match outline_kernel(gpu, opts.term, (OUTLINE, &origin, &source)) {
+        Ok(k) => k,
+        Err(e) => {
+            stop(summary, e.to_string());
+            return Ok(());
+        }
+    };
+    // The blob's edge mesh is two million vertices a view: the others, many views.
+    let models: Vec<(&str, EdgeMesh)> = BUILTIN_MODELS
+        .iter()
+        .filter(|name| **name != "blob")
+        .filter_map(|name| Some((*name, EdgeMesh::build(&builtin(name)?))))
+        .collect();
+    let seed = opts.seed ^ 0xed6e;
+    let verdict = check_edge_outline(&kernel, &models, seed, views)?;
+    summary.not_run.retain(|c| c != OUTLINE);
+    let failing = verdict.stats.mismatches.len();
+    let message = verdict.failure.as_ref().map(|f| {
+        format!(
+            "{failing} of {} edge-quad vertices are drawn outside the reference's bounds; the first: {f}",
+            verdict.stats.vertices
+        )
+    });
+    summary.checks.push(CheckSummary {
+        name: OUTLINE.into(),
+        unit: "edge-quad vertices".into(),
+        checked: verdict.stats.vertices as u64,
+        failures: u64::from(failing > 0),
+        ambiguous: verdict.stats.ambiguous as u64,
+        message: message.clone(),
+        record: None,
+        failure: None,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    let diagnosis = match message {
+        None => FileDiagnosis {
+            file: OUTLINE.into(),
+            verdict: "pass",
+            slips: Vec::new(),
+            alternatives: Vec::new(),
+            sentence: format!(
+                "{OUTLINE}: every edge-quad vertex of {} random views of the sphere, the cube and the torus is where the reference puts it: displaced by thickness along the normal on the silhouette, left in place elsewhere",
+                verdict.views
+            ),
+            terms: Vec::new(),
+            pictures: None,
+        },
+        Some(message) => {
+            let edited = crate::glsl::es::is_starter(opts.term, OUTLINE, &source).map(|s| !s);
+            let mut d =
+                diagnose_edge_outline(&kernel, opts.term, &models, (OUTLINE, seed), edited)?;
+            if d.verdict == "pass" {
+                d.verdict = "fail";
+                d.sentence = format!("{OUTLINE}: {message}");
+            }
+            d
+        }
+    };
+    summary.diagnosis.push(diagnosis);
     Ok(())
 }
 

@@ -18,7 +18,7 @@ use crate::harness::properties::{Models, ShadingRunner, View};
 use crate::harness::shading::{make_case, Rng, UNIFORMS_PER_CASE};
 use crate::reference::blinn_phong as bp;
 use crate::reference::cases::{OutlineResult, ShadingCase};
-use crate::reference::edge_mesh::EdgeVertex;
+use crate::reference::edge_mesh::{EdgeMesh, EdgeVertex};
 use crate::reference::interval::Interval;
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::{Frame, Scene};
@@ -605,16 +605,38 @@ pub fn diagnose_outline(
     file: &str,
     edited: Option<bool>,
 ) -> Result<FileDiagnosis> {
-    const W: u32 = 64;
-    const H: u32 = 48;
-    let views = outline_views(seed, models.len());
+    let edges: Vec<&EdgeMesh> = (0..models.len()).map(|i| models.get(i).1).collect();
+    diagnose_outline_by(
+        &edges,
+        &|model, scene| capture.outline(models.get(model).2, scene, OUTLINE_W, OUTLINE_H),
+        seed,
+        file,
+        edited,
+    )
+}
+
+/// The size of the outline diagnosis's frames.
+const OUTLINE_W: u32 = 64;
+const OUTLINE_H: u32 = 48;
+
+/// [`diagnose_outline`] of a stage that `outline` runs: each edge-quad vertex's result for the
+/// edge mesh `model` (an index into `edges`) seen in `scene`, in a frame of 64 × 48.
+pub fn diagnose_outline_by(
+    edges: &[&EdgeMesh],
+    outline: &dyn Fn(usize, &Scene) -> Result<Vec<OutlineResult>>,
+    seed: u64,
+    file: &str,
+    edited: Option<bool>,
+) -> Result<FileDiagnosis> {
+    let views = outline_views(seed, edges.len());
     let mut frames: Vec<Frame> = Vec::new();
     let mut samples = Vec::new();
     for view in &views {
-        let (_, edges, gpu_model) = models.get(view.model % models.len());
+        let model = view.model % edges.len();
+        let edges = edges[model];
         let scene = view.scene();
-        let frame = scene.frame(W as f32 / H as f32);
-        let results: Vec<OutlineResult> = capture.outline(gpu_model, &scene, W, H)?;
+        let frame = scene.frame(OUTLINE_W as f32 / OUTLINE_H as f32);
+        let results: Vec<OutlineResult> = outline(model, &scene)?;
         // Every fourth quad keeps the batch small; the displaced corners are the ones that tell.
         for (quad, res) in edges.vertices.chunks(4).zip(results.chunks(4)).step_by(3) {
             for (v, r) in quad.iter().zip(res) {

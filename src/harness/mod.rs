@@ -10,6 +10,7 @@ pub mod capture;
 pub mod diagnose;
 pub mod edges;
 pub mod es_diagnose;
+pub mod es_edges;
 pub mod es_frames;
 pub mod es_gouraud;
 pub mod es_outline;

@@ -164,8 +164,8 @@ fn es_shader(dir: &Path, file: &str, declarations: &str) {
 
 /// A folder of the WebGL2 course is told by its files and declarations, in one line that names
 /// the term and why, also inside a student's repository, whose packages are not read; its Phong
-/// and toon fragment shaders are verified, and the files not checked named (exit 2: not
-/// verified); `--course` chooses a term and takes an unknown one as a usage error; a C++
+/// and toon fragment shaders and its outline are verified, and a later term's files not
+/// checked named; `--course` chooses a term and takes an unknown one as a usage error; a C++
 /// folder's term is named, with why, before the checks.
 #[test]
 fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
@@ -185,11 +185,6 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    es_shader(
-        &shaders,
-        "outline.vert",
-        "in vec3 position;\nin vec3 leftNormal;\nin vec3 rightNormal;",
-    );
     // A package of the repository's own with a later term's files: never read.
     let package = repo.join("node_modules").join("a-package");
     es_shader(&package, "myphong.frag", "uniform vec3 eyePositionWorld;");
@@ -207,7 +202,7 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         )
     };
     let (code, stdout, stderr) = verify(&repo, &[]);
-    assert_eq!(code, Some(2), "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(
         lines[1],
@@ -215,10 +210,9 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         "{stderr}"
     );
     assert_eq!(lines[2], format!("shader files: {}", shaders.display()));
-    assert_eq!(
-        lines.last().copied(),
-        Some("artrender: not verified: outline.vert not checked: artrender does not check the edge-mesh outline yet"),
-        "{stderr}"
+    assert!(
+        stdout.contains("pass: outline.vert: every edge-quad vertex"),
+        "{stdout}"
     );
     for file in ["phong.frag", "toon.frag"] {
         assert!(

@@ -705,7 +705,7 @@ fn grade_reads_what_students_send() {
         [
             "phong.frag unjudged",
             "toon.frag does not compile",
-            "outline.vert not checked"
+            "outline.vert starter"
         ],
         "{webgl}"
     );

@@ -72,7 +72,10 @@ impl Fixture {
             return self.text();
         }
         let frag = self.file.replace(".vert", ".frag");
-        solution(self.term(), &frag).expect("a fragment solution")
+        // Spring 2022's outline.frag (a `vec3` colour) has no solution: one colour, unlit.
+        solution(self.term(), &frag).unwrap_or_else(|| {
+            "#version 300 es\nprecision mediump float;\nout vec4 fragColor;\nvoid main() {\n    fragColor = vec4(0.0, 0.0, 0.0, 1.0);\n}\n".into()
+        })
     }
 
     /// Whether the fixture is a vertex shader (the outline's).
@@ -229,4 +232,15 @@ pub(crate) const FIXTURES: &[Fixture] = &[
     Fixture { name: "the outline's model matrix left out", term: F22, file: "outline.vert", edits: &[("(modelMatrix * vec4(position, 1)).xyz", "position"), ("normalize((normalMatrix * vec4(normal, 0)).xyz)", "normalize(normal)")], expect: Fails("the model matrix left out") },
     Fixture { name: "the thickness hard-coded", term: F22, file: "outline.vert", edits: &[("viewPosition.xyz += thickness * viewNormal;", "viewPosition.xyz += 0.02 * viewNormal;")], expect: Fails("the thickness hard-coded") },
     Fixture { name: "Fall 2024's outline with the thickness hard-coded", term: "fall-2024", file: "outline.vert", edits: &[("viewPosition.xyz += outlineThickness * viewNormal;", "viewPosition.xyz += 0.05 * viewNormal;")], expect: Fails("the thickness hard-coded") },
+    // Spring 2022's outline: the edge mesh.
+    Fixture { name: "the edge-mesh outline solution", term: S22, file: "outline.vert", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the edge-mesh outline by mat3(normalMatrix)", term: S22, file: "outline.vert", edits: &[("(normalMatrix * vec4(leftNormal, 0)).xyz", "mat3(normalMatrix) * leftNormal"), ("(normalMatrix * vec4(rightNormal, 0)).xyz", "mat3(normalMatrix) * rightNormal")], expect: Passes(Reflection) },
+    Fixture { name: "the edge-mesh silhouette test by a product of the dot products", term: S22, file: "outline.vert", edits: &[("bool silhouette = (dot(left, e) > 0.0) != (dot(right, e) > 0.0);", "bool silhouette = dot(left, e) * dot(right, e) < 0.0;")], expect: Passes(Reflection) },
+    Fixture { name: "every edge displaced", term: S22, file: "outline.vert", edits: &[("if (silhouette)", "if (true)")], expect: Fails("every-vertex-displaced") },
+    Fixture { name: "the silhouette test with a fixed view direction", term: S22, file: "outline.vert", edits: &[("vec3 e = -(modelViewMatrix * vec4(position, 1)).xyz;", "vec3 e = vec3(0.0, 0.0, 1.0);")], expect: Fails("fixed-view-direction") },
+    Fixture { name: "the face normals through the model-view matrix", term: S22, file: "outline.vert", edits: &[("(normalMatrix * vec4(leftNormal, 0))", "(modelViewMatrix * vec4(leftNormal, 0))"), ("(normalMatrix * vec4(rightNormal, 0))", "(modelViewMatrix * vec4(rightNormal, 0))")], expect: Fails("model-view-as-normal-matrix") },
+    Fixture { name: "the silhouette test inverted", term: S22, file: "outline.vert", edits: &[("!= (dot(right, e) > 0.0)", "== (dot(right, e) > 0.0)")], expect: Fails("silhouette-test-inverted") },
+    Fixture { name: "the edge displaced in eye space", term: S22, file: "outline.vert", edits: &[("    if (silhouette)\n        p += thickness * normal;\n    gl_Position = projectionMatrix * modelViewMatrix * vec4(p, 1);", "    vec4 q = modelViewMatrix * vec4(p, 1);\n    if (silhouette)\n        q.xyz += thickness * normal;\n    gl_Position = projectionMatrix * q;")], expect: Fails("displaced-in-eye-space") },
+    Fixture { name: "the edge displaced without the thickness", term: S22, file: "outline.vert", edits: &[("p += thickness * normal;", "p += normal;")], expect: Fails("thickness-missing") },
+    Fixture { name: "the silhouette test in object space", term: S22, file: "outline.vert", edits: &[("vec3 e = -(modelViewMatrix * vec4(position, 1)).xyz;", "vec3 e = -position;"), ("(normalMatrix * vec4(leftNormal, 0)).xyz", "leftNormal"), ("(normalMatrix * vec4(rightNormal, 0)).xyz", "rightNormal")], expect: Fails("silhouette-in-object-space") },
 ];

@@ -7,7 +7,7 @@ use crate::reference::lights::SpecularModel;
 
 /// artrender's own solution of the term's `file`: a Phong or toon fragment shader
 /// (`phong.frag`, `myphong.frag`, `toon.frag`), their vertex shader (`phong.vert`,
-/// `myphong.vert`, `toon.vert`), the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`), or the inflated outline (`outline.vert`, and `outline.frag`, which the course gives, Fall 2022 on): the template of `shaders/glsl_es/` in the term's names, with
+/// `myphong.vert`, `toon.vert`), the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`), the inflated outline (`outline.vert`, and `outline.frag`, which the course gives, Fall 2022 on), or Spring 2022's edge-mesh `outline.vert`: the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
     solution_with(term, file, SpecularModel::Reflection)
@@ -28,6 +28,9 @@ pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<St
         "mygouraud.frag" => include_str!("../../../shaders/glsl_es/gouraud.frag"),
         "outline.vert" if inflated => {
             include_str!("../../../shaders/glsl_es/outline.vert")
+        }
+        "outline.vert" if term.era == Era::WebGl2 => {
+            include_str!("../../../shaders/glsl_es/edge_outline.vert")
         }
         "outline.frag" if inflated => {
             include_str!("../../../shaders/glsl_es/outline.frag")

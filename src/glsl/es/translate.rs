@@ -88,8 +88,8 @@ pub const SCENE_VEC4S: u32 = CASE_VEC4S + 16;
 
 /// How many `uvec4`s one vertex takes in [`Flavour::VertexKernel`]'s buffer: the scene's
 /// [`SCENE_VEC4S`] (a case, then the model, view, projection and normal matrices), then the
-/// position and the normal attributes.
-pub const VERTEX_CASE_VEC4S: u32 = SCENE_VEC4S + 2;
+/// position, normal, left and right normal attributes (the last two an edge mesh's).
+pub const VERTEX_CASE_VEC4S: u32 = SCENE_VEC4S + 4;
 
 /// The location of a vertex input or a varying by its role; `None` for another role.
 pub fn location(role: Role) -> Option<u32> {
@@ -98,6 +98,8 @@ pub fn location(role: Role) -> Option<u32> {
         Role::NormalAttribute | Role::WorldNormal => 1,
         Role::ColourAttribute | Role::VertexColour => 2,
         Role::TexCoordAttribute | Role::TexCoord => 3,
+        Role::LeftNormal => 4,
+        Role::RightNormal => 5,
         _ => return None,
     })
 }
@@ -120,8 +122,14 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::ViewMatrix => (CASE_VEC4S + 4, "mat4"),
         Role::ProjectionMatrix => (CASE_VEC4S + 8, "mat4"),
         Role::NormalMatrix => (CASE_VEC4S + 12, "mat4"),
+        // Spring 2022's edge mesh: its model-view matrix and the normal matrix of it in the
+        // model's and the normal matrix's places.
+        Role::ModelViewMatrix => (CASE_VEC4S, "mat4"),
+        Role::ModelViewNormalMatrix => (CASE_VEC4S + 12, "mat4"),
         Role::PositionAttribute => (SCENE_VEC4S, "xyz"),
         Role::NormalAttribute => (SCENE_VEC4S + 1, "xyz"),
+        Role::LeftNormal => (SCENE_VEC4S + 2, "xyz"),
+        Role::RightNormal => (SCENE_VEC4S + 3, "xyz"),
         Role::ColourAttribute => (39, "xyzw"),
         _ => return None,
     })
