@@ -138,13 +138,25 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
     }
     let outline_written = checks_inflated_outline(term);
     let edge_outline_written = checks_edge_outline(term);
+    let normal_written = term.writes.contains(&NORMAL_FRAGMENT);
+    if normal_written {
+        summary.not_run.push(NORMAL_FRAGMENT.into());
+    }
+    let tangent_written = term.writes.contains(&NORMAL_VERTEX);
+    if tangent_written {
+        summary.not_run.push(NORMAL_VERTEX.into());
+    }
     if outline_written || edge_outline_written {
         summary.not_run.push(OUTLINE.into());
     }
     summary.not_run.push("frames".into());
     // The cases are shared among the fragment shaders, the Gouraud vertex shader and the
     // outline.
-    let shares = checked_files.len() + usize::from(gouraud_written) + usize::from(outline_written);
+    let shares = checked_files.len()
+        + usize::from(gouraud_written)
+        + usize::from(outline_written)
+        + usize::from(normal_written)
+        + usize::from(tangent_written);
     let ramps = ramp_pairs()?;
     let mut frames = CheckSummary {
         name: "frames".into(),
@@ -329,6 +341,12 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
     if edge_outline_written {
         edge_outline(gpu, opts, &mut summary)?;
     }
+    if normal_written {
+        normal_fragment(gpu, opts, shares, &mut summary)?;
+    }
+    if tangent_written {
+        normal_vertex(gpu, opts, shares, &mut summary)?;
+    }
     for d in &mut summary.diagnosis {
         mark_starter(d, opts);
     }
@@ -358,8 +376,9 @@ pub fn verify_webgl(gpu: &Gpu, opts: &WebglOptions) -> Result<Summary> {
 
 /// The files of `term`'s students that `verify --glsl` checks: each Phong and toon fragment
 /// shader by its shading cases, the vertex shader beside it and the Gouraud pair by whole
-/// frames, the outline per vertex (inflated, or Spring 2022's edge mesh). Normal mapping is
-/// not checked yet.
+/// frames, the outline per vertex (inflated, or Spring 2022's edge mesh), normal mapping's
+/// fragment shader by its shading cases and its vertex shader per vertex: every file a term's
+/// students write.
 pub fn checked_files(term: &Term) -> Vec<&'static str> {
     term.writes
         .iter()
@@ -369,6 +388,8 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
                 || Shading::of_file(&f.replace(".vert", ".frag")).is_some()
                 || f.starts_with("mygouraud.")
                 || *f == OUTLINE
+                || *f == NORMAL_FRAGMENT
+                || *f == NORMAL_VERTEX
         })
         .collect()
 }
@@ -376,8 +397,8 @@ pub fn checked_files(term: &Term) -> Vec<&'static str> {
 /// Why `files` (of the files a term's students write, those [`checked_files`] leaves out) are
 /// not checked, in words: "artrender does not check normal mapping yet".
 pub fn not_checked_because(files: &[String]) -> String {
-    let what = if files.iter().all(|f| f.starts_with("normal.")) {
-        "normal mapping"
+    let what = if files.iter().all(|f| f == "normal.vert") {
+        "normal mapping's vertex shader"
     } else {
         "these files"
     };
@@ -386,6 +407,223 @@ pub fn not_checked_because(files: &[String]) -> String {
 
 /// The outline's vertex shader.
 const OUTLINE: &str = "outline.vert";
+
+/// Normal mapping's fragment shader.
+const NORMAL_FRAGMENT: &str = "normal.frag";
+
+/// Normal mapping's vertex shader.
+const NORMAL_VERTEX: &str = "normal.vert";
+
+/// The per-vertex check of normal mapping's vertex shader ([`check_tangent_vertex`]) on its
+/// share of the cases, as a check of the summary and the file's diagnosis.
+///
+/// [`check_tangent_vertex`]: crate::harness::es_tangent::check_tangent_vertex
+fn normal_vertex(
+    gpu: &Gpu,
+    opts: &WebglOptions,
+    shares: usize,
+    summary: &mut Summary,
+) -> Result<()> {
+    use crate::harness::es_tangent::{
+        check_tangent_vertex, diagnose_tangent_vertex, tangent_kernel, tangent_words,
+    };
+    let file = NORMAL_VERTEX;
+    let path = opts.dir.join(file);
+    let origin = path.display().to_string();
+    let stop = |summary: &mut Summary, error: String| {
+        summary.stopped.push(StoppedFile {
+            file: file.into(),
+            error,
+            checks: vec![file.into()],
+        });
+    };
+    let source = match std::fs::read_to_string(&path) {
+        Ok(s) => s,
+        Err(e) => {
+            stop(summary, format!("{origin}: cannot be read: {e}"));
+            return Ok(());
+        }
+    };
+    summary.shader_files.yours.push(origin.clone());
+    let started = Instant::now();
+    // A vertex writes eleven results: a share of the cases, a fourth as many vertices.
+    let n = (opts.cases as usize * CASES_PER_UNIT)
+        .div_ceil(shares.max(1))
+        .div_ceil(4);
+    let seed = opts.seed ^ (((shares + 3) as u64) << 40);
+    if opts.progress {
+        eprintln!("{file}: {n} vertices");
+    }
+    let kernel = match tangent_kernel(gpu, opts.term, (file, &origin, &source)) {
+        Ok(k) => k,
+        Err(e) => {
+            stop(summary, e.to_string());
+            return Ok(());
+        }
+    };
+    let verdict = check_tangent_vertex(&kernel, seed, n)?;
+    summary.not_run.retain(|c| c != file);
+    let message = verdict.failure.as_ref().map(|f| {
+        format!(
+            "{} of {} vertices pass on a vector outside the reference's bounds; the first: {f}",
+            verdict.failing, verdict.checked
+        )
+    });
+    summary.checks.push(CheckSummary {
+        name: file.into(),
+        unit: "vertices".into(),
+        checked: verdict.checked as u64,
+        failures: u64::from(verdict.failing > 0),
+        ambiguous: 0,
+        message: message.clone(),
+        record: None,
+        failure: None,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    let diagnosis = match verdict.by {
+        Some(by) => FileDiagnosis {
+            file: file.into(),
+            verdict: "pass",
+            slips: Vec::new(),
+            alternatives: Vec::new(),
+            sentence: format!(
+                "{file}: the tangent-space position, eye and lights and the clip position of each of {} random vertices are within the reference's bounds, with {} (the course accepts it and the other)",
+                verdict.checked,
+                tangent_words(by)
+            ),
+            terms: Vec::new(),
+            pictures: None,
+        },
+        None => {
+            let found = diagnose_tangent_vertex(&kernel, opts.term, file, seed)?;
+            let sentence = if found.slips.is_empty() {
+                format!(
+                    "{file}: {}; {}",
+                    message.as_deref().unwrap_or("wrong"),
+                    found.sentence
+                )
+            } else {
+                format!("{file}: {}", found.sentence)
+            };
+            FileDiagnosis {
+                file: file.into(),
+                verdict: "fail",
+                slips: found.slips,
+                alternatives: Vec::new(),
+                sentence,
+                terms: Vec::new(),
+                pictures: None,
+            }
+        }
+    };
+    summary.diagnosis.push(diagnosis);
+    Ok(())
+}
+
+/// The check of normal mapping's fragment shader ([`check_normal_fragment`]) on its share of
+/// the cases, as a check of the summary and the file's diagnosis.
+///
+/// [`check_normal_fragment`]: crate::harness::es_normal::check_normal_fragment
+fn normal_fragment(
+    gpu: &Gpu,
+    opts: &WebglOptions,
+    shares: usize,
+    summary: &mut Summary,
+) -> Result<()> {
+    use crate::harness::es_normal::{
+        check_normal_fragment, diagnose_normal_fragment, normal_kernel,
+    };
+    let file = NORMAL_FRAGMENT;
+    let path = opts.dir.join(file);
+    let origin = path.display().to_string();
+    let stop = |summary: &mut Summary, error: String| {
+        summary.stopped.push(StoppedFile {
+            file: file.into(),
+            error,
+            checks: vec![file.into()],
+        });
+    };
+    let source = match std::fs::read_to_string(&path) {
+        Ok(s) => s,
+        Err(e) => {
+            stop(summary, format!("{origin}: cannot be read: {e}"));
+            return Ok(());
+        }
+    };
+    summary.shader_files.yours.push(origin.clone());
+    let started = Instant::now();
+    let n = (opts.cases as usize * CASES_PER_UNIT).div_ceil(shares.max(1));
+    let seed = opts.seed ^ (((shares + 2) as u64) << 40);
+    if opts.progress {
+        eprintln!("{file}: {n} cases");
+    }
+    let (kernel, warnings) = match normal_kernel(gpu, opts.term, (file, &origin, &source)) {
+        Ok(k) => k,
+        Err(e) => {
+            stop(summary, e.to_string());
+            return Ok(());
+        }
+    };
+    summary
+        .warnings
+        .extend(warnings.iter().map(|w| w.to_string()));
+    let verdict = check_normal_fragment(&kernel, file, seed, n)?;
+    summary.not_run.retain(|c| c != file);
+    let message = verdict.failure.as_ref().map(|f| {
+        format!(
+            "{} of {} cases fail; of those with the fewest lights, the first: {f}",
+            verdict.failing, verdict.checked
+        )
+    });
+    summary.checks.push(CheckSummary {
+        name: file.into(),
+        unit: "cases".into(),
+        checked: verdict.checked as u64,
+        failures: u64::from(verdict.failing > 0),
+        ambiguous: 0,
+        message: message.clone(),
+        record: None,
+        failure: None,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    let diagnosis = match verdict.model {
+        Some(model) => FileDiagnosis {
+            file: file.into(),
+            verdict: "pass",
+            slips: Vec::new(),
+            alternatives: Vec::new(),
+            sentence: format!(
+                "{file}: right on every case, with the normal map on and off, with the specular term by {} (the course accepts it and the half vector)",
+                model_words(model)
+            ),
+            terms: Vec::new(),
+            pictures: None,
+        },
+        None => {
+            let found = diagnose_normal_fragment(&kernel, opts.term, file, seed)?;
+            let sentence = if found.slips.is_empty() {
+                format!(
+                    "{file}: {}; {}",
+                    message.as_deref().unwrap_or("wrong"),
+                    found.sentence
+                )
+            } else {
+                format!("{file}: {}", found.sentence)
+            };
+            FileDiagnosis {
+                file: file.into(),
+                verdict: "fail",
+                slips: found.slips,
+                alternatives: Vec::new(),
+                sentence,
+                terms: Vec::new(),
+                pictures: None,
+            }
+        }
+    };
+    summary.diagnosis.push(diagnosis);
+    Ok(())
+}
 
 /// Whether the term's students write Spring 2022's outline, the edge mesh's.
 fn checks_edge_outline(term: &Term) -> bool {

@@ -10,6 +10,7 @@
 //! | [`lights`], [`lights_bounds`] | (the course's `phong.frag`, `toon.frag` since 2022) | world-space Phong and toon with several point and directional lights |
 //! | [`silhouette`] | `shaders/silhouette.wgsl` | Card & Mitchell silhouette test and displacement |
 //! | [`inflate`], [`inflate_bounds`] | (the course's `outline.vert` since Fall 2022) | the outline inflated in view space |
+//! | [`normal_map`], [`normal_map_bounds`] | (the course's `normal.vert` since Fall 2022) | the TBN matrix and tangent space |
 //! | [`camera`] | (uniforms) | look-at, perspective, normal matrix, orbit |
 //! | [`mesh`], [`edge_mesh`] | (vertex buffers) | triangle meshes and their edge quads |
 //! | [`counter`] | `shaders/counter.wgsl` | shading cases made from a key and an index |
@@ -32,6 +33,8 @@ mod lanes;
 pub mod lights;
 pub mod lights_bounds;
 pub mod mesh;
+pub mod normal_map;
+pub mod normal_map_bounds;
 pub mod ramp;
 pub mod raster;
 pub mod scene;

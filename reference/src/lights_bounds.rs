@@ -100,8 +100,16 @@ fn sum_over_lights(
     (p, normal): ([Interval; 3], [Interval; 3]),
     intensities: impl Fn(LightTermsBounds) -> ([Interval; 3], [Interval; 3]),
 ) -> [Interval; 3] {
+    sum_over_lights_at(lighting, (p, iv::normalize(normal)), intensities)
+}
+
+/// [`sum_over_lights`] with the normal `n` used as it is (the caller normalises it or not).
+fn sum_over_lights_at(
+    lighting: &Lighting,
+    (p, n): ([Interval; 3], [Interval; 3]),
+    intensities: impl Fn(LightTermsBounds) -> ([Interval; 3], [Interval; 3]),
+) -> [Interval; 3] {
     let m = &lighting.material;
-    let n = iv::normalize(normal);
     let e = eye_vector(lighting.eye_position, p);
     let one = Interval::point(1.0);
     let mut terms: [Vec<[Interval; 3]>; 3] = Default::default();
@@ -174,6 +182,30 @@ pub fn illumination(lighting: &Lighting, fragment: &Fragment) -> [Interval; 3] {
             [specular_intensity(t.specular_base, s); 3],
         )
     })
+}
+
+/// Bounds of the illumination of a normal-mapped fragment (`normal.frag`, Fall 2022 on) at the
+/// fragment's position, per channel, with its normal in `n` (not the fragment's): the normal
+/// map's texel mapped to [−1, 1] (or (0, 0, 1) with no map), which a shader may normalise or
+/// use as it is (8-bit texels decode to nearly, not exactly, unit vectors): the hull of the
+/// two. Its scalar is [`crate::lights::illumination`] of the normalised normal, which lies in
+/// the hull.
+pub fn normal_mapped_illumination(
+    lighting: &Lighting,
+    fragment: &Fragment,
+    n: [Interval; 3],
+) -> [Interval; 3] {
+    let s = lighting.material.shininess;
+    let p = at(fragment).0;
+    let terms = |t: LightTermsBounds| {
+        (
+            [diffuse_intensity(t.n_dot_l); 3],
+            [specular_intensity(t.specular_base, s); 3],
+        )
+    };
+    let as_given = sum_over_lights_at(lighting, (p, n), terms);
+    let normalised = sum_over_lights(lighting, (p, n), terms);
+    std::array::from_fn(|c| as_given[c].hull(normalised[c]))
 }
 
 /// How the toon shader's ramp coordinates follow from a light's terms: the diffuse one from

@@ -156,6 +156,8 @@ fn parse_condition(text: &str) -> std::result::Result<Condition, String> {
                 .any(|r| r.name == slip)
                 && !crate::harness::es_diagnose::slip_names().contains(&slip)
                 && !crate::harness::es_outline::slip_names().contains(&slip)
+                && !crate::harness::es_normal::slip_names().contains(&slip)
+                && !crate::harness::es_tangent::slip_names().contains(&slip)
             {
                 return Err(format!("'{slip}' is not a slip of the catalogue"));
             }

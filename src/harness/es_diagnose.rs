@@ -274,13 +274,45 @@ const UNNORMALISED: (&str, &str) = (
     "the interpolated normal is not normalised: {normal} is not of unit length between the vertices, so n = normalize({normal})",
 );
 
-/// `text` with each `{role}` placeholder replaced by the term's name in `file`.
-fn sentence(text: &str, term: &Term, file: &str) -> String {
+/// A slip that is a change of the case: its name, its sentence and the change.
+pub type CaseSlip = (&'static str, &'static str, fn(&mut LightsCase));
+
+/// The catalogue's slips that are a change of the case alone (no ramps, no channels): their
+/// names, sentences (for [`sentence`]) and changes, for a file that lights as Phong's does
+/// (normal mapping's fragment shader).
+pub fn case_slips() -> Vec<CaseSlip> {
+    SLIPS
+        .iter()
+        .filter(|s| !s.toon)
+        .filter_map(|s| match s.change {
+            Change::Case(f) => Some((s.name, s.sentence, f)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// `text` with each `{role}` placeholder replaced by the term's name in `file`; the position,
+/// eye and lights are the tangent-space ones in normal mapping's files.
+pub fn sentence(text: &str, term: &Term, file: &str) -> String {
     let name = |role: Role, fallback: &'static str| term.name_in(file, role).unwrap_or(fallback);
-    text.replace("{positions}", name(Role::LightPositions, "lightPositions"))
-        .replace("{position}", name(Role::WorldPosition, "vertPosition"))
+    let tangent = file.starts_with("normal.");
+    let (positions, position, eye) = if tangent {
+        (
+            name(Role::TangentLightPositions, "tangentLightPositions"),
+            name(Role::TangentPosition, "tangentVertPosition"),
+            name(Role::TangentEyePosition, "tangentEyePosition"),
+        )
+    } else {
+        (
+            name(Role::LightPositions, "lightPositions"),
+            name(Role::WorldPosition, "vertPosition"),
+            name(Role::EyePosition, "eyePosition"),
+        )
+    };
+    text.replace("{positions}", positions)
+        .replace("{position}", position)
+        .replace("{eye}", eye)
         .replace("{normal}", name(Role::WorldNormal, "vertNormal"))
-        .replace("{eye}", name(Role::EyePosition, "eyePosition"))
         .replace("{count}", name(Role::LightCount, "numLights"))
         .replace("{ambient}", name(Role::LightAmbient, "ambientIntensities"))
         .replace("{diffuse}", name(Role::LightDiffuse, "diffuseIntensities"))

@@ -66,6 +66,8 @@ pub struct EsKernel {
     sampler: wgpu::Sampler,
     /// How many `uvec4`s one case takes.
     case_vec4s: u32,
+    /// How many pixels (results) one case writes.
+    parts: u32,
 }
 
 /// Writes case `index`'s words into a slot of the kernel's buffer.
@@ -91,6 +93,7 @@ impl EsKernel {
             ramp_layout: layout.ramps,
             sampler: ramp_sampler(&gpu.device),
             case_vec4s: kernels.case_vec4s,
+            parts: kernels.parts,
         })
     }
 
@@ -99,11 +102,11 @@ impl EsKernel {
         &self.gpu
     }
 
-    /// The most cases one draw takes: rows of [`WIDTH`] that fit one storage binding and one
-    /// texture.
+    /// The most rows of [`WIDTH`] pixels one draw takes: their cases fit one storage binding,
+    /// and the rows one texture.
     fn rows_per_draw(&self) -> u32 {
         let limits = self.gpu.device.limits();
-        let by_binding = limits.max_storage_buffer_binding_size
+        let by_binding = limits.max_storage_buffer_binding_size * u64::from(self.parts)
             / (u64::from(WIDTH) * u64::from(self.case_vec4s) * 16);
         (by_binding as u32)
             .min(limits.max_texture_dimension_2d)
@@ -126,7 +129,8 @@ impl EsKernel {
     }
 
     /// The colour of each of `n` cases whose words `fill` writes, for each value of
-    /// [`Undefined`], with the ramps `(diffuse, specular)`.
+    /// [`Undefined`], with the ramps `(diffuse, specular)`: `parts` results a case, one after
+    /// another, where the kernel writes several ([`crate::glsl::es::EsKernels::parts`]).
     pub fn run_with(
         &self,
         n: usize,
@@ -136,7 +140,7 @@ impl EsKernel {
         let d = ramp_texture(&self.gpu, ramps.0);
         let s = ramp_texture(&self.gpu, ramps.1);
         let ramps = ramp_bind_group(&self.gpu.device, &self.ramp_layout, &d, &s, &self.sampler);
-        let per_draw = (self.rows_per_draw() * WIDTH) as usize;
+        let per_draw = ((self.rows_per_draw() * WIDTH) / self.parts).max(1) as usize;
         let mut out = vec![Vec::with_capacity(n); self.pipelines.len()];
         let mut first = 0;
         while first < n {
@@ -150,8 +154,8 @@ impl EsKernel {
         Ok(out)
     }
 
-    /// One full-screen draw of each pipeline over `n` cases (padded to whole rows with copies of
-    /// the first case, whose pixels are not read).
+    /// One full-screen draw of each pipeline over `n` cases, `parts` pixels each (padded to
+    /// whole rows with copies of the first case, whose pixels are not read).
     fn draw(
         &self,
         n: usize,
@@ -161,9 +165,12 @@ impl EsKernel {
         let gpu = &self.gpu;
         gpu.check_alive()?;
         let device = &gpu.device;
-        let rows = (n as u32).div_ceil(WIDTH).max(1);
+        let pixels = n * self.parts as usize;
+        let rows = (pixels as u32).div_ceil(WIDTH).max(1);
         let per_case = (self.case_vec4s * 4) as usize;
-        let total = (rows * WIDTH) as usize * per_case;
+        // Every pixel's case, the padding's too.
+        let cases = ((rows * WIDTH) as usize).div_ceil(self.parts as usize);
+        let total = cases * per_case;
         // Written straight into the buffer's mapping, on two cores: a draw's cases are
         // hundreds of megabytes, and a copy of them costs as much as writing them.
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -176,7 +183,6 @@ impl EsKernel {
             let mut mapped = buffer
                 .get_mapped_range_mut(..)
                 .map_err(|e| Error::Gpu(format!("buffer mapping failed: {e}")))?;
-            let cases = (rows * WIDTH) as usize;
             let blocks = cases.div_ceil(FILL_BLOCK);
             // Two workers fill blocks of cases, each the other block; this thread copies each
             // into the mapping while it is in the cache.
@@ -248,7 +254,7 @@ impl EsKernel {
         for (k, texture) in textures.iter().enumerate() {
             let bytes = read_texture(gpu, &mut encoder, texture, size, 16)?;
             let mut colours: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes);
-            colours.truncate(n);
+            colours.truncate(pixels);
             if k > 0 {
                 let drawn = ((tenth * WIDTH) as usize).min(colours.len());
                 colours[drawn..].copy_from_slice(&out[0][drawn..]);

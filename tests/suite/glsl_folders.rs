@@ -227,10 +227,11 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         "toon.frag",
         "const int MAX_LIGHTS = 8;\nout vec4 fragColor;",
     );
-    es_shader(&later, "normal.frag", "uniform int useNormalMap;");
     let s23 = artrender::glsl::terms::by_name("spring-2023").unwrap();
-    let outline = artrender::glsl::es::solution(s23, "outline.vert").unwrap();
-    std::fs::write(later.join("outline.vert"), outline).unwrap();
+    for file in ["outline.vert", "normal.vert", "normal.frag"] {
+        let text = artrender::glsl::es::solution(s23, file).unwrap();
+        std::fs::write(later.join(file), text).unwrap();
+    }
     // Its toon.frag writes no colour: it fails (exit 1); its outline passes.
     let (code, stdout, stderr) = verify(&later, &[]);
     assert_eq!(code, Some(1), "{stderr}");
@@ -238,7 +239,9 @@ fn a_webgl2_terms_folder_is_named_and_a_cpp_terms_reason_given() {
         stderr.contains("course: Spring 2023 (WebGL2) (spring-2023): "),
         "{stderr}"
     );
-    assert!(stdout.contains("pass: outline.vert: "), "{stdout}");
+    for file in ["outline.vert", "normal.vert", "normal.frag"] {
+        assert!(stdout.contains(&format!("pass: {file}: ")), "{stdout}");
+    }
 
     // A C++ folder: the term and why, then the checks; --course chooses one.
     let cpp = root.join("cpp");

@@ -17,8 +17,8 @@ use serde_json::Value;
 
 use crate::common::cli::temp_dir;
 
-/// A file of ours for the files artrender has no solution of (normal mapping, Spring 2022's
-/// outline): they only need to be there, as in a student's repository.
+/// A file of ours for a file artrender has no solution of (Spring 2022's `outline.frag`, which
+/// the course gives): it only needs to be there, as in a student's repository.
 const UNCHECKED: &str = "#version 300 es\nprecision mediump float;\nvoid main() {\n    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);\n}\n";
 
 /// Writes `term`'s files into `dir`: artrender's solution of each file the students write (the
@@ -255,11 +255,10 @@ fn grade_a_class_of_webgl2_repositories() {
             "toon.vert",
             "toon.frag",
             "outline.vert",
+            "normal.vert",
+            "normal.frag",
         ] {
             assert_eq!(verdict(r, file), "pass", "{name} {file}");
-        }
-        for file in ["normal.vert", "normal.frag"] {
-            assert_eq!(verdict(r, file), "not checked", "{name} {file}");
         }
     }
     assert_eq!(row(&g, "ana")["found"], "artistic-rendering/src/shaders");

@@ -40,4 +40,5 @@ mod verify;
 mod viewer;
 mod webgl;
 mod webgl_compilers;
+mod webgl_normal;
 mod webgl_outline;

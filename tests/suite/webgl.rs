@@ -54,8 +54,12 @@ gpu_test!(the_solutions_pass, super::solutions_pass);
 /// with its specular model, or failing.
 fn fixtures_get_their_verdicts(gpu: &Gpu) {
     let smooth = diagnostic_ramps();
-    // The outline's fixtures are `webgl_outline.rs`'s.
-    for f in FIXTURES.iter().filter(|f| !f.is_vertex()) {
+    // The outline's and normal mapping's fixtures are `webgl_outline.rs`'s and
+    // `webgl_normal.rs`'s.
+    for f in FIXTURES
+        .iter()
+        .filter(|f| !f.is_vertex() && !f.is_normal_mapping())
+    {
         let text = f.text();
         let compiled = compile_kernels(f.term(), f.file, f.file, &text, 256);
         match (f.expect, compiled) {

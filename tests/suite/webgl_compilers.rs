@@ -179,12 +179,12 @@ fn chromium_mesa_and_artrender_accept_the_same_fixtures() {
             let text = f.text();
             compile_stage(f.term(), (f.file, f.file, &text), Stage::Vertex)
                 .and_then(|_| {
-                    compile_vertex_kernels(
-                        f.term(),
-                        (f.file, f.file, &text),
-                        256,
-                        VertexOutput::Position,
-                    )
+                    let output = if f.is_normal_mapping() {
+                        VertexOutput::Tangent
+                    } else {
+                        VertexOutput::Position
+                    };
+                    compile_vertex_kernels(f.term(), (f.file, f.file, &text), 256, output)
                 })
                 .err()
         } else {

@@ -65,7 +65,10 @@ fn outline_vertices(gpu: &Gpu) {
         let (failing, failure, _) = check(term, &kernel);
         assert_eq!(failing, 0, "{}: {failure:?}", term.name);
     }
-    for f in FIXTURES.iter().filter(|f| f.is_vertex()) {
+    for f in FIXTURES
+        .iter()
+        .filter(|f| f.is_vertex() && !f.is_normal_mapping())
+    {
         let text = f.text();
         let kernel = outline_kernel(gpu, f.term(), (f.file, f.file, &text));
         match (f.expect, kernel) {

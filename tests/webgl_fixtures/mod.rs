@@ -78,9 +78,14 @@ impl Fixture {
         })
     }
 
-    /// Whether the fixture is a vertex shader (the outline's).
+    /// Whether the fixture is a vertex shader (the outline's, normal mapping's).
     pub(crate) fn is_vertex(&self) -> bool {
         self.file.ends_with(".vert")
+    }
+
+    /// Whether the fixture is one of normal mapping's files.
+    pub(crate) fn is_normal_mapping(&self) -> bool {
+        self.file.starts_with("normal.")
     }
 }
 
@@ -243,4 +248,34 @@ pub(crate) const FIXTURES: &[Fixture] = &[
     Fixture { name: "the edge displaced in eye space", term: S22, file: "outline.vert", edits: &[("    if (silhouette)\n        p += thickness * normal;\n    gl_Position = projectionMatrix * modelViewMatrix * vec4(p, 1);", "    vec4 q = modelViewMatrix * vec4(p, 1);\n    if (silhouette)\n        q.xyz += thickness * normal;\n    gl_Position = projectionMatrix * q;")], expect: Fails("displaced-in-eye-space") },
     Fixture { name: "the edge displaced without the thickness", term: S22, file: "outline.vert", edits: &[("p += thickness * normal;", "p += normal;")], expect: Fails("thickness-missing") },
     Fixture { name: "the silhouette test in object space", term: S22, file: "outline.vert", edits: &[("vec3 e = -(modelViewMatrix * vec4(position, 1)).xyz;", "vec3 e = -position;"), ("(normalMatrix * vec4(leftNormal, 0)).xyz", "leftNormal"), ("(normalMatrix * vec4(rightNormal, 0)).xyz", "rightNormal")], expect: Fails("silhouette-in-object-space") },
+    // Normal mapping: the fragment shader.
+    Fixture { name: "the normal-mapping solution", term: F22, file: "normal.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Fall 2024's normal mapping", term: "fall-2024", file: "normal.frag", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the normal map's normal not normalised", term: F22, file: "normal.frag", edits: &[("normalize(texture(normalMap, uv).rgb * 2.0 - 1.0)", "texture(normalMap, uv).rgb * 2.0 - 1.0")], expect: Passes(Reflection) },
+    Fixture { name: "the normal map remapped as (t - 0.5) * 2", term: F22, file: "normal.frag", edits: &[("texture(normalMap, uv).rgb * 2.0 - 1.0", "(texture(normalMap, uv).rgb - 0.5) * 2.0")], expect: Passes(Reflection) },
+    Fixture { name: "normal mapping by the half vector", term: F22, file: "normal.frag", edits: HALF, expect: Passes(HalfVector) },
+    Fixture { name: "the normal map remapped by an int", term: F22, file: "normal.frag", edits: &[("texture(normalMap, uv).rgb * 2.0 - 1.0", "texture(normalMap, uv).rgb * 2 - 1")], expect: Refused("implicit") },
+    Fixture { name: "the normal map not remapped", term: F22, file: "normal.frag", edits: &[("texture(normalMap, uv).rgb * 2.0 - 1.0", "texture(normalMap, uv).rgb")], expect: Fails("the normal map not remapped") },
+    Fixture { name: "the normal map ignored", term: F22, file: "normal.frag", edits: &[("    if (useNormalMap != 0)\n        n = normalize(texture(normalMap, uv).rgb * 2.0 - 1.0);\n", "")], expect: Fails("the normal map ignored") },
+    Fixture { name: "the normal map always on", term: F22, file: "normal.frag", edits: &[("    if (useNormalMap != 0)\n        n =", "    n =")], expect: Fails("the normal map always on") },
+    Fixture { name: "normal mapping's loop over MAX_LIGHTS", term: F22, file: "normal.frag", edits: &[("i < numLights", "i < MAX_LIGHTS")], expect: Fails("the loop over MAX_LIGHTS") },
+    Fixture { name: "normal mapping's point light vector for both types", term: F22, file: "normal.frag", edits: &[("if (lightTypes[i] == DIRECTIONAL_LIGHT)", "if (lightTypes[i] == 7)")], expect: Fails("the point light's vector for both types") },
+    // Normal mapping: the vertex shader.
+    Fixture { name: "the TBN solution", term: F22, file: "normal.vert", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "Fall 2024's TBN", term: "fall-2024", file: "normal.vert", edits: &[], expect: Passes(Reflection) },
+    Fixture { name: "the tangent by the normal matrix", term: F22, file: "normal.vert", edits: &[("(modelMatrix * vec4(tangent, 0))", "(normalMatrix * vec4(tangent, 0))")], expect: Passes(Reflection) },
+    Fixture { name: "the TBN by inverse", term: F22, file: "normal.vert", edits: &[("transpose(mat3(t, b, n))", "inverse(mat3(t, b, n))")], expect: Passes(Reflection) },
+    Fixture { name: "the TBN by rows", term: F22, file: "normal.vert", edits: &[("mat3 tbn = transpose(mat3(t, b, n));", "mat3 tbn = mat3(vec3(t.x, b.x, n.x), vec3(t.y, b.y, n.y), vec3(t.z, b.z, n.z));")], expect: Passes(Reflection) },
+    Fixture { name: "the TBN as a row-vector product", term: F22, file: "normal.vert", edits: &[("tbn * worldPosition", "worldPosition * mat3(t, b, n)")], expect: Passes(Reflection) },
+    Fixture { name: "the bitangent normalised", term: F22, file: "normal.vert", edits: &[("vec3 b = cross(n, t);", "vec3 b = normalize(cross(n, t));")], expect: Passes(Reflection) },
+    Fixture { name: "the TBN left the identity", term: F22, file: "normal.vert", edits: &[("mat3 tbn = transpose(mat3(t, b, n));", "mat3 tbn = mat3(1.0);")], expect: Fails("the TBN matrix left the identity") },
+    Fixture { name: "the TBN not transposed", term: F22, file: "normal.vert", edits: &[("mat3 tbn = transpose(mat3(t, b, n));", "mat3 tbn = mat3(t, b, n);")], expect: Fails("the TBN matrix not transposed") },
+    Fixture { name: "the TBN in object space", term: F22, file: "normal.vert", edits: &[("normalize((normalMatrix * vec4(normal, 0)).xyz)", "normalize(normal)"), ("normalize((modelMatrix * vec4(tangent, 0)).xyz)", "normalize(tangent)")], expect: Fails("the TBN matrix built in object space") },
+    Fixture { name: "no Gram-Schmidt", term: F22, file: "normal.vert", edits: &[("    t = normalize(t - dot(t, n) * n);\n", "")], expect: Fails("the tangent not made orthogonal") },
+    Fixture { name: "the bitangent reversed", term: F22, file: "normal.vert", edits: &[("vec3 b = cross(n, t);", "vec3 b = cross(t, n);")], expect: Fails("the bitangent reversed") },
+    Fixture { name: "the TBN normal through the model matrix", term: F22, file: "normal.vert", edits: &[("normalize((normalMatrix * vec4(normal, 0)).xyz)", "normalize((modelMatrix * vec4(normal, 0)).xyz)")], expect: Fails("the normal through the model matrix") },
+    Fixture { name: "the tangent-space position left in world space", term: F22, file: "normal.vert", edits: &[("tangentVertPosition = tbn * worldPosition;", "tangentVertPosition = worldPosition;")], expect: Fails("the position left in world space") },
+    Fixture { name: "the tangent-space position from object space", term: F22, file: "normal.vert", edits: &[("tangentVertPosition = tbn * worldPosition;", "tangentVertPosition = tbn * position;")], expect: Fails("the position from object space") },
+    Fixture { name: "the eye left in world space", term: F22, file: "normal.vert", edits: &[("tangentEyePosition = tbn * eyePosition;", "tangentEyePosition = eyePosition;")], expect: Fails("the eye left in world space") },
+    Fixture { name: "the lights left in world space", term: F22, file: "normal.vert", edits: &[("tangentLightPositions[i] = tbn * lightPositions[i];", "tangentLightPositions[i] = lightPositions[i];")], expect: Fails("the lights left in world space") },
 ];

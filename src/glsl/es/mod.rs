@@ -32,6 +32,9 @@ pub struct EsKernels {
     pub warnings: Vec<GlslWarning>,
     /// How many `uvec4`s one case takes in the kernels' buffer.
     pub case_vec4s: u32,
+    /// How many results (pixels) one case writes: 1, or [`translate::TANGENT_PARTS`] for
+    /// normal mapping's vertex shader.
+    pub parts: u32,
 }
 
 /// Compiles `source`, the term's vertex shader `file` read from `origin`, as per-vertex
@@ -55,6 +58,10 @@ pub fn compile_vertex_kernels(
         })?,
         warnings: Vec::new(),
         case_vec4s: translate::VERTEX_CASE_VEC4S,
+        parts: match output {
+            VertexOutput::Tangent => translate::TANGENT_PARTS,
+            _ => 1,
+        },
     })
 }
 
@@ -124,7 +131,8 @@ pub fn compile_kernels(
             undefined,
         })?,
         warnings,
-        case_vec4s: translate::CASE_VEC4S,
+        case_vec4s: translate::case_vec4s(term, file),
+        parts: 1,
     })
 }
 

@@ -7,7 +7,7 @@ use crate::reference::lights::SpecularModel;
 
 /// artrender's own solution of the term's `file`: a Phong or toon fragment shader
 /// (`phong.frag`, `myphong.frag`, `toon.frag`), their vertex shader (`phong.vert`,
-/// `myphong.vert`, `toon.vert`), the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`), the inflated outline (`outline.vert`, and `outline.frag`, which the course gives, Fall 2022 on), or Spring 2022's edge-mesh `outline.vert`: the template of `shaders/glsl_es/` in the term's names, with
+/// `myphong.vert`, `toon.vert`), the Gouraud pair (`mygouraud.vert`, `mygouraud.frag`), the inflated outline (`outline.vert`, and `outline.frag`, which the course gives, Fall 2022 on), Spring 2022's edge-mesh `outline.vert`, or normal mapping's pair (`normal.vert`, `normal.frag`): the template of `shaders/glsl_es/` in the term's names, with
 /// its `MAX_LIGHTS`, and without the texture where the term has none. `None` for another file.
 pub fn solution(term: &Term, file: &str) -> Option<String> {
     solution_with(term, file, SpecularModel::Reflection)
@@ -31,6 +31,12 @@ pub fn solution_with(term: &Term, file: &str, model: SpecularModel) -> Option<St
         }
         "outline.vert" if term.era == Era::WebGl2 => {
             include_str!("../../../shaders/glsl_es/edge_outline.vert")
+        }
+        "normal.vert" if term.era == Era::WebGl2 => {
+            include_str!("../../../shaders/glsl_es/normal.vert")
+        }
+        "normal.frag" if term.era == Era::WebGl2 => {
+            include_str!("../../../shaders/glsl_es/normal.frag")
         }
         "outline.frag" if inflated => {
             include_str!("../../../shaders/glsl_es/outline.frag")

@@ -80,6 +80,22 @@ pub enum VertexOutput {
     Colour,
     /// `gl_Position`, the clip position (the outline's).
     Position,
+    /// Normal mapping's tangent-space vectors and the clip position, [`TANGENT_PARTS`] results
+    /// a vertex: the position, the eye, the first [`CASE_LIGHTS`] lights, then `gl_Position`.
+    Tangent,
+}
+
+/// How many results normal mapping's vertex shader writes a vertex ([`VertexOutput::Tangent`]).
+pub const TANGENT_PARTS: u32 = 3 + CASE_LIGHTS;
+
+/// How many `uvec4`s one case takes in the kernel of the term's `file`: [`CASE_VEC4S`], and
+/// one more in normal mapping's fragment shader, the texel its lookup of the normal map gives.
+pub fn case_vec4s(term: &Term, file: &str) -> u32 {
+    if file == "normal.frag" && term.name_in(file, Role::NormalMap).is_some() {
+        CASE_VEC4S + 1
+    } else {
+        CASE_VEC4S
+    }
 }
 
 /// How many `uvec4`s the scene's buffer of [`Flavour::Render`] holds: a case's 41, then the
@@ -100,6 +116,7 @@ pub fn location(role: Role) -> Option<u32> {
         Role::TexCoordAttribute | Role::TexCoord => 3,
         Role::LeftNormal => 4,
         Role::RightNormal => 5,
+        Role::TangentAttribute => 6,
         _ => return None,
     })
 }
@@ -115,6 +132,11 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::EyePosition => (35, "xyz"),
         Role::UseTexture => (36, "x"),
         Role::Thickness => (36, "y"),
+        Role::UseNormalMap => (36, "z"),
+        // Normal mapping's fragment shader lights in tangent space: its position, eye and
+        // lights are the case's.
+        Role::TangentPosition => (37, "xyz"),
+        Role::TangentEyePosition => (35, "xyz"),
         Role::WorldPosition => (37, "xyz"),
         Role::WorldNormal => (38, "xyz"),
         Role::VertexColour => (39, "xyzw"),
@@ -128,7 +150,7 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
         Role::ModelViewNormalMatrix => (CASE_VEC4S + 12, "mat4"),
         Role::PositionAttribute => (SCENE_VEC4S, "xyz"),
         Role::NormalAttribute => (SCENE_VEC4S + 1, "xyz"),
-        Role::LeftNormal => (SCENE_VEC4S + 2, "xyz"),
+        Role::LeftNormal | Role::TangentAttribute => (SCENE_VEC4S + 2, "xyz"),
         Role::RightNormal => (SCENE_VEC4S + 3, "xyz"),
         Role::ColourAttribute => (39, "xyzw"),
         _ => return None,
@@ -138,7 +160,7 @@ fn case_field(role: Role) -> Option<(u32, &'static str)> {
 /// The per-light arrays: the `vec4` of light 0 and the swizzle (light k is 4k further on).
 fn light_field(role: Role) -> Option<(u32, &'static str)> {
     Some(match role {
-        Role::LightPositions => (0, "xyz"),
+        Role::LightPositions | Role::TangentLightPositions => (0, "xyz"),
         Role::LightTypes => (0, "w"),
         Role::LightAmbient => (1, "xyz"),
         Role::LightDiffuse => (2, "xyz"),
@@ -154,6 +176,7 @@ fn texture_binding(role: Role) -> Option<u32> {
         Role::DiffuseRamp => Some(0),
         Role::SpecularRamp => Some(1),
         Role::SurfaceTexture => Some(3),
+        Role::NormalMap => Some(4),
         _ => None,
     }
 }
@@ -368,6 +391,8 @@ pub fn translate(
     let mut fed: Vec<(&Decl, Role)> = Vec::new();
     let mut textures: Vec<(&Decl, Role)> = Vec::new();
     let mut output: Option<&Decl> = None;
+    // Normal mapping's tangent-space varyings, by role.
+    let mut tangent_outputs: Vec<(Role, &Decl)> = Vec::new();
     let mut extra_outputs = 0;
     for (start, end, decls) in &stmts {
         if decls.is_empty() {
@@ -418,8 +443,10 @@ pub fn translate(
                         )));
                     }
                     if texture_binding(entry.role).is_some() {
-                        // A kernel's surface texture is the case's colour (see below).
-                        if entry.role != Role::SurfaceTexture || !kernel {
+                        // A kernel's surface texture and normal map are the case's colours
+                        // (see below).
+                        if !matches!(entry.role, Role::SurfaceTexture | Role::NormalMap) || !kernel
+                        {
                             textures.push((d, entry.role));
                         }
                         continue;
@@ -451,6 +478,14 @@ pub fn translate(
                         .entry_in(file, &d.name)
                         .filter(|e| e.storage == Storage::Varying)
                         .map(|e| e.role);
+                    if let Some(
+                        r @ (Role::TangentPosition
+                        | Role::TangentEyePosition
+                        | Role::TangentLightPositions),
+                    ) = role
+                    {
+                        tangent_outputs.push((r, d));
+                    }
                     if role == Some(Role::VertexColour)
                         && matches!(
                             flavour,
@@ -470,8 +505,13 @@ pub fn translate(
                         .filter(|e| e.storage == Storage::Varying)
                         .and_then(|e| location(e.role))
                         .unwrap_or_else(|| {
+                            // An array takes a location an entry (its size a number, or the
+                            // term's MAX_LIGHTS).
                             let own = 4 + extra_outputs;
-                            extra_outputs += 1;
+                            extra_outputs += d
+                                .array
+                                .as_ref()
+                                .map_or(1, |a| a.0.parse().unwrap_or(term.max_lights.max(1)));
                             own
                         });
                     parts.push(d.with_location(at));
@@ -574,6 +614,9 @@ pub fn translate(
         prelude.extend(undefined_prelude(undefined));
         prelude.push("vec4 artrender_texture_colour;".into());
         prelude.push("vec4 artrender_surface(vec2 uv) { return artrender_texture_colour; }".into());
+        prelude.push("vec4 artrender_normal_texel;".into());
+        prelude
+            .push("vec4 artrender_normal_map(vec2 uv) { return artrender_normal_texel; }".into());
     }
     if !textures.is_empty() {
         prelude.push("layout(set = 1, binding = 2) uniform sampler artrender_ramp_sampler;".into());
@@ -590,9 +633,16 @@ pub fn translate(
     }
 
     if kernel {
-        // The surface texture's lookups: `texture(NAME,` becomes `artrender_surface(`, which
-        // the instrumentation then wraps as any lookup.
-        if let Some(name) = term.name_in(file, Role::SurfaceTexture) {
+        // The surface texture's and the normal map's lookups: `texture(NAME,` becomes
+        // `artrender_surface(` or `artrender_normal_map(`, which the instrumentation then
+        // wraps as any lookup.
+        for (role, by) in [
+            (Role::SurfaceTexture, "artrender_surface("),
+            (Role::NormalMap, "artrender_normal_map("),
+        ] {
+            let Some(name) = term.name_in(file, role) else {
+                continue;
+            };
             let toks = tokens(&blanked, 0, blanked.len());
             for k in 0..toks.len().saturating_sub(3) {
                 let w = &toks[k..k + 4];
@@ -601,7 +651,7 @@ pub fn translate(
                     && w[2].text == name
                     && w[3].text == ","
                 {
-                    replacements.push((w[0].at, w[3].at + 1, "artrender_surface(".into()));
+                    replacements.push((w[0].at, w[3].at + 1, by.into()));
                 }
             }
         }
@@ -626,7 +676,9 @@ pub fn translate(
 
     let written = output.map(|d| d.name.as_str());
     let appended = match flavour {
-        Flavour::Kernel { width, .. } => appended_main(&fed, written, Some((width, CASE_VEC4S))),
+        Flavour::Kernel { width, .. } => {
+            appended_main(&fed, written, Some((width, case_vec4s(term, file), 1)))
+        }
         Flavour::VertexKernel {
             width,
             output: VertexOutput::Position,
@@ -634,10 +686,48 @@ pub fn translate(
         } => appended_main(
             &fed,
             Some("artrender_position"),
-            Some((width, VERTEX_CASE_VEC4S)),
+            Some((width, VERTEX_CASE_VEC4S, 1)),
         ),
+        Flavour::VertexKernel {
+            width,
+            output: VertexOutput::Tangent,
+            ..
+        } => {
+            let name = |role: Role| {
+                tangent_outputs
+                    .iter()
+                    .find(|(r, _)| *r == role)
+                    .map(|(_, d)| d.name.clone())
+            };
+            let (Some(position), Some(eye), Some(lights)) = (
+                name(Role::TangentPosition),
+                name(Role::TangentEyePosition),
+                name(Role::TangentLightPositions),
+            ) else {
+                return Err(TranslateError {
+                    line: 1,
+                    column: 1,
+                    message: format!(
+                        "no `out vec3 {};`, `out vec3 {};` or `out vec3 {}[MAX_LIGHTS];`: normal mapping's vertex shader passes the tangent-space position, eye and lights on in them",
+                        term.name_in(file, Role::TangentPosition).unwrap_or("tangentVertPosition"),
+                        term.name_in(file, Role::TangentEyePosition).unwrap_or("tangentEyePosition"),
+                        term.name_in(file, Role::TangentLightPositions).unwrap_or("tangentLightPositions"),
+                    ),
+                });
+            };
+            // Part k of a vertex: the position, the eye, light k − 2, then the clip position.
+            let pick = format!(
+                "(artrender_part == 0u ? vec4({position}, 0.0) : artrender_part == 1u ? vec4({eye}, 0.0) : artrender_part < {last}u ? vec4({lights}[artrender_part - 2u], 0.0) : artrender_position)",
+                last = TANGENT_PARTS - 1
+            );
+            appended_main(
+                &fed,
+                Some(&pick),
+                Some((width, VERTEX_CASE_VEC4S, TANGENT_PARTS)),
+            )
+        }
         Flavour::VertexKernel { width, .. } => {
-            appended_main(&fed, written, Some((width, VERTEX_CASE_VEC4S)))
+            appended_main(&fed, written, Some((width, VERTEX_CASE_VEC4S, 1)))
         }
         Flavour::Render => appended_main(&fed, written, None),
         Flavour::Check => String::new(),
@@ -676,15 +766,16 @@ pub fn translate(
     ))
 }
 
-/// The appended `main`. In a kernel (`kernel` the target's width and the `uvec4`s of a case):
-/// reads the pixel's case, sets every variable the student's file declares from it, runs the
-/// student's `main` and writes the colour's bits. To render (`None`): sets the uniforms from the
+/// The appended `main`. In a kernel (`kernel` the target's width, the `uvec4`s of a case and
+/// the pixels a case takes): reads the pixel's case, sets every variable the student's file
+/// declares from it, runs the student's `main` and writes the bits of `output` (which may read
+/// `artrender_part`, the pixel's place among its case's). To render (`None`): sets the uniforms from the
 /// scene's buffer, runs the student's `main`, and in a vertex stage (no `output`) moves the clip
 /// depth to WebGPU's range.
 fn appended_main(
     fed: &[(&Decl, Role)],
     output: Option<&str>,
-    kernel: Option<(u32, u32)>,
+    kernel: Option<(u32, u32, u32)>,
 ) -> String {
     let mut sets = String::new();
     for (d, role) in fed {
@@ -718,17 +809,27 @@ fn appended_main(
     let buffer = "#undef main\n\
          layout(set = 0, binding = 0, std430) readonly buffer ArtrenderCases { uvec4 artrender_cases[]; };\n";
     match (kernel, output) {
-        (Some((width, stride)), Some(output)) => format!(
+        (Some((width, stride, parts)), Some(output)) => {
+            let normal = if stride == CASE_VEC4S + 1 {
+                format!("    artrender_normal_texel = uintBitsToFloat(artrender_cases[artrender_at + {CASE_VEC4S}u]);\n")
+            } else {
+                String::new()
+            };
+            format!(
             "{buffer}\
              layout(location = 0) out uvec4 artrender_color;\n\
              void main() {{\n\
-             \x20   uint artrender_at = (uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x)) * {stride}u;\n\
+             \x20   uint artrender_pixel = uint(gl_FragCoord.y) * {width}u + uint(gl_FragCoord.x);\n\
+             \x20   uint artrender_part = artrender_pixel % {parts}u;\n\
+             \x20   uint artrender_at = (artrender_pixel / {parts}u) * {stride}u;\n\
              \x20   artrender_texture_colour = uintBitsToFloat(artrender_cases[artrender_at + 40u]);\n\
+             {normal}\
              {sets}\
              \x20   artrender_student_main();\n\
              \x20   artrender_color = floatBitsToUint({output});\n\
              }}\n"
-        ),
+            )
+        }
         (_, output) => format!(
             "{buffer}\
              void main() {{\n\

@@ -52,8 +52,13 @@ impl Decl {
             .as_ref()
             .map(|q| format!("{q} "))
             .unwrap_or_default();
+        let array = self
+            .array
+            .as_ref()
+            .map(|a| format!("[{}]", a.0))
+            .unwrap_or_default();
         format!(
-            "layout(location = {location}) {interpolation}{} {} {};",
+            "layout(location = {location}) {interpolation}{} {} {}{array};",
             self.storage, self.ty, self.name
         )
     }
