@@ -38,7 +38,7 @@ pub const CASE_VEC4S: u32 = 41;
 
 /// How many lights a case holds (the reference's `MAX_LIGHTS`): entries of the student's
 /// arrays past them stay zero, as the app leaves the entries it does not upload.
-const CASE_LIGHTS: u32 = 8;
+pub const CASE_LIGHTS: u32 = 8;
 
 /// Which translation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
