@@ -15,7 +15,7 @@ use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
 use crate::harness::es_shading::{
-    judge_by, judge_on_two_cores, EsKernel, EsVerdict, Judged, Tally, WIDTH,
+    draw_in_halves, judge_by, judge_on_two_cores, EsKernel, EsVerdict, Judged, Tally, WIDTH,
 };
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
@@ -174,16 +174,7 @@ pub fn check_gouraud_vertex(
     n: usize,
 ) -> Result<EsVerdict> {
     // Drawn, and judged, in two halves on two cores, each kept where it was drawn.
-    let halves: Vec<Vec<GouraudCase>> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = [n.div_ceil(2), n / 2]
-            .into_iter()
-            .enumerate()
-            .map(|(k, m)| scope.spawn(move || random_gouraud_cases(seed ^ ((k as u64) << 32), m)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a case-drawing thread"))
-            .collect()
-    });
+    let halves: Vec<Vec<GouraudCase>> = draw_in_halves(seed, n, random_gouraud_cases);
     let first = halves[0].len();
     let case = |i: usize| {
         if i < first {

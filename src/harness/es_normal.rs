@@ -16,7 +16,8 @@ use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
 use crate::harness::es_diagnose::{case_slips, sentence, EsDiagnosis};
 use crate::harness::es_shading::{
-    judge_by, judge_on_two_cores, EsKernel, EsVerdict, Judged, Tally, UNSET_TEXTURE, WIDTH,
+    draw_in_halves, judge_by, judge_on_two_cores, EsKernel, EsVerdict, Judged, Tally,
+    UNSET_TEXTURE, WIDTH,
 };
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
@@ -172,16 +173,7 @@ pub fn check_normal_fragment(
     seed: u64,
     n: usize,
 ) -> Result<EsVerdict> {
-    let halves: Vec<Vec<NormalCase>> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = [n.div_ceil(2), n / 2]
-            .into_iter()
-            .enumerate()
-            .map(|(k, m)| scope.spawn(move || random_normal_cases(seed ^ ((k as u64) << 32), m)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a case-drawing thread"))
-            .collect()
-    });
+    let halves: Vec<Vec<NormalCase>> = draw_in_halves(seed, n, random_normal_cases);
     let mut runs = Vec::new();
     for half in &halves {
         runs.push(run(kernel, half)?);

@@ -19,7 +19,7 @@ use glam::{DMat4, DQuat, DVec3, DVec4};
 
 use crate::error::Result;
 use crate::glsl::terms::Term;
-use crate::harness::es_shading::{EsKernel, WIDTH};
+use crate::harness::es_shading::{draw_in_halves, run_and_judge_halves, EsKernel, WIDTH};
 use crate::harness::lights::CASE_WORDS;
 use crate::harness::shading::Rng;
 use crate::reference::inflate::{self, InflatedVertex};
@@ -262,30 +262,8 @@ fn judge(cases: &[OutlineCase], clips: &[Vec<[f32; 4]>]) -> OutlineVerdict {
 /// Judges `outline.vert`, compiled as `kernel` ([`outline_kernel`]), on `n` random vertices of
 /// `seed`, drawn and judged in two halves on two cores.
 pub fn check_outline_vertex(kernel: &EsKernel, seed: u64, n: usize) -> Result<OutlineVerdict> {
-    let halves: Vec<Vec<OutlineCase>> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = [n.div_ceil(2), n / 2]
-            .into_iter()
-            .enumerate()
-            .map(|(k, m)| scope.spawn(move || random_outline_cases(seed ^ ((k as u64) << 32), m)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a case-drawing thread"))
-            .collect()
-    });
-    let mut runs = Vec::new();
-    for half in &halves {
-        runs.push(run(kernel, half)?);
-    }
-    let verdicts: Vec<OutlineVerdict> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = halves
-            .iter()
-            .zip(&runs)
-            .map(|(half, clips)| scope.spawn(move || judge(half, clips)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a judging thread"))
-            .collect()
-    });
+    let halves: Vec<Vec<OutlineCase>> = draw_in_halves(seed, n, random_outline_cases);
+    let verdicts = run_and_judge_halves(&halves, |half| run(kernel, half), judge)?;
     let mut total = OutlineVerdict {
         checked: 0,
         undefined: 0,

@@ -410,6 +410,50 @@ pub fn judge(
     )
 }
 
+/// `n` cases drawn by `draw(seed, m)` in two halves on two cores, the second half's seed with
+/// bit 32 flipped, each half kept where it was drawn (one copy of hundreds of megabytes fewer).
+pub fn draw_in_halves<C: Send>(
+    seed: u64,
+    n: usize,
+    draw: impl Fn(u64, usize) -> Vec<C> + Sync,
+) -> Vec<Vec<C>> {
+    let draw = &draw;
+    std::thread::scope(|scope| {
+        let jobs: Vec<_> = [n.div_ceil(2), n / 2]
+            .into_iter()
+            .enumerate()
+            .map(|(k, m)| scope.spawn(move || draw(seed ^ ((k as u64) << 32), m)))
+            .collect();
+        jobs.into_iter()
+            .map(|h| h.join().expect("a case-drawing thread"))
+            .collect()
+    })
+}
+
+/// Each half of [`draw_in_halves`] run by `run` (on the GPU, in turn), then judged by `judge`
+/// with its results, the halves on two cores.
+pub fn run_and_judge_halves<C: Sync, T: Send>(
+    halves: &[Vec<C>],
+    run: impl Fn(&[C]) -> Result<Vec<Vec<[f32; 4]>>>,
+    judge: impl Fn(&[C], &[Vec<[f32; 4]>]) -> T + Sync,
+) -> Result<Vec<T>> {
+    let runs = halves
+        .iter()
+        .map(|half| run(half))
+        .collect::<Result<Vec<_>>>()?;
+    let judge = &judge;
+    Ok(std::thread::scope(|scope| {
+        let jobs: Vec<_> = halves
+            .iter()
+            .zip(&runs)
+            .map(|(half, results)| scope.spawn(move || judge(half, results)))
+            .collect();
+        jobs.into_iter()
+            .map(|h| h.join().expect("a judging thread"))
+            .collect()
+    }))
+}
+
 /// Judges a part of the cases with their colours (per value of [`Undefined`], per case).
 pub type JudgePart<'a, C> = dyn Fn(&[C], &[Vec<[f32; 4]>]) -> Tally + Sync + 'a;
 

@@ -18,7 +18,7 @@ use crate::glsl::es::translate::TANGENT_PARTS;
 use crate::glsl::es::VertexOutput;
 use crate::glsl::terms::Term;
 use crate::harness::es_diagnose::EsDiagnosis;
-use crate::harness::es_shading::{EsKernel, WIDTH};
+use crate::harness::es_shading::{draw_in_halves, run_and_judge_halves, EsKernel, WIDTH};
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
 use crate::reference::interval::Interval;
@@ -273,30 +273,8 @@ fn judge(cases: &[TangentCase], results: &[Vec<[f32; 4]>]) -> [(usize, Option<St
 /// Judges `normal.vert`, compiled as `kernel` ([`tangent_kernel`]), on `n` random vertices of
 /// `seed`, drawn and judged in two halves on two cores.
 pub fn check_tangent_vertex(kernel: &EsKernel, seed: u64, n: usize) -> Result<TangentVerdict> {
-    let halves: Vec<Vec<TangentCase>> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = [n.div_ceil(2), n / 2]
-            .into_iter()
-            .enumerate()
-            .map(|(k, m)| scope.spawn(move || random_tangent_cases(seed ^ ((k as u64) << 32), m)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a case-drawing thread"))
-            .collect()
-    });
-    let mut runs = Vec::new();
-    for half in &halves {
-        runs.push(run(kernel, half)?);
-    }
-    let judged: Vec<[(usize, Option<String>); 2]> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = halves
-            .iter()
-            .zip(&runs)
-            .map(|(half, results)| scope.spawn(move || judge(half, results)))
-            .collect();
-        jobs.into_iter()
-            .map(|h| h.join().expect("a judging thread"))
-            .collect()
-    });
+    let halves: Vec<Vec<TangentCase>> = draw_in_halves(seed, n, random_tangent_cases);
+    let judged = run_and_judge_halves(&halves, |half| run(kernel, half), judge)?;
     let mut total: [(usize, Option<String>); 2] = Default::default();
     for j in judged {
         for w in 0..2 {
