@@ -19,7 +19,9 @@ use glam::{DMat4, DQuat, DVec3, DVec4};
 
 use crate::error::Result;
 use crate::glsl::terms::Term;
-use crate::harness::es_shading::{draw_in_halves, run_and_judge_halves, EsKernel, WIDTH};
+use crate::harness::es_shading::{
+    checked_vertex_kernel, draw_in_halves, run_and_judge_halves, EsKernel,
+};
 use crate::harness::lights::CASE_WORDS;
 use crate::harness::shading::Rng;
 use crate::reference::inflate::{self, InflatedVertex};
@@ -174,18 +176,12 @@ pub fn outline_kernel(
     term: &Term,
     (file, origin, source): (&str, &str, &str),
 ) -> Result<EsKernel> {
-    crate::glsl::es::compile_stage(
+    checked_vertex_kernel(
+        gpu,
         term,
         (file, origin, source),
-        crate::glsl::translate::Stage::Vertex,
-    )?;
-    let kernels = crate::glsl::es::compile_vertex_kernels(
-        term,
-        (file, origin, source),
-        WIDTH,
         crate::glsl::es::VertexOutput::Position,
-    )?;
-    EsKernel::new(gpu, &kernels)
+    )
 }
 
 /// The clip position of each case, for each value of what GLSL leaves undefined.

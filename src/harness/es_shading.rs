@@ -410,6 +410,25 @@ pub fn judge(
     )
 }
 
+/// The term's vertex shader `file` (`source`, read from `origin`) compiled to be drawn, which
+/// holds it to GLSL ES's own rules, then as per-vertex kernels that write `output`, and their
+/// pipelines.
+pub fn checked_vertex_kernel(
+    gpu: &Gpu,
+    term: &crate::glsl::terms::Term,
+    (file, origin, source): (&str, &str, &str),
+    output: crate::glsl::es::VertexOutput,
+) -> Result<EsKernel> {
+    crate::glsl::es::compile_stage(
+        term,
+        (file, origin, source),
+        crate::glsl::translate::Stage::Vertex,
+    )?;
+    let kernels =
+        crate::glsl::es::compile_vertex_kernels(term, (file, origin, source), WIDTH, output)?;
+    EsKernel::new(gpu, &kernels)
+}
+
 /// `n` cases drawn by `draw(seed, m)` in two halves on two cores, the second half's seed with
 /// bit 32 flipped, each half kept where it was drawn (one copy of hundreds of megabytes fewer).
 pub fn draw_in_halves<C: Send>(

@@ -18,7 +18,9 @@ use crate::glsl::es::translate::TANGENT_PARTS;
 use crate::glsl::es::VertexOutput;
 use crate::glsl::terms::Term;
 use crate::harness::es_diagnose::EsDiagnosis;
-use crate::harness::es_shading::{draw_in_halves, run_and_judge_halves, EsKernel, WIDTH};
+use crate::harness::es_shading::{
+    checked_vertex_kernel, draw_in_halves, run_and_judge_halves, EsKernel,
+};
 use crate::harness::lights::{case_stream, LightsCase, CASE_WORDS};
 use crate::harness::shading::Rng;
 use crate::reference::interval::Interval;
@@ -170,18 +172,7 @@ pub fn tangent_kernel(
     term: &Term,
     (file, origin, source): (&str, &str, &str),
 ) -> Result<EsKernel> {
-    crate::glsl::es::compile_stage(
-        term,
-        (file, origin, source),
-        crate::glsl::translate::Stage::Vertex,
-    )?;
-    let kernels = crate::glsl::es::compile_vertex_kernels(
-        term,
-        (file, origin, source),
-        WIDTH,
-        VertexOutput::Tangent,
-    )?;
-    EsKernel::new(gpu, &kernels)
+    checked_vertex_kernel(gpu, term, (file, origin, source), VertexOutput::Tangent)
 }
 
 /// Each case's results, [`TANGENT_PARTS`] of them, for each value of what GLSL leaves

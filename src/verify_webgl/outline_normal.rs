@@ -10,6 +10,7 @@ use crate::error::Result;
 use crate::glsl::terms::Term;
 use crate::gpu::Gpu;
 use crate::harness::diagnose::FileDiagnosis;
+use crate::harness::es_diagnose::EsDiagnosis;
 use crate::harness::es_shading::model_words;
 use crate::summary::{CheckSummary, StoppedFile, Summary};
 
@@ -77,16 +78,7 @@ pub(super) fn normal_vertex(
             )),
         None => {
             let found = diagnose_tangent_vertex(&kernel, opts.term, file, seed)?;
-            let sentence = if found.slips.is_empty() {
-                format!(
-                    "{file}: {}; {}",
-                    message.as_deref().unwrap_or("wrong"),
-                    found.sentence
-                )
-            } else {
-                format!("{file}: {}", found.sentence)
-            };
-            verdict_of(file, "fail", found.slips, sentence)
+            failed(file, message.as_deref().unwrap_or("wrong"), found)
         }
     };
     summary.diagnosis.push(diagnosis);
@@ -147,16 +139,7 @@ pub(super) fn normal_fragment(
             )),
         None => {
             let found = diagnose_normal_fragment(&kernel, opts.term, file, seed)?;
-            let sentence = if found.slips.is_empty() {
-                format!(
-                    "{file}: {}; {}",
-                    message.as_deref().unwrap_or("wrong"),
-                    found.sentence
-                )
-            } else {
-                format!("{file}: {}", found.sentence)
-            };
-            verdict_of(file, "fail", found.slips, sentence)
+            failed(file, message.as_deref().unwrap_or("wrong"), found)
         }
     };
     summary.diagnosis.push(diagnosis);
@@ -226,12 +209,8 @@ pub(super) fn outline(
             )),
         Some(message) => {
             let found = diagnose_outline(&kernel, opts.term, OUTLINE, seed)?;
-            let sentence = if found.slips.is_empty() {
-                format!("{OUTLINE}: the outline's vertices are in the wrong place: {message}; {}", found.sentence)
-            } else {
-                format!("{OUTLINE}: {}", found.sentence)
-            };
-            verdict_of(OUTLINE, "fail", found.slips, sentence)
+            let message = format!("the outline's vertices are in the wrong place: {message}");
+            failed(OUTLINE, &message, found)
         }
     };
     summary.diagnosis.push(diagnosis);
@@ -356,6 +335,17 @@ fn file_check(
         failure: None,
         seconds: started.elapsed().as_secs_f64(),
     }
+}
+
+/// A failing file's verdict: the slips the diagnosis `found` names, in its sentence; where
+/// none explains it, what the check found (`message`) and the diagnosis's sentence.
+fn failed(file: &str, message: &str, found: EsDiagnosis) -> FileDiagnosis {
+    let sentence = if found.slips.is_empty() {
+        format!("{file}: {message}; {}", found.sentence)
+    } else {
+        format!("{file}: {}", found.sentence)
+    };
+    verdict_of(file, "fail", found.slips, sentence)
 }
 
 /// A file's verdict, its slips and its sentence for the summary's diagnosis.
