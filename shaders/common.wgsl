@@ -1,5 +1,6 @@
 // Uniform blocks shared by every pipeline and test kernel.
-// Keep in sync with reference/src/scene.rs (`Frame`, `Shading`); a layout test checks both sides.
+// Keep in sync with reference/src/scene.rs (`Frame`, `WorldFrame`, `Shading`); a layout test
+// checks both sides.
 
 struct Frame {
     model_view: mat4x4f,
@@ -7,6 +8,18 @@ struct Frame {
     normal_matrix: mat4x4f,
     proj: mat4x4f,
     // Outline thickness in object-space units.
+    thickness: f32,
+}
+
+// The WebGL2 course's matrices, each apart as its uniforms are, and the inflated outline's
+// thickness in view-space units.
+struct WorldFrame {
+    model: mat4x4f,
+    // Inverse transpose of model.
+    normal_matrix: mat4x4f,
+    view: mat4x4f,
+    projection: mat4x4f,
+    // How far each vertex moves across the screen, in view-space units.
     thickness: f32,
 }
 

@@ -15,7 +15,7 @@ use artrender::files::{check_png_name, check_writable, ensure_dir, export_files,
 use artrender::glsl::dialect::Dialect;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
-use artrender::gpu::render::{FrameRequest, Renderer, Style};
+use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::reference::ramp::Ramp;
@@ -297,16 +297,19 @@ struct RenderArgs {
     /// Surface shading.
     #[arg(long, value_enum, default_value_t = Style::Phong)]
     shading: Style,
-    /// Draw silhouette outlines.
-    #[arg(long)]
-    outline: bool,
+    /// Draw silhouette outlines: `--outline` alone or `--outline edges` the Card & Mitchell edge
+    /// mesh (the C++ course's and Spring 2022's), `--outline inflated` the mesh inflated in view
+    /// space behind a stencil (the WebGL2 course's from Fall 2022).
+    #[arg(long, value_enum, value_name = "STYLE", num_args = 0..=1, default_missing_value = "edges")]
+    outline: Option<OutlineStyle>,
     /// Diffuse ramp for artsy shading: standard, toon, coolwarm, or a PNG path [default: toon].
     #[arg(long)]
     diffuse_ramp: Option<String>,
     /// Specular ramp for artsy shading: standard, toon, none, or a PNG path [default: toon].
     #[arg(long)]
     specular_ramp: Option<String>,
-    /// Outline thickness in object-space units.
+    /// Outline thickness: object-space units for the edge mesh, view-space units for the
+    /// inflated outline.
     #[arg(long, default_value_t = 0.01, allow_negative_numbers = true, value_parser = non_negative)]
     thickness: f32,
     #[command(flatten)]

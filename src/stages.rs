@@ -2,7 +2,7 @@
 
 use crate::assets::ramps::{resolve_ramp, RampRole};
 use crate::error::Result;
-use crate::gpu::render::{FrameRequest, GpuModel, Renderer, Style};
+use crate::gpu::render::{FrameRequest, GpuModel, OutlineStyle, Renderer, Style};
 use crate::reference::scene::Scene;
 
 /// One stage of the handout's reference picture.
@@ -12,8 +12,8 @@ pub struct Stage {
     pub file: &'static str,
     /// Surface shading.
     pub style: Style,
-    /// Whether outlines are drawn.
-    pub outline: bool,
+    /// The outline drawn, if any.
+    pub outline: Option<OutlineStyle>,
     /// Built-in diffuse ramp (artsy only).
     pub diffuse: &'static str,
     /// Built-in specular ramp (artsy only).
@@ -26,39 +26,50 @@ pub const STAGES: [Stage; 5] = [
     Stage {
         file: "stage1-unlit.png",
         style: Style::Unlit,
-        outline: false,
+        outline: None,
         diffuse: "standard",
         specular: "standard",
     },
     Stage {
         file: "stage2-phong.png",
         style: Style::Phong,
-        outline: false,
+        outline: None,
         diffuse: "standard",
         specular: "standard",
     },
     Stage {
         file: "stage3-standard-ramps.png",
         style: Style::Artsy,
-        outline: false,
+        outline: None,
         diffuse: "standard",
         specular: "standard",
     },
     Stage {
         file: "stage4-toon.png",
         style: Style::Artsy,
-        outline: false,
+        outline: None,
         diffuse: "toon",
         specular: "toon",
     },
     Stage {
         file: "stage5-toon-outline.png",
         style: Style::Artsy,
-        outline: true,
+        outline: Some(OutlineStyle::Edges),
         diffuse: "toon",
         specular: "toon",
     },
 ];
+
+/// Stage 5 with the WebGL2 course's outline (from Fall 2022) in place of the edge mesh: the
+/// toon ramps, the mesh inflated behind the stencil. Not the handout's; `verify`'s frames check
+/// draws it beside the five where the shaders have an inflated outline.
+pub const INFLATED_OUTLINE_STAGE: Stage = Stage {
+    file: "toon-inflated-outline.png",
+    style: Style::Artsy,
+    outline: Some(OutlineStyle::Inflated),
+    diffuse: "toon",
+    specular: "toon",
+};
 
 /// Renders one stage.
 pub fn render_stage(

@@ -238,9 +238,10 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
         cfg.seed = Some(opts.seed.wrapping_add(index as u64));
         cfg.failures = opts.report.join("failures");
         let steps = if *name == "frames" {
+            let stages = frame_stages(&renderer).len() as u32;
             opts.frame_models
                 .iter()
-                .map(|(_, m)| frame_plan(opts.cases, m.triangles.len()).0 as u32 * 5)
+                .map(|(_, m)| frame_plan(opts.cases, m.triangles.len()).0 as u32 * stages)
                 .sum()
         } else {
             cases
@@ -521,8 +522,20 @@ fn course_pictures(
     Ok(stem)
 }
 
-/// Whole frames: every model × every stage × `cases / 10` random views (at least one; see
-/// [`frame_plan`] for large models), each
+/// The stages the frames check draws: the handout's five, and the toon stage with the inflated
+/// outline where the shaders have one (WGSL; the C++ course's GLSL files have none).
+fn frame_stages(renderer: &Renderer) -> Vec<&'static crate::stages::Stage> {
+    use crate::gpu::render::OutlineStyle;
+    use crate::stages::{INFLATED_OUTLINE_STAGE, STAGES};
+    let inflated = renderer.cannot_draw(OutlineStyle::Inflated).is_none();
+    STAGES
+        .iter()
+        .chain(inflated.then_some(&INFLATED_OUTLINE_STAGE))
+        .collect()
+}
+
+/// Whole frames: every model × every stage of [`frame_stages`] × `cases / 10` random views (at
+/// least one; see [`frame_plan`] for large models), each
 /// rendered on the GPU and judged pixel by pixel against the reference rasterizer. Stops at the
 /// first failing frame and records it. Returns (pixels checked, ambiguous pixels).
 fn whole_frames(
@@ -536,7 +549,6 @@ fn whole_frames(
 
     use crate::harness::frames::check_stage_frame;
     use crate::harness::properties::views;
-    use crate::stages::STAGES;
 
     let fail = |message: String| PropertyFailure {
         message,
@@ -549,10 +561,11 @@ fn whole_frames(
         Config::default(),
         TestRng::from_seed(RngAlgorithm::ChaCha, &seed),
     );
+    let stages = frame_stages(renderer);
     let total: u32 = opts
         .frame_models
         .iter()
-        .map(|(_, m)| frame_plan(opts.cases, m.triangles.len()).0 as u32 * STAGES.len() as u32)
+        .map(|(_, m)| frame_plan(opts.cases, m.triangles.len()).0 as u32 * stages.len() as u32)
         .sum();
     let (mut pixels, mut ambiguous, mut done) = (0u64, 0u64, 0u32);
     for m in 0..models.len() {
@@ -572,7 +585,7 @@ fn whole_frames(
                 view.distance = view.distance.max(fit);
             }
             let scene = view.scene();
-            for stage in &STAGES {
+            for stage in stages.iter().copied() {
                 let (image, check) = check_stage_frame(
                     renderer, gpu_model, mesh, edges, &scene, stage, width, height,
                 )

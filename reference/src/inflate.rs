@@ -14,6 +14,8 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
+use crate::scene::WorldFrame;
+
 /// One vertex of the inflated outline as `outline.vert` reads it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InflatedVertex {
@@ -31,6 +33,21 @@ pub struct InflatedVertex {
     pub projection: [[f32; 4]; 4],
     /// `thickness`: how far the vertex moves, in view-space units.
     pub thickness: f32,
+}
+
+impl InflatedVertex {
+    /// A vertex of a mesh with the uniforms of `frame`.
+    pub fn new(frame: &WorldFrame, position: [f32; 3], normal: [f32; 3]) -> InflatedVertex {
+        InflatedVertex {
+            position,
+            normal,
+            model: frame.model,
+            normal_matrix: frame.normal_matrix,
+            view: frame.view,
+            projection: frame.projection,
+            thickness: frame.thickness,
+        }
+    }
 }
 
 /// The view-space position: view · model · (p, 1).

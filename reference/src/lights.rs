@@ -132,6 +132,49 @@ pub struct Lighting<'a> {
     pub specular_model: SpecularModel,
 }
 
+/// The size of [`Lighting::words`]: `Lighting` of `shaders/lights.wgsl`, in 32-bit words.
+pub const LIGHTING_WORDS: usize = 144;
+
+impl Lighting<'_> {
+    /// The uniforms in the layout of `Lighting` of `shaders/lights.wgsl`: [`MAX_LIGHTS`]
+    /// lights of 16 words (position and kind, then the three intensities, each `vec3f` padded
+    /// to 16 bytes), then the material with `count`, the shininess and the specular model in
+    /// the padding, then the eye. Lights past `lights.len()` are zero.
+    ///
+    /// # Panics
+    /// If there are more than [`MAX_LIGHTS`] lights.
+    pub fn words(&self) -> [u32; LIGHTING_WORDS] {
+        assert!(
+            self.lights.len() <= MAX_LIGHTS,
+            "at most {MAX_LIGHTS} lights"
+        );
+        let mut w = [0u32; LIGHTING_WORDS];
+        let mut put3 = |at: usize, v: [f32; 3]| {
+            for k in 0..3 {
+                w[at + k] = v[k].to_bits();
+            }
+        };
+        for (i, l) in self.lights.iter().enumerate() {
+            put3(16 * i, l.position);
+            put3(16 * i + 4, l.ambient);
+            put3(16 * i + 8, l.diffuse);
+            put3(16 * i + 12, l.specular);
+        }
+        let m = &self.material;
+        put3(128, m.ambient);
+        put3(132, m.diffuse);
+        put3(136, m.specular);
+        put3(140, self.eye_position);
+        for (i, l) in self.lights.iter().enumerate() {
+            w[16 * i + 3] = u32::from(l.kind == LightKind::Directional);
+        }
+        w[131] = self.count as u32;
+        w[135] = m.shininess.to_bits();
+        w[139] = u32::from(self.specular_model == SpecularModel::HalfVector);
+        w
+    }
+}
+
 impl Lighting<'_> {
     /// The lights that are summed: the first `count`.
     ///

@@ -10,12 +10,18 @@
 //!    **divide** and **viewport**: x = (x_ndc + 1)·W/2, y = (1 − y_ndc)·H/2 (y down), depth
 //!    z_ndc; pixel centres at (x + 0.5, y + 0.5).
 //! 3. **Culling**: mesh triangles are front faces when counter-clockwise in NDC
-//!    (`FrontFace::Ccw`, `Face::Back`); the outline pass culls nothing.
+//!    (`FrontFace::Ccw`, `Face::Back`); the edge-mesh outline culls nothing, the inflated
+//!    outline culls back faces as the surface does.
 //! 4. **Coverage classes** per pixel and triangle, as dEQP does: [`Coverage::Full`] when the
 //!    centre is inside by more than the sub-pixel uncertainty r, [`Coverage::Partial`] within
 //!    r of an edge, [`Coverage::None`] further out.
-//! 5. **Depth**: `Less` against a Depth32Float buffer cleared to 1.0; two fragments whose depth
-//!    intervals overlap may land either way. The outline pass adds the course's depth bias.
+//! 5. **Depth**: `Less` against a 32-bit float depth buffer cleared to 1.0; two fragments whose
+//!    depth intervals overlap may land either way. The edge-mesh outline adds the course's
+//!    depth bias. **Stencil** (the inflated outline): the surface writes 1 wherever a fragment
+//!    passes the depth test, into a stencil cleared to 0, and the inflated mesh shows only where
+//!    the stencil is still 0, that is where no surface fragment passed. The depth buffer there
+//!    is still 1.0, or an earlier outline fragment's of the same colour, so its `LessEqual`
+//!    passes for every fragment the clipper keeps and decides nothing that shows.
 //! 6. **Varyings**: perspective-correct, as the interval each takes over the sample-position
 //!    uncertainty plus the slack of the GPU's interpolation arithmetic.
 //!
@@ -73,7 +79,7 @@ use std::ops::Range;
 use crate::edge_mesh::EdgeMesh;
 use crate::interval::Interval;
 use crate::mesh::Mesh;
-use crate::scene::Frame;
+use crate::scene::{Frame, WorldFrame};
 
 use prim::{Kind, Prim};
 use setup::{StageOut, WinVertex};
@@ -149,6 +155,16 @@ impl Band {
     }
 }
 
+/// The outline pass of a frame.
+#[derive(Clone, Copy, Debug)]
+pub enum OutlinePass<'a> {
+    /// The Card & Mitchell edge mesh (the C++ course's and Spring 2022's outline).
+    Edges(&'a EdgeMesh),
+    /// The mesh inflated in view space and drawn where the stencil the surface left is 0
+    /// (the WebGL2 course's from Fall 2022).
+    Inflated(&'a WorldFrame),
+}
+
 /// A frame set up for rasterization: every triangle through the vertex stage, clipped, culled
 /// and set up, and binned by band. Bands are independent, so callers may rasterize them on
 /// several threads.
@@ -160,17 +176,22 @@ pub struct Rasterizer {
     outline: Vec<Prim>,
     surface_bins: Vec<Vec<u32>>,
     outline_bins: Vec<Vec<u32>>,
+    /// Whether the outline primitives are the inflated mesh's (else the edge mesh's).
+    inflated: bool,
+    /// An inflated vertex may land anywhere (its direction may be undefined): the outline
+    /// may show wherever the stencil may be 0.
+    anywhere: bool,
 }
 
 impl Rasterizer {
-    /// Sets up `mesh` (drawn with back faces culled) and, if given, its `edges` (the outline
-    /// pass) for `frame` on `viewport`.
+    /// Sets up `mesh` (drawn with back faces culled) and, if given, the `outline` pass for
+    /// `frame` on `viewport`.
     ///
     /// # Panics
     /// If the viewport is empty or `sub_pixel_bits` exceeds 16.
     pub fn new(
         mesh: &Mesh,
-        edges: Option<&EdgeMesh>,
+        outline: Option<OutlinePass>,
         frame: &Frame,
         viewport: Viewport,
     ) -> Rasterizer {
@@ -182,6 +203,8 @@ impl Rasterizer {
             outline: Vec::new(),
             surface_bins: Vec::new(),
             outline_bins: Vec::new(),
+            inflated: matches!(outline, Some(OutlinePass::Inflated(_))),
+            anywhere: false,
         };
         let outs = setup::surface_vertices(mesh, frame);
         // Vertices the clipper leaves alone are projected once and shared by their triangles.
@@ -206,8 +229,10 @@ impl Rasterizer {
             let tri_outs = ids.map(|i| outs[i]);
             r.add_triangle(t as u32, known, tri_outs, Kind::Surface, true);
         }
-        if let Some(edges) = edges {
-            r.add_outline(edges, frame);
+        match outline {
+            Some(OutlinePass::Edges(edges)) => r.add_outline(edges, frame),
+            Some(OutlinePass::Inflated(inflate)) => r.add_inflated(mesh, inflate),
+            None => {}
         }
         r.bin();
         r
@@ -272,6 +297,33 @@ impl Rasterizer {
                         self.add_triangle(t as u32, [None; 3], outs, kind, false);
                     }
                 }
+            }
+        }
+    }
+
+    /// Adds the inflated outline: every mesh triangle with its vertices inflated, back faces
+    /// culled. A triangle whose three vertices have the same position and normal has zero
+    /// area on every GPU, as on the surface.
+    fn add_inflated(&mut self, mesh: &Mesh, frame: &WorldFrame) {
+        let outs = setup::inflated_vertices(mesh, frame);
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let ids = tri.map(|i| i as usize);
+            if ids.iter().any(|&i| i >= outs.len()) {
+                continue;
+            }
+            let bits = ids.map(|i| {
+                let (p, n) = (mesh.positions[i], mesh.normals.get(i).copied());
+                let n = n.unwrap_or_default();
+                [p.x, p.y, p.z, n.x, n.y, n.z].map(f32::to_bits)
+            });
+            if bits[0] == bits[1] || bits[1] == bits[2] || bits[0] == bits[2] {
+                continue;
+            }
+            match ids.map(|i| outs[i]) {
+                [Some(a), Some(b), Some(c)] => {
+                    self.add_triangle(t as u32, [None; 3], [a, b, c], Kind::Surface, false)
+                }
+                _ => self.anywhere = true,
             }
         }
     }

@@ -6,7 +6,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::camera::{Camera, Transforms};
+use crate::camera::{normal_matrix, Camera, Transforms};
 
 /// A point light fixed in world space, with the course's three intensities.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +90,40 @@ impl Scene {
     pub fn frame(&self, aspect: f32) -> Frame {
         Frame::new(&self.transforms(aspect), self.thickness)
     }
+
+    /// The `WorldFrame` uniform block (the WebGL2 course's matrices) for a target of the given
+    /// aspect ratio; the thickness is in view-space units there, as the inflated outline takes
+    /// it.
+    pub fn world_frame(&self, aspect: f32) -> WorldFrame {
+        WorldFrame {
+            model: self.model.to_cols_array_2d(),
+            normal_matrix: normal_matrix(self.model).to_cols_array_2d(),
+            view: self.camera.view().to_cols_array_2d(),
+            projection: self.camera.proj(aspect).to_cols_array_2d(),
+            thickness: self.thickness,
+            _pad: [0.0; 3],
+        }
+    }
+}
+
+/// WGSL `WorldFrame`: the matrices of the WebGL2 course, each apart as its uniforms are
+/// (`modelMatrix`, `normalMatrix`, `viewMatrix`, `projectionMatrix`), and the inflated
+/// outline's thickness in view-space units. 272 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct WorldFrame {
+    /// Object to world (`modelMatrix`).
+    pub model: [[f32; 4]; 4],
+    /// The model matrix's inverse transpose (`normalMatrix`).
+    pub normal_matrix: [[f32; 4]; 4],
+    /// World to view (`viewMatrix`).
+    pub view: [[f32; 4]; 4],
+    /// View to clip space, depth 0..1 (`projectionMatrix`).
+    pub projection: [[f32; 4]; 4],
+    /// How far each vertex moves across the screen, in view-space units (`thickness`).
+    pub thickness: f32,
+    /// Padding to WGSL's 16-byte struct alignment.
+    pub _pad: [f32; 3],
 }
 
 /// WGSL `Frame`: the matrices and the outline thickness. 208 bytes.
@@ -198,6 +232,10 @@ mod tests {
         assert_eq!(offset_of!(Frame, normal_matrix), 64);
         assert_eq!(offset_of!(Frame, proj), 128);
         assert_eq!(offset_of!(Frame, thickness), 192);
+        // four mat4x4f, then f32, struct rounded to 16.
+        assert_eq!(size_of::<WorldFrame>(), 272);
+        assert_eq!(offset_of!(WorldFrame, view), 128);
+        assert_eq!(offset_of!(WorldFrame, thickness), 256);
         // seven vec4f (16 bytes each), then f32, struct rounded to 16.
         assert_eq!(size_of::<Shading>(), 128);
         assert_eq!(offset_of!(Shading, ks), 96);

@@ -38,6 +38,8 @@ pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
         Program::PhongCapture => ((PhongVert, r), (PhongFrag, c)),
         Program::ArtsyCapture => ((ArtsyVert, r), (ArtsyFrag, c)),
         Program::OutlineCapture => ((OutlineVert, c), (OutlineFrag, r)),
+        // The inflated outline has no C++ course file: its pipeline is WGSL only.
+        Program::Inflated => ((OutlineVert, r), (OutlineFrag, r)),
     }
 }
 

@@ -106,7 +106,10 @@ impl Gpu {
     /// the harness uses where they are offered.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Gpu> {
         let info = adapter.get_info();
-        let mut wanted = wgpu::Features::VERTEX_WRITABLE_STORAGE;
+        // A stencil beside 32-bit float depth: the inflated outline draws where the surface
+        // left the stencil at 0.
+        let mut wanted =
+            wgpu::Features::VERTEX_WRITABLE_STORAGE | wgpu::Features::DEPTH32FLOAT_STENCIL8;
         if info.device_type == wgpu::DeviceType::Cpu {
             // A software adapter's buffers are host memory: mapping the storage buffers
             // themselves saves the harness a staging copy each way (wgpu warns against this
@@ -224,6 +227,21 @@ impl Gpu {
     /// Whether the device has the feature.
     pub fn has(&self, feature: wgpu::Features) -> bool {
         self.device.features().contains(feature)
+    }
+
+    /// The depth format of every render pass: 32-bit float depth, with an 8-bit stencil where
+    /// the device offers the pair (`DEPTH32FLOAT_STENCIL8`; the inflated outline needs it).
+    pub fn depth_format(&self) -> wgpu::TextureFormat {
+        if self.has(wgpu::Features::DEPTH32FLOAT_STENCIL8) {
+            wgpu::TextureFormat::Depth32FloatStencil8
+        } else {
+            wgpu::TextureFormat::Depth32Float
+        }
+    }
+
+    /// Whether render passes have a stencil ([`Gpu::depth_format`]).
+    pub fn has_stencil(&self) -> bool {
+        self.depth_format().has_stencil_aspect()
     }
 
     /// An error if the device has been lost (driver reset, out of memory, destroyed). Checked

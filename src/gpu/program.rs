@@ -106,6 +106,9 @@ pub enum Program {
     ArtsyCapture,
     /// The outline, its vertex stage also writing to a storage buffer (group 1, binding 0).
     OutlineCapture,
+    /// The inflated outline of the WebGL2 course. Not in [`Program::ALL`], the programs of
+    /// the C++ course's files, which have none.
+    Inflated,
 }
 
 /// Two compiled stages and their entry points.
@@ -122,7 +125,7 @@ pub struct Stages {
 }
 
 impl Program {
-    /// Every program.
+    /// Every program of the C++ course's files.
     pub const ALL: [Program; 7] = [
         Program::Unlit,
         Program::Phong,
@@ -172,6 +175,7 @@ impl ShaderSet {
                     Program::Phong => (Module::Phong, "vs_surface", "fs_phong"),
                     Program::Artsy => (Module::Artsy, "vs_surface", "fs_artsy"),
                     Program::Outline => (Module::Outline, "vs_outline", "fs_outline"),
+                    Program::Inflated => (Module::Outline, "vs_inflated", "fs_outline"),
                     Program::PhongCapture => (Module::Capture, "vs_surface", "fs_phong_capture"),
                     Program::ArtsyCapture => (Module::Capture, "vs_surface", "fs_artsy_capture"),
                     Program::OutlineCapture => {

@@ -1,8 +1,11 @@
-//! The render pipelines (unlit, Phong, artsy, outline) and headless frames.
+//! The render pipelines (unlit, Phong, artsy, the two outlines) and headless frames.
 //!
-//! GL state follows the course app: back-face culling for the mesh (counter-clockwise front
-//! faces), no culling for the outline pass, whose depth is pushed back by a polygon offset of
-//! (1, 1) so the outline loses depth fights against the surface it lies on.
+//! GL state follows the course apps: back-face culling for the mesh (counter-clockwise front
+//! faces). The edge-mesh outline culls nothing, and its depth is pushed back by a polygon
+//! offset of (1, 1) so the outline loses depth fights against the surface it lies on. The
+//! inflated outline follows the WebGL2 app's `OutlineMaterial.ts`: the surface writes 1 to the
+//! stencil (cleared to 0) wherever it passes the depth test, then the inflated mesh is drawn
+//! with back faces culled, depth `LessEqual`, where the stencil is still 0.
 
 use wgpu::util::DeviceExt;
 
@@ -22,8 +25,6 @@ use crate::reference::scene::Scene;
 
 /// The colour target format: 8-bit unorm without sRGB encoding, as the course's framebuffer.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-/// The depth format.
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// How the mesh surface is shaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -34,6 +35,17 @@ pub enum Style {
     Phong,
     /// Toon shading through the diffuse and specular ramps.
     Artsy,
+}
+
+/// Which outline a frame draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutlineStyle {
+    /// The C++ course's (and Spring 2022's) Card & Mitchell edge mesh: every edge a quad, the
+    /// silhouette's pushed out by the vertex shader.
+    Edges,
+    /// The WebGL2 course's from Fall 2022: the mesh drawn again, each vertex moved across the
+    /// screen in view space, shown where the surface left the stencil at 0.
+    Inflated,
 }
 
 /// One drawable part: its own vertex and index buffers.
@@ -92,8 +104,8 @@ pub struct GpuRamps {
 pub struct FrameRequest<'a> {
     /// The surface shading.
     pub style: Style,
-    /// Whether the outline pass runs.
-    pub outline: bool,
+    /// The outline pass, if one runs.
+    pub outline: Option<OutlineStyle>,
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
@@ -116,6 +128,9 @@ pub struct Renderer {
     phong: wgpu::RenderPipeline,
     artsy: wgpu::RenderPipeline,
     outline: wgpu::RenderPipeline,
+    /// `None` where the shader set has no inflated outline (the C++ course's GLSL files) or
+    /// the device no stencil.
+    inflated: Option<wgpu::RenderPipeline>,
 }
 
 fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
@@ -152,7 +167,10 @@ impl Renderer {
         });
         let outline_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("outline"),
-            entries: &[uniform_entry(0, wgpu::ShaderStages::VERTEX)],
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX),
+                uniform_entry(1, wgpu::ShaderStages::VERTEX),
+            ],
         });
         let ramp_layout = ramp_layout(device);
         let layout = |groups: &[&wgpu::BindGroupLayout]| {
@@ -175,7 +193,7 @@ impl Renderer {
                 pl,
                 &MESH_ATTRIBUTES,
                 24,
-                false,
+                Pass::Surface,
                 &COLOR_TARGET,
             ))
         };
@@ -190,9 +208,21 @@ impl Renderer {
             &outline_pl,
             &EDGE_ATTRIBUTES,
             stride,
-            true,
+            Pass::EdgeOutline,
             &COLOR_TARGET,
         );
+        let inflated = match shaders {
+            ShaderSet::Wgsl(_) if gpu.has_stencil() => Some(pipeline(
+                gpu,
+                &shaders.stages(gpu, Program::Inflated)?,
+                &outline_pl,
+                &MESH_ATTRIBUTES,
+                24,
+                Pass::InflatedOutline,
+                &COLOR_TARGET,
+            )),
+            _ => None,
+        };
         gpu.take_error()?;
         Ok(Renderer {
             gpu: gpu.clone(),
@@ -205,6 +235,23 @@ impl Renderer {
             phong,
             artsy,
             outline,
+            inflated,
+        })
+    }
+
+    /// Why this renderer cannot draw `outline`, where it cannot: the shader set has no
+    /// inflated outline, or the device no stencil.
+    pub fn cannot_draw(&self, outline: OutlineStyle) -> Option<String> {
+        if outline == OutlineStyle::Edges || self.inflated.is_some() {
+            return None;
+        }
+        Some(if self.gpu.has_stencil() {
+            "the C++ course's GLSL files have no inflated outline (it is the WebGL2 course's, from Fall 2022): use --outline edges".into()
+        } else {
+            format!(
+                "the adapter {} offers no 32-bit depth with a stencil (DEPTH32FLOAT_STENCIL8), which the inflated outline draws with: use --outline edges",
+                self.gpu.info.name
+            )
         })
     }
 
@@ -285,7 +332,7 @@ impl Renderer {
     }
 
     /// The bind groups of the surface pipelines (group 0: frame and shading) and of the outline
-    /// pipeline (group 0: frame) for a scene and aspect ratio.
+    /// pipelines (group 0: frame and inflate frame) for a scene and aspect ratio.
     pub(crate) fn uniform_groups(
         &self,
         scene: &Scene,
@@ -300,6 +347,10 @@ impl Renderer {
             })
         };
         let frame = uniform("frame", bytemuck::bytes_of(&scene.frame(aspect)));
+        let inflate = uniform(
+            "inflate frame",
+            bytemuck::bytes_of(&scene.world_frame(aspect)),
+        );
         let shading = uniform("shading", bytemuck::bytes_of(&scene.shading()));
         let surface = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("surface"),
@@ -318,15 +369,22 @@ impl Renderer {
         let outline = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("outline"),
             layout: &self.outline_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame.as_entire_binding(),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: inflate.as_entire_binding(),
+                },
+            ],
         });
         (surface, outline)
     }
 
-    /// Renders one frame and reads it back as an RGBA8 image.
+    /// Renders one frame and reads it back as an RGBA8 image; an error where the renderer
+    /// cannot draw the outline asked for ([`Renderer::cannot_draw`]).
     pub fn render(
         &self,
         model: &GpuModel,
@@ -349,21 +407,22 @@ impl Renderer {
         let depth = target(
             device,
             size,
-            DEPTH_FORMAT,
+            self.gpu.depth_format(),
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let color_view = color.create_view(&Default::default());
         let depth_view = depth.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&Default::default());
-        self.draw(&mut encoder, &color_view, &depth_view, model, ramps, req);
+        self.draw(&mut encoder, &color_view, &depth_view, model, ramps, req)?;
         let pixels = read_texture(&self.gpu, &mut encoder, &color, size, 4)?;
         image::RgbaImage::from_raw(req.width, req.height, pixels)
             .ok_or_else(|| Error::Gpu("readback size mismatch".into()))
     }
 
     /// Records one frame into `encoder`: clears `color_view` (a [`COLOR_FORMAT`] target) and
-    /// `depth_view` (a [`DEPTH_FORMAT`] target), both `req.width` × `req.height`, then draws the
-    /// surface and, if asked, the outlines.
+    /// `depth_view` (a target of the device's [`Gpu::depth_format`]), both `req.width` ×
+    /// `req.height`, then draws the surface and, if asked, the outline; an error (and nothing
+    /// recorded) where the renderer cannot draw that outline ([`Renderer::cannot_draw`]).
     ///
     /// [`Renderer::render`] and the interactive viewer both draw through here, so a window shows
     /// exactly what the headless frames (and so the tests) see.
@@ -375,7 +434,16 @@ impl Renderer {
         model: &GpuModel,
         ramps: &GpuRamps,
         req: &FrameRequest,
-    ) {
+    ) -> Result<()> {
+        // The outline's pipeline, and whether it draws the edge mesh (else the mesh inflated).
+        let outline = match (req.outline, &self.inflated) {
+            (None, _) => None,
+            (Some(OutlineStyle::Edges), _) => Some((&self.outline, true)),
+            (Some(OutlineStyle::Inflated), Some(inflated)) => Some((inflated, false)),
+            (Some(o), None) => {
+                return Err(Error::Usage(self.cannot_draw(o).unwrap_or_default()));
+            }
+        };
         let (surface_group, outline_group) =
             self.uniform_groups(req.scene, req.width as f32 / req.height as f32);
         let [r, g, b, a] = req.scene.clear_color.map(f64::from);
@@ -391,7 +459,7 @@ impl Renderer {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
-                depth_stencil_attachment: Some(cleared_depth(depth_view)),
+                depth_stencil_attachment: Some(cleared_depth(depth_view, self.gpu.depth_format())),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
@@ -404,17 +472,28 @@ impl Renderer {
             pass.set_pipeline(surface);
             pass.set_bind_group(0, &surface_group, &[]);
             pass.set_bind_group(1, &ramps.bind_group, &[]);
+            // Where the depth test passes, the surface replaces the stencil with 1.
+            pass.set_stencil_reference(1);
             for part in &model.surface {
                 part.draw(&mut pass);
             }
-            if req.outline {
-                pass.set_pipeline(&self.outline);
+            if let Some((pipeline, edges)) = outline {
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, &outline_group, &[]);
-                for part in &model.edges {
-                    part.draw.draw(&mut pass);
+                if edges {
+                    for part in &model.edges {
+                        part.draw.draw(&mut pass);
+                    }
+                } else {
+                    // Drawn where the stencil is still 0: outside the surface's pixels.
+                    pass.set_stencil_reference(0);
+                    for part in &model.surface {
+                        part.draw(&mut pass);
+                    }
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -426,8 +505,20 @@ pub(crate) const COLOR_TARGET: [Option<wgpu::ColorTargetState>; 1] =
         write_mask: wgpu::ColorWrites::ALL,
     })];
 
-/// A render pipeline with the course's GL state: `outline` selects the outline pass's (no
-/// culling, polygon offset) over the mesh's (back faces culled).
+/// The passes of a frame, each with the course apps' GL state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Pass {
+    /// The mesh: back faces culled, depth `Less`, the stencil replaced by the reference (1)
+    /// where the depth test passes.
+    Surface,
+    /// The edge mesh: nothing culled, depth `Less` with the polygon offset (1, 1).
+    EdgeOutline,
+    /// The inflated mesh (`OutlineMaterial.ts`): back faces culled, depth `LessEqual`, drawn
+    /// where the stencil equals the reference (0).
+    InflatedOutline,
+}
+
+/// A render pipeline for `pass` with the course's GL state.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pipeline(
     gpu: &Gpu,
@@ -435,9 +526,33 @@ pub(crate) fn pipeline(
     layout: &wgpu::PipelineLayout,
     attributes: &[wgpu::VertexAttribute],
     stride: u64,
-    outline: bool,
+    pass: Pass,
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
+    let face = |compare, pass_op| wgpu::StencilFaceState {
+        compare,
+        fail_op: wgpu::StencilOperation::Keep,
+        depth_fail_op: wgpu::StencilOperation::Keep,
+        pass_op,
+    };
+    let stencil_faces = match pass {
+        Pass::Surface => face(
+            wgpu::CompareFunction::Always,
+            wgpu::StencilOperation::Replace,
+        ),
+        Pass::EdgeOutline => wgpu::StencilFaceState::IGNORE,
+        Pass::InflatedOutline => face(wgpu::CompareFunction::Equal, wgpu::StencilOperation::Keep),
+    };
+    let stencil = if gpu.has_stencil() {
+        wgpu::StencilState {
+            front: stencil_faces,
+            back: stencil_faces,
+            read_mask: 0xff,
+            write_mask: 0xff,
+        }
+    } else {
+        Default::default()
+    };
     gpu.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(stages.fs),
@@ -455,7 +570,7 @@ pub(crate) fn pipeline(
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
                 front_face: wgpu::FrontFace::Ccw,
-                cull_mode: if outline {
+                cull_mode: if pass == Pass::EdgeOutline {
                     None
                 } else {
                     Some(wgpu::Face::Back)
@@ -463,11 +578,15 @@ pub(crate) fn pipeline(
                 ..Default::default()
             },
             depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
+                format: gpu.depth_format(),
                 depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: if outline {
+                depth_compare: Some(if pass == Pass::InflatedOutline {
+                    wgpu::CompareFunction::LessEqual
+                } else {
+                    wgpu::CompareFunction::Less
+                }),
+                stencil,
+                bias: if pass == Pass::EdgeOutline {
                     // glPolygonOffset(1, 1) of the course app.
                     wgpu::DepthBiasState {
                         constant: 1,

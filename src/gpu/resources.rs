@@ -59,9 +59,12 @@ pub fn ramp_sampler(device: &wgpu::Device) -> wgpu::Sampler {
     })
 }
 
-/// A depth attachment cleared to 1.0 (the far plane) and kept, as every pass here uses.
+/// A depth attachment of `format` cleared to 1.0 (the far plane) and kept, as every pass here
+/// uses, its stencil (where the format has one) cleared to 0, as the course app's
+/// `clear(STENCIL_BUFFER_BIT)` with the default clear value.
 pub(crate) fn cleared_depth(
     view: &wgpu::TextureView,
+    format: wgpu::TextureFormat,
 ) -> wgpu::RenderPassDepthStencilAttachment<'_> {
     wgpu::RenderPassDepthStencilAttachment {
         view,
@@ -69,7 +72,10 @@ pub(crate) fn cleared_depth(
             load: wgpu::LoadOp::Clear(1.0),
             store: wgpu::StoreOp::Store,
         }),
-        stencil_ops: None,
+        stencil_ops: format.has_stencil_aspect().then_some(wgpu::Operations {
+            load: wgpu::LoadOp::Clear(0),
+            store: wgpu::StoreOp::Store,
+        }),
     }
 }
 

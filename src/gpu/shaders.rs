@@ -22,6 +22,9 @@ pub enum ShaderFile {
     Ramp,
     /// `is_silhouette`, `outline_displace`, `eye_normal`, `outline_vertex`.
     Silhouette,
+    /// The inflated outline: `view_position`, `view_normal`, `inflate_direction`,
+    /// `inflated_clip`.
+    Inflate,
     /// The mesh vertex stage `vs_surface` and the bindings of the surface pipelines.
     Surface,
     /// `fs_unlit`: stage 1, solid black.
@@ -30,7 +33,7 @@ pub enum ShaderFile {
     Phong,
     /// `fs_artsy` and the ramp bindings.
     Artsy,
-    /// `outline_stage`, `vs_outline`, `fs_outline`.
+    /// `outline_stage`, `vs_outline`, `vs_inflated`, `fs_outline`.
     Outline,
     /// Test entry points `fs_phong_capture`, `fs_artsy_capture`.
     Capture,
@@ -50,11 +53,12 @@ pub enum ShaderFile {
 
 impl ShaderFile {
     /// Every file, in concatenation order.
-    pub const ALL: [ShaderFile; 15] = [
+    pub const ALL: [ShaderFile; 16] = [
         ShaderFile::Common,
         ShaderFile::BlinnPhong,
         ShaderFile::Ramp,
         ShaderFile::Silhouette,
+        ShaderFile::Inflate,
         ShaderFile::Surface,
         ShaderFile::Unlit,
         ShaderFile::Phong,
@@ -75,6 +79,7 @@ impl ShaderFile {
             ShaderFile::BlinnPhong => "blinn_phong.wgsl",
             ShaderFile::Ramp => "ramp.wgsl",
             ShaderFile::Silhouette => "silhouette.wgsl",
+            ShaderFile::Inflate => "inflate.wgsl",
             ShaderFile::Surface => "surface.wgsl",
             ShaderFile::Unlit => "unlit.wgsl",
             ShaderFile::Phong => "phong.wgsl",
@@ -96,6 +101,7 @@ impl ShaderFile {
             ShaderFile::BlinnPhong => include_str!("../../shaders/blinn_phong.wgsl"),
             ShaderFile::Ramp => include_str!("../../shaders/ramp.wgsl"),
             ShaderFile::Silhouette => include_str!("../../shaders/silhouette.wgsl"),
+            ShaderFile::Inflate => include_str!("../../shaders/inflate.wgsl"),
             ShaderFile::Surface => include_str!("../../shaders/surface.wgsl"),
             ShaderFile::Unlit => include_str!("../../shaders/unlit.wgsl"),
             ShaderFile::Phong => include_str!("../../shaders/phong.wgsl"),
@@ -152,9 +158,9 @@ impl Module {
             Module::Unlit => &[Common, Surface, Unlit],
             Module::Phong => &[Common, BlinnPhong, Surface, Phong],
             Module::Artsy => &[Common, BlinnPhong, Ramp, Surface, Artsy],
-            Module::Outline => &[Common, Silhouette, Outline],
+            Module::Outline => &[Common, Silhouette, Inflate, Outline],
             Module::Capture => &[Common, BlinnPhong, Ramp, Surface, Phong, Artsy, Capture],
-            Module::OutlineCapture => &[Common, Silhouette, Outline, OutlineCapture],
+            Module::OutlineCapture => &[Common, Silhouette, Inflate, Outline, OutlineCapture],
             Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
             Module::LightsKernel => &[Common, BlinnPhong, Ramp, Lights, LightsKernel],
         }
@@ -168,7 +174,7 @@ impl Module {
             Module::Unlit => &["vs_surface", "fs_unlit"],
             Module::Phong => &["vs_surface", "fs_phong"],
             Module::Artsy => &["vs_surface", "fs_artsy"],
-            Module::Outline => &["vs_outline", "fs_outline"],
+            Module::Outline => &["vs_outline", "vs_inflated", "fs_outline"],
             Module::Capture => &["vs_surface", "fs_phong_capture", "fs_artsy_capture"],
             Module::OutlineCapture => &["vs_outline_capture", "fs_outline"],
             Module::Kernels => &[

@@ -8,8 +8,8 @@ use crate::error::{Error, Result};
 use crate::gpu::program::{Program, ShaderSet};
 use crate::gpu::readback::read_buffer;
 use crate::gpu::render::{
-    cleared_depth, pipeline, read_texture, target, GpuModel, GpuRamps, Renderer, Style,
-    COLOR_TARGET, DEPTH_FORMAT, EDGE_ATTRIBUTES, MESH_ATTRIBUTES,
+    cleared_depth, pipeline, read_texture, target, GpuModel, GpuRamps, Pass, Renderer, Style,
+    COLOR_TARGET, EDGE_ATTRIBUTES, MESH_ATTRIBUTES,
 };
 use crate::gpu::shaders::ShaderSources;
 use crate::gpu::Gpu;
@@ -77,7 +77,7 @@ impl<'r> Capture<'r> {
                 &pl,
                 &MESH_ATTRIBUTES,
                 24,
-                false,
+                Pass::Surface,
                 &targets,
             ))
         };
@@ -100,7 +100,15 @@ impl<'r> Capture<'r> {
             });
             let pl = layout(&[&renderer.outline_layout, &results]);
             let stride = size_of::<EdgeVertex>() as u64;
-            let p = pipeline(gpu, &m, &pl, &EDGE_ATTRIBUTES, stride, true, &COLOR_TARGET);
+            let p = pipeline(
+                gpu,
+                &m,
+                &pl,
+                &EDGE_ATTRIBUTES,
+                stride,
+                Pass::EdgeOutline,
+                &COLOR_TARGET,
+            );
             Some((p, results))
         } else {
             None
@@ -140,7 +148,7 @@ impl<'r> Capture<'r> {
         let depth = target(
             device,
             size,
-            DEPTH_FORMAT,
+            gpu.depth_format(),
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let views: Vec<_> = targets
@@ -180,7 +188,7 @@ impl<'r> Capture<'r> {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("capture"),
                 color_attachments: &attachments,
-                depth_stencil_attachment: Some(cleared_depth(&depth_view)),
+                depth_stencil_attachment: Some(cleared_depth(&depth_view, gpu.depth_format())),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
@@ -298,7 +306,7 @@ impl<'r> Capture<'r> {
         let depth = target(
             device,
             size,
-            DEPTH_FORMAT,
+            gpu.depth_format(),
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let color_view = color.create_view(&Default::default());
@@ -316,7 +324,7 @@ impl<'r> Capture<'r> {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
-                depth_stencil_attachment: Some(cleared_depth(&depth_view)),
+                depth_stencil_attachment: Some(cleared_depth(&depth_view, gpu.depth_format())),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,

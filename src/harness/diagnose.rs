@@ -806,7 +806,7 @@ pub fn diagnose_surface(
                 &ramps,
                 &FrameRequest {
                     style,
-                    outline: false,
+                    outline: None,
                     width: W,
                     height: H,
                     scene: &scene,
@@ -821,7 +821,7 @@ pub fn diagnose_surface(
                     edges,
                     scene,
                     style,
-                    outline: false,
+                    outline: None,
                     diffuse: &d,
                     specular: &s,
                     width: W,

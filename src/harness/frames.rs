@@ -17,7 +17,7 @@ use image::RgbaImage;
 use serde_json::json;
 
 use crate::error::Result;
-use crate::gpu::render::{FrameRequest, GpuModel, GpuRamps, Renderer, Style};
+use crate::gpu::render::{FrameRequest, GpuModel, GpuRamps, OutlineStyle, Renderer, Style};
 use crate::harness::failures::{self, to_rgba8, PixelVerdict};
 use crate::harness::{par_chunks, sub_pixel_bits, sub_texel_bits};
 use crate::reference::blinn_phong as bp;
@@ -27,7 +27,9 @@ use crate::reference::filter;
 use crate::reference::interval::{self as iv, Interval};
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::{self, Ramp};
-use crate::reference::raster::{Band, Candidate, Outline, Pixel, PixelClass, Rasterizer, Viewport};
+use crate::reference::raster::{
+    Band, Candidate, Outline, OutlinePass, Pixel, PixelClass, Rasterizer, Viewport,
+};
 use crate::reference::scene::{Frame, Scene, Shading};
 
 /// Everything a frame is made of.
@@ -35,14 +37,14 @@ use crate::reference::scene::{Frame, Scene, Shading};
 pub struct FrameSpec<'a> {
     /// The mesh.
     pub mesh: &'a Mesh,
-    /// Its edge mesh (drawn when `outline` is set).
+    /// Its edge mesh (drawn when `outline` is the edge mesh's).
     pub edges: &'a EdgeMesh,
     /// Light, material, camera, model transform, thickness, clear colour.
     pub scene: &'a Scene,
     /// The surface shading.
     pub style: Style,
-    /// Whether the outline pass runs.
-    pub outline: bool,
+    /// The outline pass, if one runs.
+    pub outline: Option<OutlineStyle>,
     /// The diffuse ramp (artsy).
     pub diffuse: &'a Ramp,
     /// The specular ramp (artsy).
@@ -85,6 +87,8 @@ pub struct FrameCounts {
     pub ambiguous: usize,
     /// Pixels outside every allowed colour.
     pub failures: usize,
+    /// Of the covered pixels, those the outline certainly covers.
+    pub outline: usize,
 }
 
 impl FrameCounts {
@@ -94,6 +98,7 @@ impl FrameCounts {
         self.background += o.background;
         self.ambiguous += o.ambiguous;
         self.failures += o.failures;
+        self.outline += o.outline;
     }
 }
 
@@ -590,12 +595,14 @@ fn verify_frame_with(
         height: spec.height,
         sub_pixel_bits: precision.sub_pixel_bits,
     };
-    let raster = Rasterizer::new(
-        spec.mesh,
-        spec.outline.then_some(spec.edges),
-        frame,
-        viewport,
-    );
+    let inflate = spec
+        .scene
+        .world_frame(spec.width as f32 / spec.height as f32);
+    let outline = spec.outline.map(|o| match o {
+        OutlineStyle::Edges => OutlinePass::Edges(spec.edges),
+        OutlineStyle::Inflated => OutlinePass::Inflated(&inflate),
+    });
+    let raster = Rasterizer::new(spec.mesh, outline, frame, viewport);
     let shading = spec.scene.shading();
     let clear = spec.scene.clear_color.map(Interval::point);
     let judge = Judge {
@@ -660,6 +667,9 @@ fn check_band(band: &Band, index: usize, gpu: &RgbaImage, judge: &Judge) -> Band
             PixelClass::Covered => counts.covered += 1,
             PixelClass::NotCovered => counts.background += 1,
             PixelClass::Ambiguous => counts.ambiguous += 1,
+        }
+        if p.class == PixelClass::Covered && p.outline == Outline::Yes {
+            counts.outline += 1;
         }
         let g = gpu.get_pixel(x, y).0;
         let nominal = judge.nominal(p);

@@ -20,7 +20,7 @@ use crate::gpu::Gpu;
 use crate::harness::shading::Rng;
 use crate::reference::interval::Interval;
 use crate::reference::lights::{
-    Fragment, Light, LightKind, Lighting, Material, SpecularModel, MAX_LIGHTS,
+    Fragment, Light, LightKind, Lighting, Material, SpecularModel, LIGHTING_WORDS, MAX_LIGHTS,
 };
 use crate::reference::lights_bounds;
 use crate::reference::ramp::Ramp;
@@ -64,35 +64,17 @@ impl LightsCase {
     /// `vec3f` padded to 16 bytes, with the `u32` or `f32` that follows it in the padding).
     pub fn words(&self) -> [u32; CASE_WORDS] {
         let mut w = [0u32; CASE_WORDS];
-        let mut put3 = |at: usize, v: [f32; 3]| {
-            for k in 0..3 {
-                w[at + k] = v[k].to_bits();
+        w[..LIGHTING_WORDS].copy_from_slice(&self.lighting().words());
+        let mut put = |at: usize, v: &[f32]| {
+            for (k, x) in v.iter().enumerate() {
+                w[at + k] = x.to_bits();
             }
         };
-        for (i, l) in self.lights.iter().enumerate() {
-            put3(16 * i, l.position);
-            put3(16 * i + 4, l.ambient);
-            put3(16 * i + 8, l.diffuse);
-            put3(16 * i + 12, l.specular);
-        }
-        let m = &self.material;
-        put3(128, m.ambient);
-        put3(132, m.diffuse);
-        put3(136, m.specular);
-        put3(140, self.eye_position);
-        put3(148, self.fragment.position);
-        put3(152, self.fragment.normal);
-        for (i, l) in self.lights.iter().enumerate() {
-            w[16 * i + 3] = u32::from(l.kind == LightKind::Directional);
-        }
-        w[131] = self.count as u32;
-        w[135] = m.shininess.to_bits();
-        w[139] = u32::from(self.specular_model == SpecularModel::HalfVector);
+        put(148, &self.fragment.position);
+        put(152, &self.fragment.normal);
+        put(156, &self.fragment.colour);
+        put(160, &self.texture.unwrap_or([1.0; 4]));
         w[144] = u32::from(self.texture.is_some());
-        for k in 0..4 {
-            w[156 + k] = self.fragment.colour[k].to_bits();
-            w[160 + k] = self.texture.unwrap_or([1.0; 4])[k].to_bits();
-        }
         w
     }
 

@@ -9,7 +9,7 @@
 //! file cannot be judged, and the diagnosis says so.
 
 use crate::error::Result;
-use crate::gpu::render::{FrameRequest, Renderer, Style};
+use crate::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use crate::harness::diagnose::FileDiagnosis;
 use crate::harness::properties::{Models, View};
 
@@ -44,7 +44,7 @@ pub fn diagnose_outline_colour(
                     &ramps,
                     &FrameRequest {
                         style: Style::Unlit,
-                        outline: true,
+                        outline: Some(OutlineStyle::Edges),
                         width: SIZE.0,
                         height: SIZE.1,
                         scene: &scene,

@@ -35,6 +35,7 @@ struct Errors {
     diffuse: Option<String>,
     specular: Option<String>,
     model: Option<String>,
+    outline: Option<String>,
     gpu: Option<String>,
 }
 
@@ -45,6 +46,7 @@ impl Errors {
             &self.diffuse,
             &self.specular,
             &self.model,
+            &self.outline,
             &self.gpu,
         ]
         .into_iter()
@@ -369,7 +371,7 @@ impl App {
         let scene = self.state.scene();
         let req = FrameRequest {
             style: self.state.style,
-            outline: self.state.outline,
+            outline: self.state.outline.then_some(self.state.outline_style),
             width,
             height,
             scene: &scene,
@@ -380,7 +382,13 @@ impl App {
             .map_or(IDLE_WAKE, |v| v.repaint_delay);
         let mut encoder = gfx.gpu.device.create_command_encoder(&Default::default());
         if let Some(model) = gfx.models.get(&self.state.selected) {
-            gfx.display.draw_3d(
+            // An outline the shaders or the adapter cannot draw is said, and the rest drawn.
+            self.errors.outline = req.outline.and_then(|o| gfx.renderer.cannot_draw(o));
+            let req = FrameRequest {
+                outline: req.outline.filter(|_| self.errors.outline.is_none()),
+                ..req
+            };
+            let drawn = gfx.display.draw_3d(
                 &gfx.gpu,
                 &mut encoder,
                 &gfx.renderer,
@@ -388,6 +396,9 @@ impl App {
                 &gfx.ramps,
                 &req,
             );
+            if let Err(e) = drawn {
+                self.errors.outline = Some(e.to_string());
+            }
         }
         self.errors.gpu = gfx
             .display

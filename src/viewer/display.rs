@@ -15,7 +15,7 @@ use winit::window::Window;
 
 use crate::error::{Error, Result};
 use crate::gpu::render::{
-    read_texture, target, FrameRequest, GpuModel, GpuRamps, Renderer, COLOR_FORMAT, DEPTH_FORMAT,
+    read_texture, target, FrameRequest, GpuModel, GpuRamps, Renderer, COLOR_FORMAT,
 };
 use crate::gpu::Gpu;
 use crate::viewer::blit::Blit;
@@ -212,7 +212,7 @@ impl Display {
         let depth = target(
             &gpu.device,
             extent,
-            DEPTH_FORMAT,
+            gpu.depth_format(),
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         );
         let color_view = color.create_view(&Default::default());
@@ -234,7 +234,9 @@ impl Display {
         });
     }
 
-    /// Records the 3D view of `req` (whose size must be the window's) into the frame.
+    /// Records the 3D view of `req` (whose size must be the window's) into the frame; an error,
+    /// and nothing recorded, where the renderer cannot draw its outline
+    /// ([`Renderer::cannot_draw`]).
     pub fn draw_3d(
         &mut self,
         gpu: &Gpu,
@@ -243,7 +245,7 @@ impl Display {
         model: &GpuModel,
         ramps: &GpuRamps,
         req: &FrameRequest,
-    ) {
+    ) -> Result<()> {
         self.ensure_frame(gpu);
         let frame = self.frame.as_ref().expect("made by ensure_frame");
         renderer.draw(
@@ -253,7 +255,7 @@ impl Display {
             model,
             ramps,
             req,
-        );
+        )
     }
 
     /// Reads the 3D frame back as RGBA8 (after the work submitted so far).

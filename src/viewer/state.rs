@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use glam::{Vec2, Vec3};
 
-use crate::gpu::render::Style;
+use crate::gpu::render::{OutlineStyle, Style};
 use crate::reference::camera::Camera;
 use crate::reference::scene::Scene;
 use crate::reference::trackball::{angular_velocity, drag_rotation, to_trackball, Momentum, Orbit};
@@ -88,6 +88,8 @@ pub struct ViewState {
     pub style: Style,
     /// Whether outlines are drawn.
     pub outline: bool,
+    /// Which outline.
+    pub outline_style: OutlineStyle,
     /// Outline thickness in object-space units.
     pub thickness: f32,
     /// The light position in world space.
@@ -114,6 +116,7 @@ impl ViewState {
         ViewState {
             style: Style::Phong,
             outline: false,
+            outline_style: OutlineStyle::Edges,
             thickness: scene.thickness,
             light: scene.light.position,
             orbit: Orbit::course_default(),

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use glam::Vec2;
 
 use crate::assets::ramps::{RampRole, DIFFUSE_RAMPS, SPECULAR_RAMPS};
-use crate::gpu::render::Style;
+use crate::gpu::render::{OutlineStyle, Style};
 use crate::viewer::catalog::Catalog;
 use crate::viewer::state::ViewState;
 
@@ -183,6 +183,20 @@ fn panel_contents(
     }
     let r = ui.checkbox(&mut state.outline, "Outline");
     rec.note("Outline", &r);
+    ui.horizontal(|ui| {
+        for (style, label) in [
+            (OutlineStyle::Edges, "Edge Mesh"),
+            (OutlineStyle::Inflated, "Inflated"),
+        ] {
+            let r = ui.add(egui::Button::selectable(
+                state.outline_style == style,
+                label,
+            ));
+            if rec.note(label, &r) {
+                state.outline_style = style;
+            }
+        }
+    });
     // The label goes above the slider: beside it, it would not fit the panel.
     ui.label("Thickness");
     ui.add(egui::Slider::new(&mut state.thickness, 0.0..=0.05).fixed_decimals(3));

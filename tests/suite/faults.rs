@@ -3,7 +3,7 @@
 
 use crate::gpu_test;
 
-use artrender::gpu::render::{FrameRequest, Renderer, Style};
+use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::Gpu;
 use artrender::harness::kernels::Kernels;
@@ -34,7 +34,7 @@ fn device_lost_mid_run(gpu: &Gpu) {
     let scene = Scene::course_default();
     let req = FrameRequest {
         style: Style::Phong,
-        outline: true,
+        outline: Some(OutlineStyle::Edges),
         width: 64,
         height: 48,
         scene: &scene,
@@ -80,7 +80,7 @@ fn split_meshes(gpu: &Gpu) {
     let scene = Scene::course_default();
     let req = FrameRequest {
         style: Style::Artsy,
-        outline: true,
+        outline: Some(OutlineStyle::Edges),
         width: 320,
         height: 240,
         scene: &scene,
@@ -142,7 +142,7 @@ fn split_meshes(gpu: &Gpu) {
         edges: &edges,
         scene: &scene,
         style: Style::Artsy,
-        outline: true,
+        outline: Some(OutlineStyle::Edges),
         diffuse: &d,
         specular: &s,
         width: 320,

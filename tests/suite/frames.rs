@@ -33,7 +33,7 @@ use serde_json::json;
 const VIEWS: usize = 100;
 /// The frame sizes the random views cycle through: moderate, and odd ones whose pixel grid
 /// does not line up with the centre of the view.
-const SIZES: [(u32, u32); 3] = [(256, 192), (199, 131), (160, 240)];
+pub(crate) const SIZES: [(u32, u32); 3] = [(256, 192), (199, 131), (160, 240)];
 
 fn view_count() -> usize {
     std::env::var("ARTRENDER_FRAME_VIEWS")
@@ -48,15 +48,15 @@ fn view_count() -> usize {
 /// per adapter it measured 0.07 % on average and 0.47 % at most (a small torus of many tiny
 /// triangles), 0.03 % for the course view at 1024 × 768. 1 % is twice the worst seen and far
 /// below a frame that is ambiguous everywhere, or along whole regions instead of edges.
-const MAX_AMBIGUOUS_SHARE: f64 = 0.01;
+pub(crate) const MAX_AMBIGUOUS_SHARE: f64 = 0.01;
 
-struct Model {
-    mesh: Mesh,
-    edges: EdgeMesh,
-    gpu: GpuModel,
+pub(crate) struct Model {
+    pub(crate) mesh: Mesh,
+    pub(crate) edges: EdgeMesh,
+    pub(crate) gpu: GpuModel,
 }
 
-fn model(renderer: &Renderer, name: &str) -> Model {
+pub(crate) fn model(renderer: &Renderer, name: &str) -> Model {
     let mesh = builtin(name).expect("built-in model");
     let edges = EdgeMesh::build(&mesh);
     let gpu = renderer.upload_model_with_edges(&mesh, &edges);
@@ -96,7 +96,7 @@ fn frame(
 
 /// Fails with the summary and the path of the pictures and record where a frame failed or was
 /// too ambiguous.
-fn expect_pass(
+pub(crate) fn expect_pass(
     gpu: &Gpu,
     name: &str,
     image: &RgbaImage,
@@ -116,7 +116,7 @@ fn expect_pass(
 }
 
 /// Random views from the property harness's strategy, the same on every run.
-fn random_views(runner: &mut TestRunner, n: usize) -> Vec<View> {
+pub(crate) fn random_views(runner: &mut TestRunner, n: usize) -> Vec<View> {
     (0..n)
         .map(|_| views(1).new_tree(runner).expect("a view").current())
         .collect()

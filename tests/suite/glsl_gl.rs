@@ -349,7 +349,7 @@ fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Ve
             &gpu_ramps,
             &FrameRequest {
                 style,
-                outline: false,
+                outline: None,
                 width: SIZE.0,
                 height: SIZE.1,
                 scene: &scene,

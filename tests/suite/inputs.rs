@@ -110,6 +110,27 @@ fn wgsl_variants() -> Vec<Variant> {
         "vec4f(v.normal, 0.0)",
         "vec4f(v.position, 0.0)",
     ));
+    // The inflated outline, which the frames check draws beside the five stages.
+    let world = Scene::course_default().world_frame(4.0 / 3.0);
+    for (input, from, to) in [
+        ("model", "f.model", world.model),
+        ("normal_matrix", "f.normal_matrix", world.normal_matrix),
+        ("view", "f.view", world.view),
+        ("projection", "f.projection", world.projection),
+    ] {
+        v.push(variant(input, "inflate.wgsl", from, &matrix("mat4x4f", to)));
+    }
+    v.push(variant("thickness", "inflate.wgsl", "f.thickness", "0.01"));
+    let inflated = "inflated_clip(world_frame, v.position, v.normal)";
+    for (input, to) in [
+        ("position", "inflated_clip(world_frame, v.normal, v.normal)"),
+        (
+            "normal",
+            "inflated_clip(world_frame, v.position, v.position)",
+        ),
+    ] {
+        v.push(variant(input, "outline.wgsl", inflated, to));
+    }
     let edge = "v.position, v.normal, v.left_normal, v.right_normal";
     for (input, to) in [
         (

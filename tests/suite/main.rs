@@ -27,6 +27,7 @@ mod glsl_gl;
 mod grade;
 mod grade_webgl;
 mod harness;
+mod inflated_frames;
 mod inputs;
 mod layers;
 mod lights;

@@ -74,8 +74,9 @@ fn a_shader_folder_without_wgsl_files_is_refused() {
         &run(&empty),
         &format!(
             "{}: no .wgsl file of the shader interface in this folder (expected one or more of \
-             common.wgsl, blinn_phong.wgsl, ramp.wgsl, silhouette.wgsl, surface.wgsl, unlit.wgsl, \
-             phong.wgsl, artsy.wgsl, outline.wgsl, capture.wgsl, outline_capture.wgsl, counter.wgsl, kernels.wgsl, lights.wgsl, lights_kernel.wgsl)",
+             common.wgsl, blinn_phong.wgsl, ramp.wgsl, silhouette.wgsl, inflate.wgsl, surface.wgsl, \
+             unlit.wgsl, phong.wgsl, artsy.wgsl, outline.wgsl, capture.wgsl, outline_capture.wgsl, \
+             counter.wgsl, kernels.wgsl, lights.wgsl, lights_kernel.wgsl)",
             empty.display()
         ),
     );

@@ -203,7 +203,7 @@ fn headless(
     let scene = Scene::course_default();
     let req = FrameRequest {
         style,
-        outline: false,
+        outline: None,
         width,
         height,
         scene: &scene,

@@ -1,5 +1,6 @@
 //! One band of the reference frame: the surface pass into pruned per-pixel candidate lists,
-//! the outline pass against the depth those leave, and the pixels' classes.
+//! the outline pass against the depth (the edge mesh) or the stencil (the inflated mesh) those
+//! leave, and the pixels' classes.
 
 use crate::interval::Interval;
 
@@ -51,13 +52,35 @@ impl Rasterizer {
             }
         }
 
+        let mut outline = vec![Outline::No; s.count.len()];
+        let mut nominal_outline = vec![false; s.count.len()];
+        if self.inflated {
+            self.inflated_pass(index, y0, y1, &s, &mut outline, &mut nominal_outline);
+        } else {
+            self.edge_pass(index, y0, y1, &s, &mut outline, &mut nominal_outline);
+        }
+        self.assemble(y0, y1, &s, &outline, &nominal_outline)
+    }
+
+    /// The edge-mesh outline against the depth the surface left: certainly shown where a
+    /// FULL fragment lies in front of every surface fragment, perhaps where one may.
+    fn edge_pass(
+        &self,
+        index: usize,
+        y0: u32,
+        y1: u32,
+        s: &Slots,
+        outline: &mut [Outline],
+        nominal_outline: &mut [bool],
+    ) {
+        let width = self.viewport.width;
+        let at = |x: u32, y: u32| ((y - y0) * width + x) as usize;
+        let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
         // The depth buffer after the surface pass lies in [lowest, highest].
         let lowest: Vec<f64> = (0..s.count.len())
             .map(|i| s.list(i).iter().map(|c| c.depth.lo).fold(1.0, f64::min))
             .collect();
         let highest: Vec<f64> = s.best_full.iter().map(|b| b.min(1.0)).collect();
-        let mut outline = vec![Outline::No; s.count.len()];
-        let mut nominal_outline = vec![false; s.count.len()];
         for &id in &self.outline_bins[index] {
             let p = &self.outline[id as usize];
             for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {
@@ -83,7 +106,54 @@ impl Rasterizer {
                 }
             }
         }
-        self.assemble(y0, y1, &s, &outline, &nominal_outline)
+    }
+
+    /// The inflated outline through the stencil the surface left: certainly shown where a
+    /// FULL fragment covers a pixel that no surface fragment can reach (the stencil certainly
+    /// 0), perhaps where one covers it at all and no FULL surface fragment passed the depth
+    /// test (the stencil may be 0).
+    fn inflated_pass(
+        &self,
+        index: usize,
+        y0: u32,
+        y1: u32,
+        s: &Slots,
+        outline: &mut [Outline],
+        nominal_outline: &mut [bool],
+    ) {
+        let width = self.viewport.width;
+        let at = |x: u32, y: u32| ((y - y0) * width + x) as usize;
+        let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
+        let zero_certain = |i: usize| s.count[i] == 0 && !s.overflow[i];
+        let zero_possible = |i: usize| s.best_full[i] == f64::INFINITY;
+        if self.anywhere {
+            for (i, o) in outline.iter_mut().enumerate() {
+                if zero_possible(i) {
+                    *o = Outline::Maybe;
+                }
+            }
+        }
+        for &id in &self.outline_bins[index] {
+            let p = &self.outline[id as usize];
+            for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {
+                for x in p.bbox.x0..=p.bbox.x1 {
+                    let (qx, qy) = centre(x, y);
+                    let coverage = p.coverage(qx, qy);
+                    let i = at(x, y);
+                    if coverage == Coverage::None || !zero_possible(i) {
+                        continue;
+                    }
+                    outline[i] = if coverage == Coverage::Full && zero_certain(i) {
+                        Outline::Yes
+                    } else {
+                        outline[i].max(Outline::Maybe)
+                    };
+                    if p.covers_nominally(qx, qy) && s.nominal[i].is_none() {
+                        nominal_outline[i] = true;
+                    }
+                }
+            }
+        }
     }
 
     fn assemble(

@@ -5,9 +5,11 @@ use glam::Vec3;
 
 use crate::bounds;
 use crate::edge_mesh::EdgeMesh;
+use crate::inflate::InflatedVertex;
+use crate::inflate_bounds;
 use crate::interval::{self as iv, Interval, F32_UNIT_ROUNDOFF as U};
 use crate::mesh::Mesh;
-use crate::scene::Frame;
+use crate::scene::{Frame, WorldFrame};
 
 use super::values::Viewport;
 
@@ -312,6 +314,29 @@ pub(super) fn surface_vertices(mesh: &Mesh, frame: &Frame) -> Vec<StageOut> {
                 *p,
                 mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
             )
+        })
+        .collect()
+}
+
+/// The inflated outline's vertex-stage outputs, one per mesh vertex: the clip position of
+/// [`inflate_bounds::inflated_clip`], no varyings; `None` where the inflation's direction may
+/// be undefined (the view normal's x and y may both be 0), so the vertex may land anywhere.
+pub(super) fn inflated_vertices(mesh: &Mesh, frame: &WorldFrame) -> Vec<Option<StageOut>> {
+    mesh.positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let n = mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO);
+            let clip = inflate_bounds::inflated_clip(&InflatedVertex::new(
+                frame,
+                p.to_array(),
+                n.to_array(),
+            ))?;
+            Some(StageOut {
+                clip,
+                attrs: [Interval::point(0.0); 6],
+                defined: true,
+            })
         })
         .collect()
 }

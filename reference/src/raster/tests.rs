@@ -5,6 +5,7 @@ use glam::{Mat4, Vec3};
 use super::*;
 use crate::camera::Transforms;
 use crate::edge_mesh::EdgeMesh;
+use crate::scene::WorldFrame;
 
 /// Model-view, normal matrix and projection all identity: clip = (x, y, z, 1), so NDC is the
 /// object-space position itself and every varying is affine on screen.
@@ -250,7 +251,12 @@ fn an_outline_rims_a_triangle_whose_normals_point_outward() {
     let centre = (t[0] + t[1] + t[2]) / 3.0;
     m.normals = t.iter().map(|p| (*p - centre).normalize()).collect();
     let edges = EdgeMesh::build(&m);
-    let r = Rasterizer::new(&m, Some(&edges), &flat_with_thickness(0.2), VP);
+    let r = Rasterizer::new(
+        &m,
+        Some(OutlinePass::Edges(&edges)),
+        &flat_with_thickness(0.2),
+        VP,
+    );
     let all = pixels(&r);
     let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
     // The bottom edge lies at window y = 25.6; its corners move down by 0.2 · 0.555 in NDC, so
@@ -272,4 +278,79 @@ fn an_outline_rims_a_triangle_whose_normals_point_outward() {
     for (x, y) in [(12, 12), (19, 12)] {
         assert_ne!(at(x, y).outline, Outline::No, "({x}, {y})");
     }
+}
+
+#[test]
+fn the_inflated_outline_shows_only_where_the_surface_left_the_stencil_at_zero() {
+    let t = [
+        Vec3::new(-0.6, -0.6, 0.5),
+        Vec3::new(0.6, -0.6, 0.5),
+        Vec3::new(0.0, 0.6, 0.5),
+    ];
+    let mut m = mesh(&[t]);
+    // Normals tilted outward and towards the viewer: each vertex moves away from the centre
+    // across the screen, so the inflated triangle holds the triangle with a rim around it.
+    let centre = (t[0] + t[1] + t[2]) / 3.0;
+    m.normals = t
+        .iter()
+        .map(|p| ((*p - centre).normalize() - Vec3::Z).normalize())
+        .collect();
+    let identity = Mat4::IDENTITY.to_cols_array_2d();
+    let inflate = WorldFrame {
+        model: identity,
+        normal_matrix: identity,
+        view: identity,
+        projection: identity,
+        thickness: 0.2,
+        _pad: [0.0; 3],
+    };
+    let r = Rasterizer::new(&m, Some(OutlinePass::Inflated(&inflate)), &flat(), VP);
+    let all = pixels(&r);
+    let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
+    // The bottom edge lies at window y = 25.6, and its corners move 0.2 along their screen
+    // directions, down by 0.2 · 0.447 in NDC, to y = 27.0: rows 25 and 26 are triangle and rim.
+    assert_eq!(at(16, 25).outline, Outline::No, "the surface covers it");
+    assert_eq!(at(16, 25).class, PixelClass::Covered);
+    assert!(
+        all[(25 * VP.width + 16) as usize].1.len() == 1,
+        "the surface shows"
+    );
+    assert_eq!(at(16, 26).outline, Outline::Yes, "the rim");
+    assert_eq!(at(16, 29).class, PixelClass::NotCovered);
+    // Inside, the inflated triangle covers every pixel too, and the stencil hides it.
+    assert_eq!(at(16, 16).outline, Outline::No, "centre");
+    let rim: Vec<_> = all
+        .iter()
+        .filter(|(p, _)| p.outline == Outline::Yes)
+        .collect();
+    assert!(rim.len() > 20, "{}", rim.len());
+    assert!(rim
+        .iter()
+        .all(|(p, c)| p.class == PixelClass::Covered && p.nominal_outline && c.is_empty()));
+}
+
+#[test]
+fn an_inflated_vertex_whose_direction_is_undefined_may_show_anywhere_off_the_surface() {
+    let t = [
+        Vec3::new(-0.6, -0.6, 0.5),
+        Vec3::new(0.6, -0.6, 0.5),
+        Vec3::new(0.0, 0.6, 0.5),
+    ];
+    // Normals facing the camera: the view normal's x and y are 0.
+    let m = mesh(&[t]);
+    let identity = Mat4::IDENTITY.to_cols_array_2d();
+    let inflate = WorldFrame {
+        model: identity,
+        normal_matrix: identity,
+        view: identity,
+        projection: identity,
+        thickness: 0.2,
+        _pad: [0.0; 3],
+    };
+    let r = Rasterizer::new(&m, Some(OutlinePass::Inflated(&inflate)), &flat(), VP);
+    let all = pixels(&r);
+    let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
+    assert_eq!(at(1, 1).outline, Outline::Maybe);
+    assert_eq!(at(1, 1).class, PixelClass::Ambiguous);
+    assert_eq!(at(16, 16).outline, Outline::No, "the surface covers it");
 }
