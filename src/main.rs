@@ -18,6 +18,7 @@ use artrender::gpu::program::ShaderSet;
 use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
+use artrender::harness::es_render::NamedScene;
 use artrender::reference::ramp::Ramp;
 use artrender::reference::scene::Scene;
 use artrender::stages::{render_stage, STAGES};
@@ -297,11 +298,11 @@ struct RenderArgs {
     /// Surface shading.
     #[arg(long, value_enum, default_value_t = Style::Phong)]
     shading: Style,
-    /// Draw silhouette outlines: `--outline` alone or `--outline edges` the Card & Mitchell edge
-    /// mesh (the C++ course's and Spring 2022's), `--outline inflated` the mesh inflated in view
-    /// space behind a stencil (the WebGL2 course's from Fall 2022).
-    #[arg(long, value_enum, value_name = "STYLE", num_args = 0..=1, default_missing_value = "edges")]
-    outline: Option<OutlineStyle>,
+    /// Draw silhouette outlines: `--outline edges` the Card & Mitchell edge mesh (the C++
+    /// course's and Spring 2022's), `--outline inflated` the mesh inflated in view space behind
+    /// a stencil (the WebGL2 course's from Fall 2022), `--outline` alone the scene's own.
+    #[arg(long, value_enum, value_name = "STYLE", num_args = 0..=1)]
+    outline: Option<Option<OutlineStyle>>,
     /// Diffuse ramp for artsy shading: standard, toon, coolwarm, or a PNG path [default: toon].
     #[arg(long)]
     diffuse_ramp: Option<String>,
@@ -309,9 +310,14 @@ struct RenderArgs {
     #[arg(long)]
     specular_ramp: Option<String>,
     /// Outline thickness: object-space units for the edge mesh, view-space units for the
-    /// inflated outline.
-    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true, value_parser = non_negative)]
-    thickness: f32,
+    /// inflated outline [default: 0.01, or the term's with --scene].
+    #[arg(long, allow_negative_numbers = true, value_parser = non_negative)]
+    thickness: Option<f32>,
+    /// The scene: `handout` (the C++ course's app: one light in eye space) or a WebGL2 term
+    /// (spring-2022, fall-2022, ...): its app's camera, lights, material and outline
+    /// thickness, lit in world space.
+    #[arg(long, value_name = "SCENE", default_value = "handout")]
+    scene: String,
     #[command(flatten)]
     view: ViewArgs,
     #[command(flatten)]
@@ -372,6 +378,14 @@ fn scene(view: &ViewArgs) -> Scene {
     scene
 }
 
+/// The scene `--scene` names (`handout`, or a WebGL2 term with an app scene), its camera
+/// orbited as `view` says.
+fn named_scene(name: &str, view: &ViewArgs) -> Result<NamedScene> {
+    let mut named = artrender::harness::es_render::scene_named(name).map_err(Error::Usage)?;
+    named.scene.camera = named.scene.camera.orbit(view.yaw, view.pitch);
+    Ok(named)
+}
+
 fn open_gpu(args: &GpuArgs, verbose: bool) -> Result<Gpu> {
     let gpu = Gpu::new(args.backend)?;
     if verbose {
@@ -411,9 +425,16 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
     let (diffuse, specular) = frame_ramps(args)?;
     check_writable(&args.output)?;
     check_png_name(&args.output)?;
+    let named = named_scene(&args.scene, &args.view)?;
+    let mut scene = named.scene;
+    let scene_outline = match named.inflated_outline {
+        true => OutlineStyle::Inflated,
+        false => OutlineStyle::Edges,
+    };
     let (shaders, _) = args.shaders.load()?;
-    let mut scene = scene(&args.view);
-    scene.thickness = args.thickness;
+    if let Some(thickness) = args.thickness {
+        scene.thickness = thickness;
+    }
     let gpu = open_gpu(&args.gpu, verbose)?;
     let renderer = Renderer::from_set(&gpu, &shaders)?;
     let model = renderer.upload_model(&mesh);
@@ -423,7 +444,7 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
         &ramps,
         &FrameRequest {
             style: args.shading,
-            outline: args.outline,
+            outline: args.outline.map(|o| o.unwrap_or(scene_outline)),
             width: args.view.width,
             height: args.view.height,
             scene: &scene,

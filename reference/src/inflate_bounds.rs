@@ -102,6 +102,19 @@ pub fn inflated_clip(v: &InflatedVertex) -> Option<[Interval; 4]> {
     inflated_clip_with(v, None)
 }
 
+/// Bounds of the clip position where [`inflate_direction`] is undefined (`None`): the view
+/// normal's x and y within rounding of 0. Rounding leaves them a tiny vector, which
+/// `normalize` makes some unit vector in the screen's plane, so the vertex lies within the
+/// thickness of its view position across the screen: the direction's x and y are each in
+/// [−1, 1]. Or both are exactly 0, and 0/0 is NaN on GPUs (x · inverseSqrt(x · x) = 0 · ∞),
+/// which the rasterizer discards with the primitive; the caller allows for that.
+pub fn inflated_clip_undefined(v: &InflatedVertex) -> [Interval; 4] {
+    let any = Interval::new(-1.0, 1.0);
+    let position = view_position(v);
+    let p = moved(xyz(position), v.thickness, [any, any, Interval::point(0.0)]);
+    iv::mat4_chain_vec4(&[&v.projection], [p[0], p[1], p[2], position[3]])
+}
+
 /// `p + t · d`, each component correctly rounded (or fused).
 fn moved(p: [Interval; 3], t: f32, d: [Interval; 3]) -> [Interval; 3] {
     std::array::from_fn(|k| p[k].add(Interval::point(t).mul(d[k])))

@@ -175,8 +175,17 @@ pub fn gouraud_vertex_colour(lighting: &Lighting, vertex: &Vertex) -> [Interval;
 /// Bounds of `illumination(lighting, fragment)`, per channel. Preconditions as for the scalar
 /// function.
 pub fn illumination(lighting: &Lighting, fragment: &Fragment) -> [Interval; 3] {
+    illumination_between(lighting, at(fragment))
+}
+
+/// Bounds of `illumination` at a position and normal that are themselves intervals (varyings
+/// interpolated over a pixel's uncertainty), per channel.
+pub fn illumination_between(
+    lighting: &Lighting,
+    varyings: ([Interval; 3], [Interval; 3]),
+) -> [Interval; 3] {
     let s = lighting.material.shininess;
-    sum_over_lights(lighting, at(fragment), |t| {
+    sum_over_lights(lighting, varyings, |t| {
         (
             [diffuse_intensity(t.n_dot_l); 3],
             [specular_intensity(t.specular_base, s); 3],
@@ -254,8 +263,26 @@ pub fn toon_illumination_with(
     sub_texel_bits: u32,
     coordinates: ToonCoordinates,
 ) -> [Interval; 3] {
+    toon_illumination_between(
+        lighting,
+        at(fragment),
+        (diffuse_ramp, specular_ramp),
+        sub_texel_bits,
+        coordinates,
+    )
+}
+
+/// [`toon_illumination_with`] at a position and normal that are themselves intervals
+/// (varyings interpolated over a pixel's uncertainty).
+pub fn toon_illumination_between(
+    lighting: &Lighting,
+    varyings: ([Interval; 3], [Interval; 3]),
+    (diffuse_ramp, specular_ramp): (&Ramp, &Ramp),
+    sub_texel_bits: u32,
+    coordinates: ToonCoordinates,
+) -> [Interval; 3] {
     let s = lighting.material.shininess;
-    sum_over_lights(lighting, at(fragment), |t| {
+    sum_over_lights(lighting, varyings, |t| {
         let u_diffuse = (coordinates.diffuse)(t.n_dot_l);
         let u_specular = (coordinates.specular)(t.specular_base, s);
         (

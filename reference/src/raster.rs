@@ -4,7 +4,8 @@
 //!
 //! 1. **Vertex stage** (`raster/setup.rs`): clip = proj · (model_view · p), eye-space position and
 //!    normal (normalised per vertex, as vs_surface does), all in [`crate::interval`]
-//!    arithmetic; outline vertices through [`crate::bounds::outline_vertex`], both positions
+//!    arithmetic; for the WebGL2 course's scene ([`Rasterizer::new_world`]) the world-space
+//!    position and normal of `shaders/world.wgsl`, clip = projection · view · world; outline vertices through [`crate::bounds::outline_vertex`], both positions
 //!    where the silhouette decision is ambiguous.
 //! 2. **Clipping** against wgpu's 0 ≤ z ≤ w (near and far; x and y go to the guard band),
 //!    **divide** and **viewport**: x = (x_ndc + 1)·W/2, y = (1 − y_ndc)·H/2 (y down), depth
@@ -178,9 +179,6 @@ pub struct Rasterizer {
     outline_bins: Vec<Vec<u32>>,
     /// Whether the outline primitives are the inflated mesh's (else the edge mesh's).
     inflated: bool,
-    /// An inflated vertex may land anywhere (its direction may be undefined): the outline
-    /// may show wherever the stencil may be 0.
-    anywhere: bool,
 }
 
 impl Rasterizer {
@@ -195,6 +193,32 @@ impl Rasterizer {
         frame: &Frame,
         viewport: Viewport,
     ) -> Rasterizer {
+        Rasterizer::with_stage(mesh, outline, frame, None, viewport)
+    }
+
+    /// [`Rasterizer::new`] for the WebGL2 course's scene: the surface through the world vertex
+    /// stage of `world` (`shaders/world.wgsl`), so that the varyings are the world position
+    /// and normal; `frame` serves the edge mesh only.
+    ///
+    /// # Panics
+    /// As [`Rasterizer::new`].
+    pub fn new_world(
+        mesh: &Mesh,
+        outline: Option<OutlinePass>,
+        frame: &Frame,
+        world: &WorldFrame,
+        viewport: Viewport,
+    ) -> Rasterizer {
+        Rasterizer::with_stage(mesh, outline, frame, Some(world), viewport)
+    }
+
+    fn with_stage(
+        mesh: &Mesh,
+        outline: Option<OutlinePass>,
+        frame: &Frame,
+        world: Option<&WorldFrame>,
+        viewport: Viewport,
+    ) -> Rasterizer {
         assert!(viewport.width > 0 && viewport.height > 0 && viewport.sub_pixel_bits <= 16);
         let mut r = Rasterizer {
             viewport,
@@ -204,9 +228,8 @@ impl Rasterizer {
             surface_bins: Vec::new(),
             outline_bins: Vec::new(),
             inflated: matches!(outline, Some(OutlinePass::Inflated(_))),
-            anywhere: false,
         };
-        let outs = setup::surface_vertices(mesh, frame);
+        let outs = setup::surface_vertices(mesh, frame, world);
         // Vertices the clipper leaves alone are projected once and shared by their triangles.
         let shared: Vec<Option<u32>> = outs
             .iter()
@@ -319,12 +342,18 @@ impl Rasterizer {
             if bits[0] == bits[1] || bits[1] == bits[2] || bits[0] == bits[2] {
                 continue;
             }
-            match ids.map(|i| outs[i]) {
-                [Some(a), Some(b), Some(c)] => {
-                    self.add_triangle(t as u32, [None; 3], [a, b, c], Kind::Surface, false)
+            let tri = ids.map(|i| outs[i]);
+            // A vertex whose direction may be undefined may also be NaN, which drops the
+            // triangle: it covers nothing for certain (and is not culled, which only widens).
+            let kind = if tri.iter().all(|(_, defined)| *defined) {
+                Kind::Surface
+            } else {
+                Kind::Outline {
+                    certain: false,
+                    nominal: false,
                 }
-                _ => self.anywhere = true,
-            }
+            };
+            self.add_triangle(t as u32, [None; 3], tri.map(|(out, _)| out), kind, false);
         }
     }
 

@@ -7,6 +7,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::{normal_matrix, Camera, Transforms};
+use crate::lights::{self, Lighting, SpecularModel, LIGHTING_WORDS, MAX_LIGHTS};
 
 /// A point light fixed in world space, with the course's three intensities.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,6 +50,36 @@ pub struct Scene {
     pub thickness: f32,
     /// Background colour, linear RGBA.
     pub clear_color: [f32; 4],
+    /// The WebGL2 course's lighting, several lights in world space, in place of `light` and
+    /// `material` (the C++ course's one light, moved to eye space) where it is set.
+    pub world_lighting: Option<WorldLighting>,
+}
+
+/// The lighting of the WebGL2 course's scene (GopherGfx, since 2022): the light arrays, how
+/// many of them are lit, the material and the specular model; the eye is the camera's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldLighting {
+    /// The light arrays.
+    pub lights: [lights::Light; MAX_LIGHTS],
+    /// `numLights`: how many, from the first, are summed.
+    pub count: usize,
+    /// The material.
+    pub material: lights::Material,
+    /// The specular model.
+    pub specular_model: SpecularModel,
+}
+
+impl WorldLighting {
+    /// The uniforms the lighting reads, with the eye at `eye_position`.
+    pub fn lighting(&self, eye_position: Vec3) -> Lighting<'_> {
+        Lighting {
+            lights: &self.lights,
+            count: self.count,
+            material: self.material,
+            eye_position: eye_position.to_array(),
+            specular_model: self.specular_model,
+        }
+    }
 }
 
 impl Scene {
@@ -71,6 +102,7 @@ impl Scene {
             model: Mat4::IDENTITY,
             thickness: 0.01,
             clear_color: [0.7, 0.7, 0.7, 1.0],
+            world_lighting: None,
         }
     }
 
@@ -89,6 +121,15 @@ impl Scene {
     /// The `Frame` uniform block for a target of the given aspect ratio.
     pub fn frame(&self, aspect: f32) -> Frame {
         Frame::new(&self.transforms(aspect), self.thickness)
+    }
+
+    /// The WebGL2 course's lighting uniforms in the layout of `Lighting` of
+    /// `shaders/lights.wgsl`, the eye at the camera; `None` where the scene has the C++
+    /// course's lighting.
+    pub fn lighting_words(&self) -> Option<[u32; LIGHTING_WORDS]> {
+        self.world_lighting
+            .as_ref()
+            .map(|w| w.lighting(self.camera.eye).words())
     }
 
     /// The `WorldFrame` uniform block (the WebGL2 course's matrices) for a target of the given

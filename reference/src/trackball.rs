@@ -80,6 +80,20 @@ impl Orbit {
         }
     }
 
+    /// The rig of `camera`: its target, its distance from it, and the rotation that looks
+    /// along its view with its up (made perpendicular to the view).
+    pub fn of(camera: &Camera) -> Self {
+        let offset = camera.eye - camera.target;
+        let back = offset.normalize();
+        let right = camera.up.cross(back).normalize();
+        let up = back.cross(right);
+        Orbit {
+            orientation: Quat::from_mat3(&glam::Mat3::from_cols(right, up, back)).normalize(),
+            target: camera.target,
+            distance: offset.length(),
+        }
+    }
+
     /// The eye position in world space.
     pub fn eye(&self) -> Vec3 {
         self.target + self.orientation * Vec3::new(0.0, 0.0, self.distance)
@@ -177,6 +191,24 @@ mod tests {
 
     fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
         (a - b).length() <= eps
+    }
+
+    #[test]
+    fn the_rig_of_a_camera_gives_the_camera_back() {
+        let course = Orbit::of(&Camera::course_default());
+        assert!(course.orientation.abs_diff_eq(Quat::IDENTITY, 1e-6));
+        assert!((course.distance - 3.0).abs() < 1e-6);
+        let turned = Quat::from_rotation_y(0.3) * Quat::from_rotation_x(-0.5);
+        let camera = Camera {
+            eye: Vec3::new(0.1, 0.2, 0.0) + turned * Vec3::new(0.0, 0.0, 2.0),
+            target: Vec3::new(0.1, 0.2, 0.0),
+            up: turned * Vec3::Y,
+            ..Camera::course_default()
+        };
+        let back = Orbit::of(&camera).camera(&camera);
+        assert!((back.eye - camera.eye).length() < 1e-5);
+        assert!((back.up - camera.up).length() < 1e-5);
+        assert!((back.target - camera.target).length() < 1e-6);
     }
 
     #[test]

@@ -38,8 +38,10 @@ pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
         Program::PhongCapture => ((PhongVert, r), (PhongFrag, c)),
         Program::ArtsyCapture => ((ArtsyVert, r), (ArtsyFrag, c)),
         Program::OutlineCapture => ((OutlineVert, c), (OutlineFrag, r)),
-        // The inflated outline has no C++ course file: its pipeline is WGSL only.
-        Program::Inflated => ((OutlineVert, r), (OutlineFrag, r)),
+        // The WebGL2 course's pipelines have no C++ course file: they are WGSL only.
+        Program::Inflated | Program::WorldPhong | Program::WorldArtsy => {
+            ((OutlineVert, r), (OutlineFrag, r))
+        }
     }
 }
 

@@ -107,8 +107,12 @@ pub enum Program {
     /// The outline, its vertex stage also writing to a storage buffer (group 1, binding 0).
     OutlineCapture,
     /// The inflated outline of the WebGL2 course. Not in [`Program::ALL`], the programs of
-    /// the C++ course's files, which have none.
+    /// the C++ course's files, which have none; nor are the two below.
     Inflated,
+    /// Phong in the WebGL2 course's scene: lit in world space by several lights.
+    WorldPhong,
+    /// Toon ramps in the WebGL2 course's scene.
+    WorldArtsy,
 }
 
 /// Two compiled stages and their entry points.
@@ -176,6 +180,8 @@ impl ShaderSet {
                     Program::Artsy => (Module::Artsy, "vs_surface", "fs_artsy"),
                     Program::Outline => (Module::Outline, "vs_outline", "fs_outline"),
                     Program::Inflated => (Module::Outline, "vs_inflated", "fs_outline"),
+                    Program::WorldPhong => (Module::World, "vs_world", "fs_world_phong"),
+                    Program::WorldArtsy => (Module::World, "vs_world", "fs_world_artsy"),
                     Program::PhongCapture => (Module::Capture, "vs_surface", "fs_phong_capture"),
                     Program::ArtsyCapture => (Module::Capture, "vs_surface", "fs_artsy_capture"),
                     Program::OutlineCapture => {

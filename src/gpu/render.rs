@@ -131,6 +131,10 @@ pub struct Renderer {
     /// `None` where the shader set has no inflated outline (the C++ course's GLSL files) or
     /// the device no stencil.
     inflated: Option<wgpu::RenderPipeline>,
+    pub(crate) world_layout: wgpu::BindGroupLayout,
+    /// Phong and toon in the WebGL2 course's scene; `None` where the shader set has none
+    /// (the C++ course's GLSL files).
+    world: Option<[wgpu::RenderPipeline; 2]>,
 }
 
 fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
@@ -172,6 +176,13 @@ impl Renderer {
                 uniform_entry(1, wgpu::ShaderStages::VERTEX),
             ],
         });
+        let world_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("world"),
+            entries: &[
+                uniform_entry(0, vf),
+                uniform_entry(1, wgpu::ShaderStages::FRAGMENT),
+            ],
+        });
         let ramp_layout = ramp_layout(device);
         let layout = |groups: &[&wgpu::BindGroupLayout]| {
             let groups: Vec<_> = groups.iter().map(|g| Some(*g)).collect();
@@ -184,6 +195,7 @@ impl Renderer {
         let surface_pl = layout(&[&surface_layout]);
         let artsy_pl = layout(&[&surface_layout, &ramp_layout]);
         let outline_pl = layout(&[&outline_layout]);
+        let world_pl = layout(&[&world_layout, &ramp_layout]);
 
         let surface = |program: Program, pl: &wgpu::PipelineLayout| -> Result<_> {
             let stages = shaders.stages(gpu, program)?;
@@ -211,6 +223,13 @@ impl Renderer {
             Pass::EdgeOutline,
             &COLOR_TARGET,
         );
+        let world = match shaders {
+            ShaderSet::Wgsl(_) => Some([
+                surface(Program::WorldPhong, &world_pl)?,
+                surface(Program::WorldArtsy, &world_pl)?,
+            ]),
+            ShaderSet::Glsl(_) => None,
+        };
         let inflated = match shaders {
             ShaderSet::Wgsl(_) if gpu.has_stencil() => Some(pipeline(
                 gpu,
@@ -236,6 +255,16 @@ impl Renderer {
             artsy,
             outline,
             inflated,
+            world_layout,
+            world,
+        })
+    }
+
+    /// Why this renderer cannot draw a scene of the WebGL2 course (lit in world space), where
+    /// it cannot: the shader set has no such pipelines.
+    pub fn cannot_draw_world(&self) -> Option<String> {
+        self.world.is_none().then(|| {
+            "the C++ course's GLSL files draw the C++ course's scene only (one light in eye space), not a WebGL2 term's".to_string()
         })
     }
 
@@ -383,6 +412,39 @@ impl Renderer {
         (surface, outline)
     }
 
+    /// The bind group of the world pipelines (group 0: world frame and lighting) for a scene of
+    /// the WebGL2 course and an aspect ratio; `None` for a scene of the C++ course.
+    pub(crate) fn world_group(&self, scene: &Scene, aspect: f32) -> Option<wgpu::BindGroup> {
+        let lighting = scene.lighting_words()?;
+        let device = &self.gpu.device;
+        let uniform = |label: &str, bytes: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let frame = uniform(
+            "world frame",
+            bytemuck::bytes_of(&scene.world_frame(aspect)),
+        );
+        let lighting = uniform("lighting", bytemuck::cast_slice(&lighting));
+        Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("world"),
+            layout: &self.world_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lighting.as_entire_binding(),
+                },
+            ],
+        }))
+    }
+
     /// Renders one frame and reads it back as an RGBA8 image; an error where the renderer
     /// cannot draw the outline asked for ([`Renderer::cannot_draw`]).
     pub fn render(
@@ -444,8 +506,21 @@ impl Renderer {
                 return Err(Error::Usage(self.cannot_draw(o).unwrap_or_default()));
             }
         };
-        let (surface_group, outline_group) =
-            self.uniform_groups(req.scene, req.width as f32 / req.height as f32);
+        let aspect = req.width as f32 / req.height as f32;
+        // The surface's pipeline and group 0: the WebGL2 course's lit in world space where the
+        // scene has its lighting, else the C++ course's (unlit draws black either way).
+        let world = match (self.world_group(req.scene, aspect), &self.world) {
+            (Some(group), Some([phong, artsy])) => match req.style {
+                Style::Unlit => None,
+                Style::Phong => Some((phong, group)),
+                Style::Artsy => Some((artsy, group)),
+            },
+            (Some(_), None) => {
+                return Err(Error::Usage(self.cannot_draw_world().unwrap_or_default()));
+            }
+            (None, _) => None,
+        };
+        let (surface_group, outline_group) = self.uniform_groups(req.scene, aspect);
         let [r, g, b, a] = req.scene.clear_color.map(f64::from);
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -464,13 +539,20 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            let surface = match req.style {
-                Style::Unlit => &self.unlit,
-                Style::Phong => &self.phong,
-                Style::Artsy => &self.artsy,
-            };
-            pass.set_pipeline(surface);
-            pass.set_bind_group(0, &surface_group, &[]);
+            match &world {
+                Some((pipeline, group)) => {
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(0, group, &[]);
+                }
+                None => {
+                    pass.set_pipeline(match req.style {
+                        Style::Unlit => &self.unlit,
+                        Style::Phong => &self.phong,
+                        Style::Artsy => &self.artsy,
+                    });
+                    pass.set_bind_group(0, &surface_group, &[]);
+                }
+            }
             pass.set_bind_group(1, &ramps.bind_group, &[]);
             // Where the depth test passes, the surface replaces the stencil with 1.
             pass.set_stencil_reference(1);

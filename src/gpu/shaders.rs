@@ -49,11 +49,14 @@ pub enum ShaderFile {
     Lights,
     /// Test kernel `k_lights`.
     LightsKernel,
+    /// The WebGL2 course's scene: `world_vertex`, `vs_world`, `fs_world_phong`,
+    /// `fs_world_artsy`.
+    World,
 }
 
 impl ShaderFile {
     /// Every file, in concatenation order.
-    pub const ALL: [ShaderFile; 16] = [
+    pub const ALL: [ShaderFile; 17] = [
         ShaderFile::Common,
         ShaderFile::BlinnPhong,
         ShaderFile::Ramp,
@@ -70,6 +73,7 @@ impl ShaderFile {
         ShaderFile::Kernels,
         ShaderFile::Lights,
         ShaderFile::LightsKernel,
+        ShaderFile::World,
     ];
 
     /// The file name under `shaders/`.
@@ -91,6 +95,7 @@ impl ShaderFile {
             ShaderFile::Kernels => "kernels.wgsl",
             ShaderFile::Lights => "lights.wgsl",
             ShaderFile::LightsKernel => "lights_kernel.wgsl",
+            ShaderFile::World => "world.wgsl",
         }
     }
 
@@ -113,6 +118,7 @@ impl ShaderFile {
             ShaderFile::Kernels => include_str!("../../shaders/kernels.wgsl"),
             ShaderFile::Lights => include_str!("../../shaders/lights.wgsl"),
             ShaderFile::LightsKernel => include_str!("../../shaders/lights_kernel.wgsl"),
+            ShaderFile::World => include_str!("../../shaders/world.wgsl"),
         }
     }
 }
@@ -136,11 +142,13 @@ pub enum Module {
     Kernels,
     /// The WebGL2 course's lighting as a compute kernel (tests).
     LightsKernel,
+    /// The WebGL2 course's scene: its surface lit in world space.
+    World,
 }
 
 impl Module {
     /// Every module.
-    pub const ALL: [Module; 8] = [
+    pub const ALL: [Module; 9] = [
         Module::Unlit,
         Module::Phong,
         Module::Artsy,
@@ -149,6 +157,7 @@ impl Module {
         Module::OutlineCapture,
         Module::Kernels,
         Module::LightsKernel,
+        Module::World,
     ];
 
     /// The files this module is made of, in order.
@@ -163,6 +172,7 @@ impl Module {
             Module::OutlineCapture => &[Common, Silhouette, Inflate, Outline, OutlineCapture],
             Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
             Module::LightsKernel => &[Common, BlinnPhong, Ramp, Lights, LightsKernel],
+            Module::World => &[Common, BlinnPhong, Ramp, Lights, World],
         }
     }
 }
@@ -184,6 +194,7 @@ impl Module {
                 "k_outline",
             ],
             Module::LightsKernel => &["k_lights"],
+            Module::World => &["vs_world", "fs_world_phong", "fs_world_artsy"],
         }
     }
 }

@@ -13,9 +13,11 @@ use crate::gpu::program::{naga_shader_module, StageModule};
 use crate::gpu::render::{ramp_sampler, ramp_texture, read_texture};
 use crate::gpu::Gpu;
 use crate::harness::lights::LightsCase;
+use crate::reference::camera::Camera;
 use crate::reference::lights::{Fragment, Light, Material, SpecularModel, MAX_LIGHTS};
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::Ramp;
+use crate::reference::scene::{Scene, WorldLighting};
 
 /// The app's uniforms: the lights, material and eye (as a case holds them) and the matrices.
 #[derive(Clone, Debug)]
@@ -36,30 +38,19 @@ pub struct CourseScene {
 /// distance turned by Ry · Rx, the ambient light, the point light at the light's position and
 /// the directional light towards it hidden, so `numLights` is 3.
 pub fn course_scene(facts: &SceneFacts, aspect: f32) -> CourseScene {
-    let (x, y) = facts.orbit_degrees;
-    let rotation = Quat::from_rotation_y(y.to_radians()) * Quat::from_rotation_x(x.to_radians());
-    let eye = rotation * Vec3::new(0.0, 0.0, facts.distance);
+    let (rotation, eye) = orbit(facts);
     let view = Mat4::from_rotation_translation(rotation, eye).inverse();
     let projection =
         Mat4::perspective_rh_gl(facts.fovy_degrees.to_radians(), aspect, 0.1, facts.far);
-    let mut lights = [Light::ambient([0.0; 3]); MAX_LIGHTS];
-    lights[0] = Light::ambient([facts.ambient; 3]);
-    lights[1] = Light::point(facts.light, [1.0; 3]);
-    lights[2] = Light::directional(facts.light, [1.0; 3]).hidden();
-    let (ka, kd, ks, shininess) = facts.material;
+    let lit = term_lighting(facts);
     let model = Mat4::IDENTITY;
     CourseScene {
         uniforms: LightsCase {
-            lights,
-            count: 3,
-            material: Material {
-                ambient: ka,
-                diffuse: kd,
-                specular: ks,
-                shininess,
-            },
+            lights: lit.lights,
+            count: lit.count,
+            material: lit.material,
             eye_position: eye.into(),
-            specular_model: SpecularModel::Reflection,
+            specular_model: lit.specular_model,
             fragment: Fragment {
                 position: [0.0; 3],
                 normal: [0.0, 0.0, 1.0],
@@ -71,6 +62,92 @@ pub fn course_scene(facts: &SceneFacts, aspect: f32) -> CourseScene {
         view,
         projection,
         normal: model.inverse().transpose(),
+    }
+}
+
+/// The orbit camera's turn, Ry · Rx, and its eye at the facts' distance from the origin.
+fn orbit(facts: &SceneFacts) -> (Quat, Vec3) {
+    let (x, y) = facts.orbit_degrees;
+    let rotation = Quat::from_rotation_y(y.to_radians()) * Quat::from_rotation_x(x.to_radians());
+    (rotation, rotation * Vec3::new(0.0, 0.0, facts.distance))
+}
+
+/// The term's app lights and material: the ambient light, the point light at the light's
+/// position and the directional light towards it hidden, so `numLights` is 3; the specular
+/// term by reflection, as the course's own shader takes it.
+fn term_lighting(facts: &SceneFacts) -> WorldLighting {
+    let mut lights = [Light::ambient([0.0; 3]); MAX_LIGHTS];
+    lights[0] = Light::ambient([facts.ambient; 3]);
+    lights[1] = Light::point(facts.light, [1.0; 3]);
+    lights[2] = Light::directional(facts.light, [1.0; 3]).hidden();
+    let (ka, kd, ks, shininess) = facts.material;
+    WorldLighting {
+        lights,
+        count: 3,
+        material: Material {
+            ambient: ka,
+            diffuse: kd,
+            specular: ks,
+            shininess,
+        },
+        specular_model: SpecularModel::Reflection,
+    }
+}
+
+/// A scene for artrender's renderer and the outline its app draws.
+#[derive(Clone, Copy, Debug)]
+pub struct NamedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Whether its app's outline is the inflated mesh (the WebGL2 course's from Fall 2022),
+    /// not the edge mesh (the C++ course's and Spring 2022's).
+    pub inflated_outline: bool,
+}
+
+/// The scene `name` names for artrender's renderer: `handout` (the C++ course's app) or a
+/// WebGL2 term with an app scene ([`term_scene`]); an error listing the names otherwise.
+pub fn scene_named(name: &str) -> std::result::Result<NamedScene, String> {
+    use crate::glsl::terms::{Era, Role, TERMS};
+    if name == "handout" {
+        return Ok(NamedScene {
+            scene: Scene::course_default(),
+            inflated_outline: false,
+        });
+    }
+    let webgl = || TERMS.iter().filter(|t| t.era == Era::WebGl2);
+    if let Some(term) = webgl().find(|t| t.name == name) {
+        if let Some(facts) = &term.scene {
+            return Ok(NamedScene {
+                scene: term_scene(facts),
+                inflated_outline: term.name_in("outline.vert", Role::LeftNormal).is_none(),
+            });
+        }
+    }
+    let names: Vec<&str> = std::iter::once("handout")
+        .chain(webgl().filter(|t| t.scene.is_some()).map(|t| t.name))
+        .collect();
+    Err(format!(
+        "unknown scene `{name}`: the scenes are {}",
+        names.join(", ")
+    ))
+}
+
+/// The term's app scene for artrender's renderer: its orbit camera (near 0.1), lights,
+/// material, outline thickness and background, the model unmoved.
+pub fn term_scene(facts: &SceneFacts) -> Scene {
+    let (rotation, eye) = orbit(facts);
+    Scene {
+        camera: Camera {
+            eye,
+            target: Vec3::ZERO,
+            up: rotation * Vec3::Y,
+            fovy_deg: facts.fovy_degrees,
+            near: 0.1,
+            far: facts.far,
+        },
+        thickness: facts.thickness,
+        world_lighting: Some(term_lighting(facts)),
+        ..Scene::course_default()
     }
 }
 

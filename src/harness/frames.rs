@@ -25,6 +25,8 @@ use crate::reference::bounds;
 use crate::reference::edge_mesh::EdgeMesh;
 use crate::reference::filter;
 use crate::reference::interval::{self as iv, Interval};
+use crate::reference::lights;
+use crate::reference::lights_bounds;
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::{self, Ramp};
 use crate::reference::raster::{
@@ -412,6 +414,24 @@ impl Judge<'_> {
             return Some(black);
         }
         let v = c.varyings?;
+        if let Some(world) = &self.spec.scene.world_lighting {
+            // World-space varyings, lit by the WebGL2 course's lights; the vertex colour is
+            // white, so the colour is the illumination, rounded once by that product.
+            let lighting = world.lighting(self.spec.scene.camera.eye);
+            let varyings = (v.position_eye, v.normal_eye);
+            let illumination = match self.spec.style {
+                Style::Artsy => lights_bounds::toon_illumination_between(
+                    &lighting,
+                    varyings,
+                    (self.spec.diffuse, self.spec.specular),
+                    self.bits,
+                    lights_bounds::COURSE_COORDINATES,
+                ),
+                _ => lights_bounds::illumination_between(&lighting, varyings),
+            };
+            let [r, g, b, _] = lights_bounds::fragment_colour(illumination, [1.0; 4], None);
+            return Some([r, g, b]);
+        }
         let t = bounds::try_lighting_terms_iv(v.position_eye, v.normal_eye, self.light)?;
         let m = &self.shading;
         let spec = bounds::specular_intensity(t.h_dot_n, m.shininess);
@@ -432,6 +452,21 @@ impl Judge<'_> {
         let m = &self.shading;
         let colour = if p.nominal_outline {
             [0.0, 0.0, 0.0, 1.0]
+        } else if let (Some(n), Some(world)) = (&p.nominal, &self.spec.scene.world_lighting) {
+            let lighting = world.lighting(self.spec.scene.camera.eye);
+            let fragment = lights::Fragment {
+                position: n.position_eye,
+                normal: n.normal_eye,
+                colour: [1.0; 4],
+            };
+            match self.spec.style {
+                Style::Unlit => [0.0, 0.0, 0.0, 1.0],
+                Style::Phong => lights::phong(&lighting, &fragment, None).to_array(),
+                Style::Artsy => {
+                    let (d, s) = (self.spec.diffuse, self.spec.specular);
+                    lights::toon(&lighting, &fragment, d, s, None).to_array()
+                }
+            }
         } else if let Some(n) = &p.nominal {
             let t = bp::lighting_terms(n.position_eye.into(), n.normal_eye.into(), m.light());
             match self.spec.style {
@@ -460,6 +495,10 @@ impl Judge<'_> {
         let (Some(triangle), Some(nominal)) = (p.triangle, &p.nominal) else {
             return false;
         };
+        if self.spec.scene.world_lighting.is_some() {
+            // The inner bounds are the C++ course's lighting's.
+            return false;
+        }
         let outputs = match self.spec.style {
             Style::Phong => 5..8,
             Style::Artsy => 8..11,
@@ -595,14 +634,17 @@ fn verify_frame_with(
         height: spec.height,
         sub_pixel_bits: precision.sub_pixel_bits,
     };
-    let inflate = spec
+    let world = spec
         .scene
         .world_frame(spec.width as f32 / spec.height as f32);
     let outline = spec.outline.map(|o| match o {
         OutlineStyle::Edges => OutlinePass::Edges(spec.edges),
-        OutlineStyle::Inflated => OutlinePass::Inflated(&inflate),
+        OutlineStyle::Inflated => OutlinePass::Inflated(&world),
     });
-    let raster = Rasterizer::new(spec.mesh, outline, frame, viewport);
+    let raster = match spec.scene.world_lighting {
+        Some(_) => Rasterizer::new_world(spec.mesh, outline, frame, &world, viewport),
+        None => Rasterizer::new(spec.mesh, outline, frame, viewport),
+    };
     let shading = spec.scene.shading();
     let clear = spec.scene.clear_color.map(Interval::point);
     let judge = Judge {

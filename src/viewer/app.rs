@@ -179,7 +179,8 @@ pub fn run(setup: Setup) -> Result<bool> {
         display_handle: event_loop.owned_display_handle(),
         gfx: None,
         ctx: egui::Context::default(),
-        state: ViewState::new(setup.catalog.initial(), Vec2::new(1024.0, 768.0)),
+        state: ViewState::new(setup.catalog.initial(), Vec2::new(1024.0, 768.0))
+            .in_scene(setup.scene),
         ramps: RampSettings::new(&setup.args.diffuse_ramp, &setup.args.specular_ramp),
         diffuse_watch: ramp_watch(&setup.args.diffuse_ramp, RampRole::Diffuse),
         specular_watch: ramp_watch(&setup.args.specular_ramp, RampRole::Specular),

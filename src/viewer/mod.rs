@@ -28,7 +28,7 @@ pub mod watch;
 pub mod xput;
 
 use crate::assets::ramps::{resolve_ramp, RampRole};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use setup::{load_shaders, Setup};
 pub use setup::{Present, ViewerArgs};
 
@@ -43,6 +43,7 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
     let diffuse = resolve_ramp(RampRole::Diffuse, &args.diffuse_ramp)?;
     let specular = resolve_ramp(RampRole::Specular, &args.specular_ramp)?;
     let shaders = load_shaders(args)?;
+    let scene = crate::harness::es_render::scene_named(&args.scene).map_err(Error::Usage)?;
     let script = match &args.script {
         Some(path) => Some(script::Script::load(path)?),
         None => None,
@@ -57,6 +58,7 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
         specular,
         shaders,
         script,
+        scene,
     };
     app::run(setup)
 }

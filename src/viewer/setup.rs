@@ -8,6 +8,7 @@ use crate::glsl::GlslSources;
 use crate::gpu::program::ShaderSet;
 use crate::gpu::shaders::ShaderSources;
 use crate::gpu::BackendChoice;
+use crate::harness::es_render::NamedScene;
 use crate::reference::mesh::Mesh;
 use crate::reference::ramp::Ramp;
 use crate::viewer::catalog::Catalog;
@@ -41,6 +42,10 @@ pub struct ViewerArgs {
     /// Specular ramp: standard, toon, none, or a PNG path (reloaded when it changes).
     #[arg(long, default_value = "toon")]
     pub specular_ramp: String,
+    /// The scene: `handout` (the C++ course's app) or a WebGL2 term (spring-2022, fall-2022,
+    /// ...): its app's camera, lights, material and outline, lit in world space.
+    #[arg(long, value_name = "SCENE", default_value = "handout")]
+    pub scene: String,
     /// Where the S key writes its screenshots (created if missing).
     #[arg(long, default_value = ".")]
     pub screenshot_dir: PathBuf,
@@ -113,4 +118,6 @@ pub struct Setup {
     pub shaders: ShaderSet,
     /// The script, if any.
     pub script: Option<Script>,
+    /// The scene `--scene` names.
+    pub scene: NamedScene,
 }

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use glam::{Vec2, Vec3};
 
 use crate::gpu::render::{OutlineStyle, Style};
+use crate::harness::es_render::NamedScene;
 use crate::reference::camera::Camera;
 use crate::reference::scene::Scene;
 use crate::reference::trackball::{angular_velocity, drag_rotation, to_trackball, Momentum, Orbit};
@@ -104,6 +105,10 @@ pub struct ViewState {
     pub size: Vec2,
     /// The index of the model shown.
     pub selected: usize,
+    /// The scene the view starts from: its camera's lens, lights and material.
+    base: Scene,
+    /// The camera rig the view starts from and goes back to.
+    start: Orbit,
     pointer: Vec2,
     drag: Drag,
     last_tick: Option<f64>,
@@ -124,17 +129,43 @@ impl ViewState {
             show_help: false,
             size,
             selected,
+            base: scene,
+            start: Orbit::course_default(),
             pointer: 0.5 * size,
             drag: Drag::None,
             last_tick: None,
         }
     }
 
+    /// This state in `base`'s scene: its camera, its light (a WebGL2 term's point light, which
+    /// the directional light shares) and its outline, inflated from Fall 2022 on.
+    pub fn in_scene(mut self, named: NamedScene) -> Self {
+        let base = named.scene;
+        if base.camera != Camera::course_default() {
+            self.start = Orbit::of(&base.camera);
+        }
+        self.orbit = self.start;
+        self.thickness = base.thickness;
+        self.light = match &base.world_lighting {
+            Some(w) => Vec3::from(w.lights[1].position),
+            None => base.light.position,
+        };
+        if named.inflated_outline {
+            self.outline_style = OutlineStyle::Inflated;
+        }
+        self.base = base;
+        self
+    }
+
     /// The scene of the current frame.
     pub fn scene(&self) -> Scene {
-        let mut scene = Scene::course_default();
-        scene.camera = self.orbit.camera(&Camera::course_default());
+        let mut scene = self.base;
+        scene.camera = self.orbit.camera(&self.base.camera);
         scene.light.position = self.light;
+        if let Some(w) = &mut scene.world_lighting {
+            w.lights[1].position = self.light.to_array();
+            w.lights[2].position = self.light.to_array();
+        }
         scene.thickness = self.thickness;
         scene
     }
@@ -156,7 +187,7 @@ impl ViewState {
 
     /// Puts the camera back where it started and stops any spin.
     pub fn reset_view(&mut self) {
-        self.orbit = Orbit::course_default();
+        self.orbit = self.start;
         self.momentum = None;
         if let Drag::Rotate { velocity, .. } = &mut self.drag {
             *velocity = Vec3::ZERO;

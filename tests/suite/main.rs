@@ -35,6 +35,7 @@ mod mutants;
 mod ramp;
 mod report_browser;
 mod stages;
+mod term_frames;
 mod trust;
 mod user_input;
 mod verify;

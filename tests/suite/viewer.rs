@@ -18,10 +18,12 @@ use std::time::{Duration, Instant};
 use artrender::assets::models::builtin;
 use artrender::assets::ramps::{builtin_ramp, ramp_image, RampRole};
 use artrender::glsl::{GlslFile, GlslSources};
-use artrender::gpu::render::{FrameRequest, Renderer, Style};
+use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::{BackendChoice, Gpu};
+use artrender::harness::es_render::scene_named;
 use artrender::reference::scene::{rgb, Scene};
+use artrender::viewer::state::ViewState;
 use glam::Vec3;
 use image::RgbaImage;
 
@@ -193,6 +195,25 @@ fn headless(
     width: u32,
     height: u32,
 ) -> RgbaImage {
+    headless_in(
+        backend,
+        model,
+        style,
+        None,
+        &Scene::course_default(),
+        (width, height),
+    )
+}
+
+/// The headless frame of `model` in `scene`.
+fn headless_in(
+    backend: BackendChoice,
+    model: &str,
+    style: Style,
+    outline: Option<OutlineStyle>,
+    scene: &Scene,
+    (width, height): (u32, u32),
+) -> RgbaImage {
     let gpu = Gpu::new(backend).expect("adapter");
     let renderer = Renderer::new(&gpu, &ShaderSources::builtin()).expect("pipelines");
     let model = renderer.upload_model(&builtin(model).unwrap());
@@ -200,13 +221,12 @@ fn headless(
         &builtin_ramp(RampRole::Diffuse, "toon").unwrap(),
         &builtin_ramp(RampRole::Specular, "toon").unwrap(),
     );
-    let scene = Scene::course_default();
     let req = FrameRequest {
         style,
-        outline: None,
+        outline,
         width,
         height,
-        scene: &scene,
+        scene,
     };
     renderer.render(&model, &ramps, &req).expect("frame")
 }
@@ -497,6 +517,34 @@ fn check_glsl_reload(backend: BackendChoice) {
 }
 
 /// `$name::vulkan` and `$name::gl`; a backend left out of `ARTRENDER_TEST_BACKENDS` is noted
+/// `--scene fall-2022`: the term's camera, lights and material, its outline inflated; the
+/// frames are the headless ones of the same scene.
+fn check_scene(backend: BackendChoice) {
+    let dir = session_dir("scene", backend);
+    let s = run_viewer(
+        &dir,
+        backend,
+        &["--scene", "fall-2022"],
+        "wait 3\nclick \"Artsy Shading\"\nclick \"Outline\"\nwait 1\ncapture scene.png\nquit\n",
+    );
+    let named = scene_named("fall-2022").expect("the term's scene");
+    let state = ViewState::new(0, glam::Vec2::new(1024.0, 768.0)).in_scene(named);
+    assert_eq!(state.outline_style, OutlineStyle::Inflated);
+    let expected = headless_in(
+        backend,
+        "sphere",
+        Style::Artsy,
+        Some(OutlineStyle::Inflated),
+        &state.scene(),
+        (1024, 768),
+    );
+    assert!(
+        s.image("scene.png") == expected,
+        "the window's frame of Fall 2022's scene differs from the headless one"
+    );
+    s.passed();
+}
+
 /// and passes, as in the other GPU tests.
 macro_rules! window_test {
     ($name:ident, $check:path) => {
@@ -551,6 +599,7 @@ window_test!(copied_frames, super::check_copied);
 window_test!(resize_and_drop, super::check_resize_and_drop);
 window_test!(reload, super::check_reload);
 window_test!(glsl_reload, super::check_glsl_reload);
+window_test!(term_scene, super::check_scene);
 
 /// `artrender view` where no window can open: one line of its own that says why, exit 2, and
 /// no panic.

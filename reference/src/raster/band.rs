@@ -126,13 +126,6 @@ impl Rasterizer {
         let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
         let zero_certain = |i: usize| s.count[i] == 0 && !s.overflow[i];
         let zero_possible = |i: usize| s.best_full[i] == f64::INFINITY;
-        if self.anywhere {
-            for (i, o) in outline.iter_mut().enumerate() {
-                if zero_possible(i) {
-                    *o = Outline::Maybe;
-                }
-            }
-        }
         for &id in &self.outline_bins[index] {
             let p = &self.outline[id as usize];
             for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {

@@ -26,12 +26,38 @@ pub(super) struct StageOut {
 
 /// `vs_surface` (shaders/surface.wgsl) in interval arithmetic.
 pub(super) fn surface_vertex(frame: &Frame, p: Vec3, n: Vec3) -> StageOut {
-    let (zero, one) = (Interval::point(0.0), Interval::point(1.0));
+    let one = Interval::point(1.0);
     let [px, py, pz] = iv::vec(p.to_array());
     let pe = iv::mat4_mul_vec4(&frame.model_view, [px, py, pz, one]);
     let clip = iv::mat4_mul_vec4(&frame.proj, pe);
+    stage_out(clip, pe, &frame.normal_matrix, n)
+}
+
+/// The world vertex stage of the WebGL2 course's scene (`world_vertex` of
+/// `shaders/world.wgsl`): the world position model · (p, 1), the unit world normal by the
+/// normal matrix, and the clip position projection · view · world in any association.
+pub(super) fn world_vertex(world: &WorldFrame, p: Vec3, n: Vec3) -> StageOut {
+    let one = Interval::point(1.0);
+    let [px, py, pz] = iv::vec(p.to_array());
+    let pw = iv::mat4_mul_vec4(&world.model, [px, py, pz, one]);
+    let clip = iv::mat4_chain_vec4(
+        &[&world.projection, &world.view],
+        [pw[0], pw[1], pw[2], one],
+    );
+    stage_out(clip, pw, &world.normal_matrix, n)
+}
+
+/// A vertex's outputs: its clip position, the position `p` and the normal `n` taken by
+/// `normal_matrix` (w = 0) and normalised, undefined where its length may be 0.
+fn stage_out(
+    clip: [Interval; 4],
+    p: [Interval; 4],
+    normal_matrix: &[[f32; 4]; 4],
+    n: Vec3,
+) -> StageOut {
+    let zero = Interval::point(0.0);
     let [nx, ny, nz] = iv::vec(n.to_array());
-    let ne = iv::mat4_mul_vec4(&frame.normal_matrix, [nx, ny, nz, zero]);
+    let ne = iv::mat4_mul_vec4(normal_matrix, [nx, ny, nz, zero]);
     let ne = [ne[0], ne[1], ne[2]];
     let defined = iv::dot(ne, ne).lo > 0.0;
     let ne = if defined {
@@ -41,7 +67,7 @@ pub(super) fn surface_vertex(frame: &Frame, p: Vec3, n: Vec3) -> StageOut {
     };
     StageOut {
         clip,
-        attrs: [pe[0], pe[1], pe[2], ne[0], ne[1], ne[2]],
+        attrs: [p[0], p[1], p[2], ne[0], ne[1], ne[2]],
         defined,
     }
 }
@@ -303,40 +329,47 @@ pub(super) fn snap(p: [f64; 2], bits: u32) -> [f64; 2] {
     p.map(|c| (c * s).round() / s)
 }
 
-/// The mesh's vertex-stage outputs, one per vertex.
-pub(super) fn surface_vertices(mesh: &Mesh, frame: &Frame) -> Vec<StageOut> {
-    mesh.positions
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            surface_vertex(
-                frame,
-                *p,
-                mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO),
-            )
-        })
-        .collect()
-}
-
-/// The inflated outline's vertex-stage outputs, one per mesh vertex: the clip position of
-/// [`inflate_bounds::inflated_clip`], no varyings; `None` where the inflation's direction may
-/// be undefined (the view normal's x and y may both be 0), so the vertex may land anywhere.
-pub(super) fn inflated_vertices(mesh: &Mesh, frame: &WorldFrame) -> Vec<Option<StageOut>> {
+/// The mesh's vertex-stage outputs, one per vertex: by the C++ course's eye-space stage, or
+/// by the WebGL2 course's world-space stage where `world` is given.
+pub(super) fn surface_vertices(
+    mesh: &Mesh,
+    frame: &Frame,
+    world: Option<&WorldFrame>,
+) -> Vec<StageOut> {
     mesh.positions
         .iter()
         .enumerate()
         .map(|(i, p)| {
             let n = mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO);
-            let clip = inflate_bounds::inflated_clip(&InflatedVertex::new(
-                frame,
-                p.to_array(),
-                n.to_array(),
-            ))?;
-            Some(StageOut {
+            match world {
+                Some(w) => world_vertex(w, *p, n),
+                None => surface_vertex(frame, *p, n),
+            }
+        })
+        .collect()
+}
+
+/// The inflated outline's vertex-stage outputs, one per mesh vertex: the clip position of
+/// [`inflate_bounds::inflated_clip`], no varyings, and whether the inflation's direction is
+/// defined; where it may not be (the view normal's x and y may both be 0), the position of
+/// [`inflate_bounds::inflated_clip_undefined`], whose triangles may also not be drawn.
+pub(super) fn inflated_vertices(mesh: &Mesh, frame: &WorldFrame) -> Vec<(StageOut, bool)> {
+    mesh.positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let n = mesh.normals.get(i).copied().unwrap_or(Vec3::ZERO);
+            let v = InflatedVertex::new(frame, p.to_array(), n.to_array());
+            let (clip, defined) = match inflate_bounds::inflated_clip(&v) {
+                Some(clip) => (clip, true),
+                None => (inflate_bounds::inflated_clip_undefined(&v), false),
+            };
+            let out = StageOut {
                 clip,
                 attrs: [Interval::point(0.0); 6],
                 defined: true,
-            })
+            };
+            (out, defined)
         })
         .collect()
 }

@@ -330,7 +330,7 @@ fn the_inflated_outline_shows_only_where_the_surface_left_the_stencil_at_zero() 
 }
 
 #[test]
-fn an_inflated_vertex_whose_direction_is_undefined_may_show_anywhere_off_the_surface() {
+fn an_inflated_vertex_whose_direction_is_undefined_may_move_by_the_thickness_or_drop_out() {
     let t = [
         Vec3::new(-0.6, -0.6, 0.5),
         Vec3::new(0.6, -0.6, 0.5),
@@ -350,7 +350,12 @@ fn an_inflated_vertex_whose_direction_is_undefined_may_show_anywhere_off_the_sur
     let r = Rasterizer::new(&m, Some(OutlinePass::Inflated(&inflate)), &flat(), VP);
     let all = pixels(&r);
     let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
-    assert_eq!(at(1, 1).outline, Outline::Maybe);
-    assert_eq!(at(1, 1).class, PixelClass::Ambiguous);
+    // Below the bottom edge (window y = 25.6) within 0.2 in NDC (3.2 pixels): perhaps.
+    assert_eq!(at(16, 26).outline, Outline::Maybe);
+    assert_eq!(at(16, 26).class, PixelClass::Ambiguous);
+    // Further out, no vertex can reach.
+    assert_eq!(at(16, 30).outline, Outline::No);
+    assert_eq!(at(16, 30).class, PixelClass::NotCovered);
     assert_eq!(at(16, 16).outline, Outline::No, "the surface covers it");
+    assert!(all.iter().all(|(p, _)| p.outline != Outline::Yes));
 }

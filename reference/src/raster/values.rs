@@ -50,7 +50,8 @@ pub enum PixelClass {
     Ambiguous,
 }
 
-/// The eye-space varyings of a fragment as intervals.
+/// The eye-space varyings of a fragment as intervals (world-space in the WebGL2 course's
+/// scene, [`super::Rasterizer::new_world`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Varyings {
     /// The interpolated eye-space position.
