@@ -81,6 +81,28 @@ fn unknown_model_name() {
 }
 
 #[test]
+fn unknown_scene_names_the_scenes() {
+    let dir = temp_dir("scene");
+    let out = render_with(&dir, &["--scene", "fall-2099"]);
+    assert_input_error(&out, &["unknown scene `fall-2099`", "handout", "fall-2022"]);
+}
+
+/// The C++ course's GLSL files draw neither a WebGL2 term's scene nor its outline: said in one
+/// line, nothing written.
+#[test]
+fn the_cpp_course_files_draw_no_webgl_scene() {
+    let dir = temp_dir("cpp-webgl");
+    let glsl = dir.join("glsl");
+    let export = artrender(&["shaders", "export", "--glsl", glsl.to_str().unwrap()]);
+    assert!(export.status.success());
+    let g = glsl.to_str().unwrap();
+    let out = render_with(&dir, &["--glsl", g, "--outline", "inflated"]);
+    assert_input_error(&out, &["no inflated outline", "--outline edges"]);
+    let out = render_with(&dir, &["--glsl", g, "--scene", "fall-2022"]);
+    assert_input_error(&out, &["the C++ course's scene only"]);
+}
+
+#[test]
 fn unknown_option_is_a_usage_error() {
     let out = artrender(&["render", "--frobnicate"]);
     assert_eq!(out.status.code(), Some(2));
