@@ -432,6 +432,7 @@ mod tests {
 
     fn mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> Mesh {
         let mut mesh = Mesh {
+            uvs: Vec::new(),
             positions: positions.to_vec(),
             normals: Vec::new(),
             triangles: triangles.to_vec(),
@@ -466,6 +467,7 @@ mod tests {
             .chunks_exact(4)
             .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
         let mut m = Mesh {
+            uvs: Vec::new(),
             positions,
             normals: Vec::new(),
             triangles: triangles.collect(),
@@ -726,6 +728,7 @@ mod tests {
                     }
                 }
                 Mesh {
+                    uvs: Vec::new(),
                     positions,
                     normals,
                     triangles,
@@ -772,6 +775,7 @@ mod tests {
                     triangles.push(tri);
                 }
                 let mut m = Mesh {
+                    uvs: Vec::new(),
                     positions,
                     normals: Vec::new(),
                     triangles,

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 /// An indexed triangle mesh with one normal per vertex.
 ///
@@ -17,6 +17,9 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Vertex indices, three per triangle.
     pub triangles: Vec<[u32; 3]>,
+    /// Texture coordinates, one per vertex, or none at all (empty): what a normal map and a
+    /// surface texture are read at.
+    pub uvs: Vec<Vec2>,
 }
 
 /// Below this, `|normalize(b − a) × normalize(c − a)|` (the sine of the angle at `a`) is
@@ -150,6 +153,12 @@ impl Mesh {
                 normals: self.normals.len(),
             });
         }
+        if !self.uvs.is_empty() && self.uvs.len() != vertex_count {
+            return Err(MeshError::UvCount {
+                positions: vertex_count,
+                uvs: self.uvs.len(),
+            });
+        }
         if let Some(vertex) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(MeshError::NonFinitePosition { vertex });
         }
@@ -179,6 +188,13 @@ pub enum MeshError {
         /// The number of normals.
         normals: usize,
     },
+    /// Texture coordinates are given, but not exactly one per position.
+    UvCount {
+        /// The number of positions.
+        positions: usize,
+        /// The number of texture coordinates.
+        uvs: usize,
+    },
     /// A position has an infinite or NaN coordinate.
     NonFinitePosition {
         /// The vertex index.
@@ -204,6 +220,9 @@ impl fmt::Display for MeshError {
             ),
             Self::NormalCount { positions, normals } => {
                 write!(f, "{normals} normals for {positions} positions")
+            }
+            Self::UvCount { positions, uvs } => {
+                write!(f, "{uvs} texture coordinates for {positions} positions")
             }
             Self::NonFinitePosition { vertex } => {
                 write!(f, "vertex {vertex} has a non-finite position")
@@ -262,6 +281,7 @@ mod tests {
     /// Two triangles of a unit square in z = 0 and one big triangle folded down from its edge.
     fn folded() -> Mesh {
         Mesh {
+            uvs: Vec::new(),
             positions: vec![
                 Vec3::new(0.0, 0.0, 0.0),
                 Vec3::new(1.0, 0.0, 0.0),
@@ -292,6 +312,7 @@ mod tests {
     #[test]
     fn compute_normals_fallbacks() {
         let mut mesh = Mesh {
+            uvs: Vec::new(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::ONE, Vec3::ONE],
             normals: Vec::new(),
             // Back to back, then a degenerate one, then one out of range.

@@ -88,3 +88,102 @@ pub fn to_tangent(rows: &[Vec3; 3], x: Vec3) -> Vec3 {
 pub fn clip_position(v: &TangentVertex, view: &[[f32; 4]; 4], projection: &[[f32; 4]; 4]) -> Vec4 {
     m(projection) * m(view) * world_position(v).extend(1.0)
 }
+
+/// The normal a normal map's texel `t` gives in tangent space: 2t − 1, from [0, 1] to
+/// [−1, 1]; with no map, (0, 0, 1).
+pub fn mapped_normal(texel: Option<[f32; 3]>) -> Vec3 {
+    match texel {
+        Some(t) => Vec3::from(t) * 2.0 - 1.0,
+        None => Vec3::Z,
+    }
+}
+
+/// GopherGfx's `Vector3.normalize`: a vector with |v|² < 10⁻⁸ is left as it is.
+fn normalize_or_keep(v: Vec3) -> Vec3 {
+    if v.length_squared() < 1e-8 {
+        v
+    } else {
+        v.normalize()
+    }
+}
+
+/// The tangent attribute of each vertex of `mesh` as the course's app computes it
+/// (`NormalMapMaterial.ts`, `updateTangentBuffers`): for each triangle, with edges E₁, E₂ and
+/// texture-coordinate differences (ΔU₁, ΔV₁), (ΔU₂, ΔV₂), learnopengl.com's
+/// T = f·(ΔV₂·E₁ − ΔV₁·E₂), f = 1/(ΔU₁·ΔV₂ − ΔU₂·ΔV₁), normalised; each triangle's T added to
+/// its three vertices, and each vertex's sum normalised. There is no Gram-Schmidt here: the
+/// course asks `normal.vert` to do it. A triangle whose texture coordinates have no area gives
+/// the app infinities and NaN; here it adds nothing. `None` where the mesh has no texture
+/// coordinates.
+pub fn mesh_tangents(mesh: &crate::mesh::Mesh) -> Option<Vec<Vec3>> {
+    if mesh.uvs.len() != mesh.positions.len() || mesh.uvs.is_empty() {
+        return None;
+    }
+    let mut sums = vec![Vec3::ZERO; mesh.positions.len()];
+    for tri in &mesh.triangles {
+        let [a, b, c] = tri.map(|i| i as usize);
+        let (e1, e2) = (
+            mesh.positions[b] - mesh.positions[a],
+            mesh.positions[c] - mesh.positions[a],
+        );
+        let (d1, d2) = (mesh.uvs[b] - mesh.uvs[a], mesh.uvs[c] - mesh.uvs[a]);
+        let det = d1.x * d2.y - d2.x * d1.y;
+        if det == 0.0 || !det.is_finite() {
+            continue;
+        }
+        let t = normalize_or_keep((1.0 / det) * (d2.y * e1 - d1.y * e2));
+        for v in [a, b, c] {
+            sums[v] += t;
+        }
+    }
+    Some(sums.into_iter().map(normalize_or_keep).collect())
+}
+
+#[cfg(test)]
+mod tangent_tests {
+    use super::*;
+    use crate::mesh::Mesh;
+    use glam::Vec2;
+
+    /// A square in the xy plane, u along x and v along y: every tangent is +x.
+    #[test]
+    fn a_square_mapped_along_x_has_tangents_along_x() {
+        let mesh = Mesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ],
+            normals: vec![Vec3::Z; 4],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            uvs: vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
+        };
+        let t = mesh_tangents(&mesh).expect("texture coordinates");
+        assert!(t.iter().all(|t| (*t - Vec3::X).length() < 1e-6), "{t:?}");
+    }
+
+    /// u along y turns the tangent with it; a triangle without texture area adds nothing, and
+    /// a vertex only it touches keeps a zero sum (GopherGfx leaves such a vector as it is).
+    #[test]
+    fn the_tangent_follows_u_and_skips_triangles_without_area() {
+        let mesh = Mesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(0.0, 2.0, 0.0),
+                Vec3::new(-1.0, 0.0, 0.0),
+                Vec3::new(5.0, 5.0, 0.0),
+            ],
+            normals: vec![Vec3::Z; 4],
+            triangles: vec![[0, 1, 2], [0, 1, 3]],
+            uvs: vec![Vec2::ZERO, Vec2::X, Vec2::Y, Vec2::X * 0.5],
+        };
+        let t = mesh_tangents(&mesh).expect("texture coordinates");
+        // The first triangle: T = +y. The second's coordinates are collinear: no area.
+        assert!((t[0] - Vec3::Y).length() < 1e-6, "{t:?}");
+        assert_eq!(t[3], Vec3::ZERO);
+        assert_eq!(mapped_normal(None), Vec3::Z);
+        assert_eq!(mapped_normal(Some([0.5, 0.5, 1.0])), Vec3::new(0.0, 0.0, 1.0));
+        assert!(mesh_tangents(&Mesh::default()).is_none());
+    }
+}

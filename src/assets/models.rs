@@ -83,6 +83,7 @@ fn sphere() -> Mesh {
         triangles.push([ring(STACKS - 1, j), south, ring(STACKS - 1, j + 1)]);
     }
     Mesh {
+        uvs: Vec::new(),
         positions: normals.iter().map(|n| 0.5 * *n).collect(),
         normals,
         triangles,
@@ -115,6 +116,7 @@ fn torus() -> Mesh {
         }
     }
     Mesh {
+        uvs: Vec::new(),
         positions,
         normals,
         triangles,
@@ -182,6 +184,7 @@ fn chamfered_cube() -> Mesh {
         triangles.push([vid(0, signs), vid(1, signs), vid(2, signs)]);
     }
     let mut mesh = Mesh {
+        uvs: Vec::new(),
         positions,
         normals: Vec::new(),
         triangles,
@@ -216,6 +219,7 @@ fn icosahedron() -> Mesh {
         }
     }
     let mut mesh = Mesh {
+        uvs: Vec::new(),
         positions: positions.iter().map(|p| p.normalize()).collect(),
         normals: Vec::new(),
         triangles,
@@ -242,6 +246,7 @@ fn subdivide(mesh: &Mesh) -> Mesh {
         triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
     }
     Mesh {
+        uvs: Vec::new(),
         positions,
         normals: Vec::new(),
         triangles,

@@ -8,7 +8,7 @@
 //! |---|---|
 //! | `v x y z`, `v x y z w`, `v x y z r g b` | a position; `w` divides x, y and z, colours are ignored |
 //! | `vn x y z` | a normal |
-//! | `vt u [v [w]]` | checked to be numbers, then unused |
+//! | `vt u [v [w]]` | a texture coordinate (u, v); w is checked to be a number, then unused |
 //! | `f c1 c2 c3 …` | a face of at least three corners `v`, `v/vt`, `v//vn` or `v/vt/vn` |
 //! | `o`, `g`, `s`, `mg`, `usemtl`, `mtllib`, `l`, `p` and the free-form statements (`vp`, `curv`, `surf`, …) | ignored: every group and object is merged into one mesh, points and lines draw nothing, material libraries are never opened |
 //! | anything else | skipped; a file with no faces names the first skipped line in its error |
@@ -34,8 +34,10 @@
 //! an old file with Latin-1 accents in its comments: far fewer). Below that share, invalid
 //! bytes are replaced with U+FFFD, so they matter only where a number is expected.
 //!
-//! **Vertices and normals.** Each distinct (position, normal) pair that a corner uses becomes
-//! one mesh vertex; positions no face uses are dropped. Vertices are not welded here:
+//! **Vertices and normals.** Each distinct (position, texture coordinate, normal) triple that a
+//! corner uses becomes one mesh vertex; positions no face uses are dropped. Texture coordinates
+//! are kept where every corner has one (a normal map and a texture are read at them), and
+//! dropped where some corner has none. Vertices are not welded here:
 //! [`crate::reference::edge_mesh::EdgeMesh::build`] welds positions for the edges. Normals in
 //! the file are normalised. Where some corner has no normal, or one of length zero, all normals
 //! are computed instead, area-weighted over the faces around each position (corners at the
@@ -47,7 +49,7 @@ use std::borrow::Cow;
 use std::collections::hash_map::{Entry, HashMap};
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
 use crate::reference::mesh::Mesh;
@@ -171,8 +173,9 @@ impl Kind {
     }
 }
 
-/// A face corner: 0-based indices of its position and of its normal, [`NO_NORMAL`] if none.
-type Corner = (usize, usize);
+/// A face corner: 0-based indices of its position, of its texture coordinate ([`NO_NORMAL`]
+/// if none) and of its normal ([`NO_NORMAL`] if none).
+type Corner = (usize, usize, usize);
 
 const NO_NORMAL: usize = usize::MAX;
 
@@ -200,7 +203,7 @@ fn quote(word: &str) -> String {
 struct Parsed {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
-    texcoords: usize,
+    texcoords: Vec<Vec2>,
     triangles: Vec<[Corner; 3]>,
     /// Lines that are not OBJ statements: how many, and the first one's number and text.
     skipped: usize,
@@ -212,7 +215,7 @@ impl Parsed {
     fn seen(&self, kind: Kind) -> usize {
         match kind {
             Kind::Position => self.positions.len(),
-            Kind::Texture => self.texcoords,
+            Kind::Texture => self.texcoords.len(),
             Kind::Normal => self.normals.len(),
         }
     }
@@ -245,7 +248,8 @@ fn parse(text: &str) -> std::result::Result<Mesh, String> {
                 if values.is_empty() {
                     return Err("a texture coordinate needs 1 to 3 numbers, this one has 0".into());
                 }
-                parsed.texcoords += 1;
+                let v = values.get(1).copied().unwrap_or(0.0);
+                parsed.texcoords.push(Vec2::new(values[0], v));
                 Ok(())
             }),
             "f" => face(words, &mut parsed, &totals),
@@ -375,7 +379,11 @@ fn corner(word: &str, parsed: &Parsed, totals: &[usize; 3]) -> std::result::Resu
         }
     }
     let v = resolved[0].ok_or_else(bad)?;
-    Ok((v, resolved[2].unwrap_or(NO_NORMAL)))
+    Ok((
+        v,
+        resolved[1].unwrap_or(NO_NORMAL),
+        resolved[2].unwrap_or(NO_NORMAL),
+    ))
 }
 
 /// Resolves one index of `kind` to 0-based: `None` if `part` is not an integer, an error if it
@@ -438,6 +446,7 @@ fn build(parsed: Parsed) -> std::result::Result<Mesh, String> {
     }
     let mut mesh = Mesh::default();
     let mut corner_normals: Vec<usize> = Vec::new();
+    let mut corner_uvs: Vec<usize> = Vec::new();
     let mut ids: HashMap<Corner, u32> = HashMap::new();
     for tri in &parsed.triangles {
         let mut out = [0u32; 3];
@@ -448,7 +457,8 @@ fn build(parsed: Parsed) -> std::result::Result<Mesh, String> {
                     let id = u32::try_from(mesh.positions.len())
                         .map_err(|_| "more than 2^32 vertices".to_string())?;
                     mesh.positions.push(parsed.positions[c.0]);
-                    corner_normals.push(c.1);
+                    corner_uvs.push(c.1);
+                    corner_normals.push(c.2);
                     *e.insert(id)
                 }
             };
@@ -468,6 +478,12 @@ fn build(parsed: Parsed) -> std::result::Result<Mesh, String> {
         Some(normals) => mesh.normals = normals,
         None => compute_welded_normals(&mut mesh),
     }
+    // Texture coordinates where every corner has one, else none.
+    let uvs: Option<Vec<Vec2>> = corner_uvs
+        .iter()
+        .map(|&t| parsed.texcoords.get(t).copied())
+        .collect();
+    mesh.uvs = uvs.unwrap_or_default();
     mesh.validate().map_err(|e| e.to_string())?;
     mesh.normalize_to_unit_box();
     Ok(mesh)
@@ -570,10 +586,24 @@ mod tests {
     }
 
     #[test]
-    fn texture_coordinates_do_not_split_vertices() {
+    fn texture_coordinates_split_vertices_where_they_differ() {
         let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 1\n\
                     f 1/1 2/1 3/1\nf 1/2 3/1 2/2\n";
-        assert_eq!(parse(text).unwrap().positions.len(), 3);
+        let mesh = parse(text).unwrap();
+        // Vertex 1 with two coordinates, vertex 2 with two; vertex 3 with one.
+        assert_eq!(mesh.positions.len(), 5);
+        assert_eq!(mesh.uvs.len(), 5);
+        assert_eq!(mesh.uvs[0], Vec2::ZERO);
+        assert!(mesh.uvs.contains(&Vec2::ONE));
+    }
+
+    #[test]
+    fn texture_coordinates_on_some_corners_only_are_dropped() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nf 1/1 2/1 3\n";
+        let mesh = parse(text).unwrap();
+        assert!(mesh.uvs.is_empty());
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nf 1/1 2/1 3/1\n";
+        assert_eq!(parse(text).unwrap().uvs, vec![Vec2::new(0.5, 0.0); 3]);
     }
 
     #[test]

@@ -27,6 +27,7 @@ fn flat_with_thickness(thickness: f32) -> Frame {
 fn mesh(triangles: &[[Vec3; 3]]) -> Mesh {
     let positions: Vec<Vec3> = triangles.iter().flatten().copied().collect();
     Mesh {
+        uvs: Vec::new(),
         normals: vec![Vec3::Z; positions.len()],
         triangles: (0..triangles.len() as u32)
             .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
