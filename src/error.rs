@@ -42,6 +42,16 @@ pub enum Error {
         /// What the decoder said.
         reason: String,
     },
+    /// A normal map or surface texture file is not a readable image.
+    #[error("{path}: unreadable {role} image: {reason}")]
+    Map {
+        /// The file.
+        path: PathBuf,
+        /// `normal map` or `texture`.
+        role: &'static str,
+        /// What the decoder said.
+        reason: String,
+    },
     /// A model name is neither built in nor a path to a file.
     #[error("unknown model '{name}': not a built-in model ({known}) and no such file")]
     UnknownModel {

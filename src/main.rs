@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use artrender::assets::maps::{load_map, MapRole};
 use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::assets::resolve_model;
 use artrender::error::{Error, Result};
@@ -15,7 +16,9 @@ use artrender::files::{check_png_name, check_writable, ensure_dir, export_files,
 use artrender::glsl::dialect::Dialect;
 use artrender::glsl::GlslSources;
 use artrender::gpu::program::ShaderSet;
-use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
+use artrender::gpu::render::{
+    normal_map_refusal, FrameRequest, OutlineStyle, Renderer, Style, NO_TEXTURE_COORDINATES,
+};
 use artrender::gpu::shaders::ShaderSources;
 use artrender::gpu::{BackendChoice, Gpu};
 use artrender::harness::es_render::NamedScene;
@@ -309,6 +312,13 @@ struct RenderArgs {
     /// Specular ramp for artsy shading: standard, toon, none, or a PNG path [default: toon].
     #[arg(long)]
     specular_ramp: Option<String>,
+    /// A normal map (PNG) for Phong in a WebGL2 term's scene: each texel t the tangent-space
+    /// normal 2t − 1, read at the model's texture coordinates.
+    #[arg(long, value_name = "PNG")]
+    normal_map: Option<PathBuf>,
+    /// A surface texture (PNG) the colour is multiplied by, as `--normal-map` is read.
+    #[arg(long, value_name = "PNG")]
+    texture: Option<PathBuf>,
     /// Outline thickness: object-space units for the edge mesh, view-space units for the
     /// inflated outline [default: 0.01, or the term's with --scene].
     #[arg(long, allow_negative_numbers = true, value_parser = non_negative)]
@@ -427,6 +437,21 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
     check_png_name(&args.output)?;
     let named = named_scene(&args.scene, &args.view)?;
     let mut scene = named.scene;
+    let map = |path: &Option<PathBuf>, role| path.as_deref().map(|p| load_map(p, role)).transpose();
+    let normal_map = map(&args.normal_map, MapRole::NormalMap)?;
+    let texture = map(&args.texture, MapRole::Texture)?;
+    let mapped = normal_map.is_some() || texture.is_some();
+    if mapped {
+        if let Some(why) = normal_map_refusal(args.shading, &scene) {
+            return Err(Error::Usage(why.into()));
+        }
+        if mesh.uvs.is_empty() {
+            return Err(Error::Usage(format!(
+                "{}: {NO_TEXTURE_COORDINATES}",
+                args.model
+            )));
+        }
+    }
     let scene_outline = match named.inflated_outline {
         true => OutlineStyle::Inflated,
         false => OutlineStyle::Edges,
@@ -439,10 +464,12 @@ fn render(args: &RenderArgs, verbose: bool) -> Result<()> {
     let renderer = Renderer::from_set(&gpu, &shaders)?;
     let model = renderer.upload_model(&mesh);
     let ramps = renderer.upload_ramps(&diffuse, &specular);
+    let maps = mapped.then(|| renderer.upload_maps(normal_map.as_ref(), texture.as_ref()));
     let img = renderer.render(
         &model,
         &ramps,
         &FrameRequest {
+            maps: maps.as_ref(),
             style: args.shading,
             outline: args.outline.map(|o| o.unwrap_or(scene_outline)),
             width: args.view.width,

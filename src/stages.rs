@@ -88,6 +88,7 @@ pub fn render_stage(
         model,
         &ramps,
         &FrameRequest {
+            maps: None,
             style: stage.style,
             outline: stage.outline,
             width,

@@ -183,7 +183,10 @@ mod tangent_tests {
         assert!((t[0] - Vec3::Y).length() < 1e-6, "{t:?}");
         assert_eq!(t[3], Vec3::ZERO);
         assert_eq!(mapped_normal(None), Vec3::Z);
-        assert_eq!(mapped_normal(Some([0.5, 0.5, 1.0])), Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(
+            mapped_normal(Some([0.5, 0.5, 1.0])),
+            Vec3::new(0.0, 0.0, 1.0)
+        );
         assert!(mesh_tangents(&Mesh::default()).is_none());
     }
 }

@@ -1,5 +1,7 @@
-//! Models and ramps: built-in ones made in code, and files a user names.
+//! Models, ramps, normal maps and textures: built-in ones made in code, and files a user
+//! names.
 
+pub mod maps;
 pub mod models;
 pub mod obj;
 pub mod ramps;

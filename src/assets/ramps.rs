@@ -146,6 +146,26 @@ pub fn decode_ramp(bytes: &[u8], path: &Path) -> Result<Ramp> {
         path: path.to_path_buf(),
         reason,
     };
+    let img = decode_png(
+        bytes,
+        (MAX_RAMP_WIDTH, MAX_RAMP_HEIGHT),
+        "a ramp image",
+        &bad,
+    )?;
+    // Convert only the row that is used: the whole image in RGBA8 could double the memory.
+    let row = img.crop_imm(0, 0, img.width(), 1).to_rgba8();
+    Ok(Ramp::new(row.pixels().map(|p| p.0).collect()))
+}
+
+/// Decodes PNG bytes of at most `max` (width, height) pixels, bounded as the module
+/// documentation says; `what` names the image in the size error ("a ramp image"), `bad` makes
+/// the error of a reason.
+pub(crate) fn decode_png(
+    bytes: &[u8],
+    (max_width, max_height): (u32, u32),
+    what: &str,
+    bad: &dyn Fn(String) -> Error,
+) -> Result<image::DynamicImage> {
     match image::guess_format(bytes) {
         Ok(ImageFormat::Png) => {}
         Ok(other) => {
@@ -162,10 +182,10 @@ pub fn decode_ramp(bytes: &[u8], path: &Path) -> Result<Ramp> {
         if width == 0 || height == 0 {
             return Err(bad(format!("the image is empty ({width}x{height} pixels)")));
         }
-        if width > MAX_RAMP_WIDTH || height > MAX_RAMP_HEIGHT {
+        if width > max_width || height > max_height {
             return Err(bad(format!(
-                "the image is {width}x{height} pixels; a ramp image may be at most \
-                 {MAX_RAMP_WIDTH}x{MAX_RAMP_HEIGHT}"
+                "the image is {width}x{height} pixels; {what} may be at most \
+                 {max_width}x{max_height}"
             )));
         }
     }
@@ -173,8 +193,8 @@ pub fn decode_ramp(bytes: &[u8], path: &Path) -> Result<Ramp> {
     let mut reader = ImageReader::with_format(Cursor::new(bytes), ImageFormat::Png);
     // The same size limits again, for the decoder's own checks, and a bound on its memory.
     let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_RAMP_WIDTH);
-    limits.max_image_height = Some(MAX_RAMP_HEIGHT);
+    limits.max_image_width = Some(max_width);
+    limits.max_image_height = Some(max_height);
     limits.max_alloc = Some(MAX_RAMP_ALLOC);
     reader.limits(limits);
     // The decoder is third-party code fed with a stranger's bytes; it has panicked on a case
@@ -196,12 +216,10 @@ pub fn decode_ramp(bytes: &[u8], path: &Path) -> Result<Ramp> {
     })?;
     if img.width() == 0 || img.height() == 0 {
         // Not reached through the checks above and the decoder's own; kept so that a decoder
-        // change could never hand `Ramp::new` an empty row.
+        // change could never hand an empty image on.
         return Err(bad("the image is empty".into()));
     }
-    // Convert only the row that is used: the whole image in RGBA8 could double the memory.
-    let row = img.crop_imm(0, 0, img.width(), 1).to_rgba8();
-    Ok(Ramp::new(row.pixels().map(|p| p.0).collect()))
+    Ok(img)
 }
 
 /// Rejects a PLTE chunk whose length is not a whole number of RGB entries, which the PNG

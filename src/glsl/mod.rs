@@ -39,7 +39,7 @@ pub fn program_files(program: Program) -> ((GlslFile, Mode), (GlslFile, Mode)) {
         Program::ArtsyCapture => ((ArtsyVert, r), (ArtsyFrag, c)),
         Program::OutlineCapture => ((OutlineVert, c), (OutlineFrag, r)),
         // The WebGL2 course's pipelines have no C++ course file: they are WGSL only.
-        Program::Inflated | Program::WorldPhong | Program::WorldArtsy => {
+        Program::Inflated | Program::WorldPhong | Program::WorldArtsy | Program::NormalMapped => {
             ((OutlineVert, r), (OutlineFrag, r))
         }
     }

@@ -1,5 +1,6 @@
 //! The GPU side: adapter and device, shader composition, pipelines, buffers and readback.
 
+pub mod maps;
 pub mod parts;
 pub mod program;
 pub mod readback;

@@ -113,6 +113,8 @@ pub enum Program {
     WorldPhong,
     /// Toon ramps in the WebGL2 course's scene.
     WorldArtsy,
+    /// Phong with a normal map in the WebGL2 course's scene.
+    NormalMapped,
 }
 
 /// Two compiled stages and their entry points.
@@ -182,6 +184,9 @@ impl ShaderSet {
                     Program::Inflated => (Module::Outline, "vs_inflated", "fs_outline"),
                     Program::WorldPhong => (Module::World, "vs_world", "fs_world_phong"),
                     Program::WorldArtsy => (Module::World, "vs_world", "fs_world_artsy"),
+                    Program::NormalMapped => {
+                        (Module::NormalMapped, "vs_normal_mapped", "fs_normal_mapped")
+                    }
                     Program::PhongCapture => (Module::Capture, "vs_surface", "fs_phong_capture"),
                     Program::ArtsyCapture => (Module::Capture, "vs_surface", "fs_artsy_capture"),
                     Program::OutlineCapture => {

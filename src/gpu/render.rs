@@ -10,6 +10,8 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
+pub use crate::gpu::maps::GpuMaps;
+use crate::gpu::maps::{maps_layout, upload_maps};
 use crate::gpu::parts::{edge_quad_ranges, surface_parts};
 use crate::gpu::program::{Program, ShaderSet, Stages};
 pub(crate) use crate::gpu::resources::{cleared_depth, target};
@@ -20,6 +22,7 @@ use crate::gpu::shaders::ShaderSources;
 use crate::gpu::Gpu;
 use crate::reference::edge_mesh::{EdgeMesh, EdgeVertex};
 use crate::reference::mesh::Mesh;
+use crate::reference::normal_map::mesh_tangents;
 use crate::reference::ramp::Ramp;
 use crate::reference::scene::Scene;
 
@@ -84,6 +87,10 @@ pub struct GpuModel {
     pub(crate) surface: Vec<DrawPart>,
     pub(crate) edges: Vec<EdgePart>,
     pub(crate) edge_vertex_count: u32,
+    /// The surface with tangents and texture coordinates (position, normal, tangent, uv), for
+    /// normal mapping; `None` where the mesh has no texture coordinates (or, with them, would
+    /// not fit one buffer).
+    pub(crate) tangent_surface: Option<DrawPart>,
 }
 
 impl GpuModel {
@@ -112,6 +119,9 @@ pub struct FrameRequest<'a> {
     pub height: u32,
     /// Light, material, camera and outline thickness.
     pub scene: &'a Scene,
+    /// A normal map and a surface texture (Phong in a WebGL2 term's scene only), if the
+    /// surface is normal-mapped.
+    pub maps: Option<&'a GpuMaps>,
 }
 
 /// The compiled pipelines on one device.
@@ -135,6 +145,10 @@ pub struct Renderer {
     /// Phong and toon in the WebGL2 course's scene; `None` where the shader set has none
     /// (the C++ course's GLSL files).
     world: Option<[wgpu::RenderPipeline; 2]>,
+    normal_layout: wgpu::BindGroupLayout,
+    maps_layout: wgpu::BindGroupLayout,
+    /// The normal-mapped surface; `None` as `world` is.
+    normal_mapped: Option<wgpu::RenderPipeline>,
 }
 
 fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
@@ -152,6 +166,13 @@ fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGrou
 
 pub(crate) const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+/// The normal-mapped surface's vertex: position, normal, tangent, texture coordinate.
+pub(crate) const TANGENT_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2
+];
+/// Its size in bytes.
+const TANGENT_STRIDE: u64 = 44;
+
 pub(crate) const EDGE_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3];
 
@@ -183,6 +204,15 @@ impl Renderer {
                 uniform_entry(1, wgpu::ShaderStages::FRAGMENT),
             ],
         });
+        let normal_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("normal mapped"),
+            entries: &[
+                uniform_entry(0, vf),
+                uniform_entry(1, vf),
+                uniform_entry(2, wgpu::ShaderStages::FRAGMENT),
+            ],
+        });
+        let maps_layout = maps_layout(device);
         let ramp_layout = ramp_layout(device);
         let layout = |groups: &[&wgpu::BindGroupLayout]| {
             let groups: Vec<_> = groups.iter().map(|g| Some(*g)).collect();
@@ -196,6 +226,7 @@ impl Renderer {
         let artsy_pl = layout(&[&surface_layout, &ramp_layout]);
         let outline_pl = layout(&[&outline_layout]);
         let world_pl = layout(&[&world_layout, &ramp_layout]);
+        let normal_pl = layout(&[&normal_layout, &maps_layout]);
 
         let surface = |program: Program, pl: &wgpu::PipelineLayout| -> Result<_> {
             let stages = shaders.stages(gpu, program)?;
@@ -230,6 +261,18 @@ impl Renderer {
             ]),
             ShaderSet::Glsl(_) => None,
         };
+        let normal_mapped = match shaders {
+            ShaderSet::Wgsl(_) => Some(pipeline(
+                gpu,
+                &shaders.stages(gpu, Program::NormalMapped)?,
+                &normal_pl,
+                &TANGENT_ATTRIBUTES,
+                TANGENT_STRIDE,
+                Pass::Surface,
+                &COLOR_TARGET,
+            )),
+            ShaderSet::Glsl(_) => None,
+        };
         let inflated = match shaders {
             ShaderSet::Wgsl(_) if gpu.has_stencil() => Some(pipeline(
                 gpu,
@@ -257,7 +300,20 @@ impl Renderer {
             inflated,
             world_layout,
             world,
+            normal_layout,
+            maps_layout,
+            normal_mapped,
         })
+    }
+
+    /// Uploads a normal map and a surface texture (each on where given), for
+    /// [`FrameRequest::maps`].
+    pub fn upload_maps(
+        &self,
+        normal_map: Option<&image::RgbaImage>,
+        texture: Option<&image::RgbaImage>,
+    ) -> GpuMaps {
+        upload_maps(&self.gpu, &self.maps_layout, normal_map, texture)
     }
 
     /// Why this renderer cannot draw a scene of the WebGL2 course (lit in world space), where
@@ -338,10 +394,28 @@ impl Renderer {
                 }
             })
             .collect();
+        let tangent_surface = mesh_tangents(mesh).and_then(|tangents| {
+            let vertices: Vec<f32> = (0..mesh.positions.len())
+                .flat_map(|i| {
+                    let (p, n, t, uv) =
+                        (mesh.positions[i], mesh.normals[i], tangents[i], mesh.uvs[i]);
+                    [p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y, t.z, uv.x, uv.y]
+                })
+                .collect();
+            let bytes = (vertices.len() * 4) as u64;
+            (bytes <= self.max_part_bytes).then(|| {
+                part(
+                    bytemuck::cast_slice(&vertices),
+                    &mesh.triangles,
+                    wgpu::BufferUsages::VERTEX,
+                )
+            })
+        });
         GpuModel {
             surface,
             edges: edge_parts,
             edge_vertex_count: edges.vertices.len() as u32,
+            tangent_surface,
         }
     }
 
@@ -445,6 +519,62 @@ impl Renderer {
         }))
     }
 
+    /// The normal-mapped surface's pipeline, group 0 (world frame, lighting, the maps' flags)
+    /// and vertices for `req`, or why it cannot be drawn: the scene is not a WebGL2 term's, the
+    /// shading not Phong, the shader set has no such pipeline, or the model no texture
+    /// coordinates.
+    fn normal_mapped_draw<'m>(
+        &'m self,
+        model: &'m GpuModel,
+        req: &FrameRequest,
+        aspect: f32,
+        maps: &GpuMaps,
+    ) -> Result<(&'m wgpu::RenderPipeline, wgpu::BindGroup, &'m DrawPart)> {
+        let refuse = |why: &str| Err(Error::Usage(why.to_string()));
+        let Some(pipeline) = &self.normal_mapped else {
+            return refuse("the C++ course's GLSL files have no normal mapping (it is the WebGL2 course's, from Fall 2022)");
+        };
+        if let Some(why) = normal_map_refusal(req.style, req.scene) {
+            return refuse(why);
+        }
+        let (Some(lighting), Some(part)) = (req.scene.lighting_words(), &model.tangent_surface)
+        else {
+            return refuse(NO_TEXTURE_COORDINATES);
+        };
+        let device = &self.gpu.device;
+        let uniform = |label: &str, bytes: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytes,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
+        let frame = uniform(
+            "world frame",
+            bytemuck::bytes_of(&req.scene.world_frame(aspect)),
+        );
+        let lighting = uniform("lighting", bytemuck::cast_slice(&lighting));
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("normal mapped"),
+            layout: &self.normal_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lighting.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: maps.flags.as_entire_binding(),
+                },
+            ],
+        });
+        Ok((pipeline, group, part))
+    }
+
     /// Renders one frame and reads it back as an RGBA8 image; an error where the renderer
     /// cannot draw the outline asked for ([`Renderer::cannot_draw`]).
     pub fn render(
@@ -509,6 +639,10 @@ impl Renderer {
         let aspect = req.width as f32 / req.height as f32;
         // The surface's pipeline and group 0: the WebGL2 course's lit in world space where the
         // scene has its lighting, else the C++ course's (unlit draws black either way).
+        let normal_mapped = match req.maps {
+            Some(maps) => Some(self.normal_mapped_draw(model, req, aspect, maps)?),
+            None => None,
+        };
         let world = match (self.world_group(req.scene, aspect), &self.world) {
             (Some(group), Some([phong, artsy])) => match req.style {
                 Style::Unlit => None,
@@ -539,12 +673,19 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            match &world {
-                Some((pipeline, group)) => {
+            match (&normal_mapped, &world) {
+                (Some((pipeline, group, part)), _) => {
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(0, group, &[]);
+                    pass.set_bind_group(1, &req.maps.expect("maps").textures, &[]);
+                    pass.set_stencil_reference(1);
+                    part.draw(&mut pass);
+                }
+                (None, Some((pipeline, group))) => {
                     pass.set_pipeline(pipeline);
                     pass.set_bind_group(0, group, &[]);
                 }
-                None => {
+                (None, None) => {
                     pass.set_pipeline(match req.style {
                         Style::Unlit => &self.unlit,
                         Style::Phong => &self.phong,
@@ -553,11 +694,13 @@ impl Renderer {
                     pass.set_bind_group(0, &surface_group, &[]);
                 }
             }
-            pass.set_bind_group(1, &ramps.bind_group, &[]);
-            // Where the depth test passes, the surface replaces the stencil with 1.
-            pass.set_stencil_reference(1);
-            for part in &model.surface {
-                part.draw(&mut pass);
+            if normal_mapped.is_none() {
+                pass.set_bind_group(1, &ramps.bind_group, &[]);
+                // Where the depth test passes, the surface replaces the stencil with 1.
+                pass.set_stencil_reference(1);
+                for part in &model.surface {
+                    part.draw(&mut pass);
+                }
             }
             if let Some((pipeline, edges)) = outline {
                 pass.set_pipeline(pipeline);
@@ -578,6 +721,20 @@ impl Renderer {
         Ok(())
     }
 }
+
+/// Why a surface of `style` in `scene` cannot be normal-mapped, where it cannot: the course
+/// normal-maps Phong in its WebGL2 scenes only.
+pub fn normal_map_refusal(style: Style, scene: &Scene) -> Option<&'static str> {
+    if style != Style::Phong {
+        return Some("a normal map is drawn with Phong shading (--shading phong), as the course's NormalMapMaterial does");
+    }
+    scene.world_lighting.is_none().then_some(
+        "a normal map is drawn in a WebGL2 term's scene (--scene TERM): the C++ course's has no normal mapping",
+    )
+}
+
+/// Why a model cannot be normal-mapped: it has no texture coordinates.
+pub const NO_TEXTURE_COORDINATES: &str = "the model has no texture coordinates (a vt in every face corner), which a normal map and a texture are read at";
 
 /// The colour target of the rendered frames.
 pub(crate) const COLOR_TARGET: [Option<wgpu::ColorTargetState>; 1] =

@@ -52,11 +52,18 @@ pub enum ShaderFile {
     /// The WebGL2 course's scene: `world_vertex`, `vs_world`, `fs_world_phong`,
     /// `fs_world_artsy`.
     World,
+    /// Normal mapping: `world_position`, `world_normal`, `world_tangent`, `gram_schmidt`,
+    /// `tbn`, `to_tangent`, `clip_position`, `mapped_normal`.
+    NormalMap,
+    /// The normal-mapped surface: `vs_normal_mapped`, `fs_normal_mapped`.
+    NormalMapped,
+    /// Test kernel `k_tangent`.
+    NormalMapKernel,
 }
 
 impl ShaderFile {
     /// Every file, in concatenation order.
-    pub const ALL: [ShaderFile; 17] = [
+    pub const ALL: [ShaderFile; 20] = [
         ShaderFile::Common,
         ShaderFile::BlinnPhong,
         ShaderFile::Ramp,
@@ -74,6 +81,9 @@ impl ShaderFile {
         ShaderFile::Lights,
         ShaderFile::LightsKernel,
         ShaderFile::World,
+        ShaderFile::NormalMap,
+        ShaderFile::NormalMapped,
+        ShaderFile::NormalMapKernel,
     ];
 
     /// The file name under `shaders/`.
@@ -96,6 +106,9 @@ impl ShaderFile {
             ShaderFile::Lights => "lights.wgsl",
             ShaderFile::LightsKernel => "lights_kernel.wgsl",
             ShaderFile::World => "world.wgsl",
+            ShaderFile::NormalMap => "normal_map.wgsl",
+            ShaderFile::NormalMapped => "normal_mapped.wgsl",
+            ShaderFile::NormalMapKernel => "normal_map_kernel.wgsl",
         }
     }
 
@@ -119,6 +132,9 @@ impl ShaderFile {
             ShaderFile::Lights => include_str!("../../shaders/lights.wgsl"),
             ShaderFile::LightsKernel => include_str!("../../shaders/lights_kernel.wgsl"),
             ShaderFile::World => include_str!("../../shaders/world.wgsl"),
+            ShaderFile::NormalMap => include_str!("../../shaders/normal_map.wgsl"),
+            ShaderFile::NormalMapped => include_str!("../../shaders/normal_mapped.wgsl"),
+            ShaderFile::NormalMapKernel => include_str!("../../shaders/normal_map_kernel.wgsl"),
         }
     }
 }
@@ -144,11 +160,15 @@ pub enum Module {
     LightsKernel,
     /// The WebGL2 course's scene: its surface lit in world space.
     World,
+    /// The WebGL2 course's scene: its surface normal-mapped.
+    NormalMapped,
+    /// Normal mapping's vertex maths as a compute kernel (tests).
+    NormalMapKernel,
 }
 
 impl Module {
     /// Every module.
-    pub const ALL: [Module; 9] = [
+    pub const ALL: [Module; 11] = [
         Module::Unlit,
         Module::Phong,
         Module::Artsy,
@@ -158,6 +178,8 @@ impl Module {
         Module::Kernels,
         Module::LightsKernel,
         Module::World,
+        Module::NormalMapped,
+        Module::NormalMapKernel,
     ];
 
     /// The files this module is made of, in order.
@@ -173,6 +195,10 @@ impl Module {
             Module::Kernels => &[Common, BlinnPhong, Ramp, Silhouette, Counter, Kernels],
             Module::LightsKernel => &[Common, BlinnPhong, Ramp, Lights, LightsKernel],
             Module::World => &[Common, BlinnPhong, Ramp, Lights, World],
+            Module::NormalMapped => &[Common, BlinnPhong, Ramp, Lights, NormalMap, NormalMapped],
+            Module::NormalMapKernel => {
+                &[Common, BlinnPhong, Ramp, Lights, NormalMap, NormalMapKernel]
+            }
         }
     }
 }
@@ -195,6 +221,8 @@ impl Module {
             ],
             Module::LightsKernel => &["k_lights"],
             Module::World => &["vs_world", "fs_world_phong", "fs_world_artsy"],
+            Module::NormalMapped => &["vs_normal_mapped", "fs_normal_mapped"],
+            Module::NormalMapKernel => &["k_tangent"],
         }
     }
 }

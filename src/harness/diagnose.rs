@@ -805,6 +805,7 @@ pub fn diagnose_surface(
                 gpu_model,
                 &ramps,
                 &FrameRequest {
+                    maps: None,
                     style,
                     outline: None,
                     width: W,

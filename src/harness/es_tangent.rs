@@ -266,6 +266,18 @@ fn judge(cases: &[TangentCase], results: &[Vec<[f32; 4]>]) -> [(usize, Option<St
 pub fn check_tangent_vertex(kernel: &EsKernel, seed: u64, n: usize) -> Result<TangentVerdict> {
     let halves: Vec<Vec<TangentCase>> = draw_in_halves(seed, n, random_tangent_cases);
     let judged = run_and_judge_halves(&halves, |half| run(kernel, half), judge)?;
+    Ok(verdict(n, &judged))
+}
+
+/// The verdict on `cases` of a vertex stage that wrote `results` for them, [`TANGENT_PARTS`]
+/// a case (one run, nothing undefined in it: artrender's WGSL `normal_map.wgsl`).
+pub fn judge_results(cases: &[TangentCase], results: Vec<[f32; 4]>) -> TangentVerdict {
+    verdict(cases.len(), &[judge(cases, &[results])])
+}
+
+/// The verdict of `n` vertices from the judgements of their parts: the way of taking the
+/// tangent every vertex holds to, or the way that comes closest and its first failure.
+fn verdict(n: usize, judged: &[[(usize, Option<String>); 2]]) -> TangentVerdict {
     let mut total: [(usize, Option<String>); 2] = Default::default();
     for j in judged {
         for w in 0..2 {
@@ -277,7 +289,7 @@ pub fn check_tangent_vertex(kernel: &EsKernel, seed: u64, n: usize) -> Result<Ta
     }
     let passing = (0..2).find(|&w| total[w].0 == 0);
     let closest = passing.unwrap_or(if total[0].0 <= total[1].0 { 0 } else { 1 });
-    Ok(TangentVerdict {
+    TangentVerdict {
         checked: n,
         by: passing.map(|w| TANGENT_BY[w]),
         failing: if passing.is_some() {
@@ -290,7 +302,7 @@ pub fn check_tangent_vertex(kernel: &EsKernel, seed: u64, n: usize) -> Result<Ta
         } else {
             total[closest].1.clone()
         },
-    })
+    }
 }
 
 /// The slips of `normal.vert`: name, sentence (`{role}` placeholders stand for the term's

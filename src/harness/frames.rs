@@ -327,6 +327,7 @@ pub fn check_frame(
         model,
         ramps,
         &FrameRequest {
+            maps: None,
             style: spec.style,
             outline: spec.outline,
             width: spec.width,

@@ -258,33 +258,55 @@ pub fn run_lights(
     ramps: (&Ramp, &Ramp),
     cases: &[LightsCase],
 ) -> Result<Vec<([f32; 4], [f32; 4])>> {
+    let module = compile(gpu, sources, Module::LightsKernel)?;
+    let words: Vec<u32> = cases.iter().flat_map(|c| c.words()).collect();
+    let bytes = dispatch(
+        gpu,
+        (&module, "k_lights"),
+        (&words, cases.len()),
+        (cases.len() * 32) as u64,
+        Some(ramps),
+    )?;
+    Ok(bytemuck::cast_slice::<u8, f32>(&bytes)
+        .chunks_exact(8)
+        .map(|c| ([c[0], c[1], c[2], c[3]], [c[4], c[5], c[6], c[7]]))
+        .collect())
+}
+
+/// Runs the compute kernel `entry` of `module` once for each of `invocations` records of
+/// `input` (group 0, binding 0), with `output_bytes` of results (binding 1) and, where given,
+/// the ramps in group 1 (diffuse, specular, sampler); returns the results' bytes.
+pub(crate) fn dispatch(
+    gpu: &Gpu,
+    (module, entry): (&wgpu::ShaderModule, &str),
+    (input, invocations): (&[u32], usize),
+    output_bytes: u64,
+    ramps: Option<(&Ramp, &Ramp)>,
+) -> Result<Vec<u8>> {
     use crate::gpu::resources::{ramp_bind_group, ramp_sampler, ramp_texture};
     use wgpu::util::DeviceExt;
     let device = &gpu.device;
-    let module = compile(gpu, sources, Module::LightsKernel)?;
-    let words: Vec<u32> = cases.iter().flat_map(|c| c.words()).collect();
     let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("lights cases"),
-        contents: bytemuck::cast_slice(&words),
+        label: Some(entry),
+        contents: bytemuck::cast_slice(input),
         usage: wgpu::BufferUsages::STORAGE,
     });
-    let size = (cases.len() * 32) as u64;
     let output = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("lights results"),
-        size,
+        label: Some("kernel results"),
+        size: output_bytes,
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("k_lights"),
+        label: Some(entry),
         layout: None,
-        module: &module,
-        entry_point: Some("k_lights"),
+        module,
+        entry_point: Some(entry),
         compilation_options: Default::default(),
         cache: None,
     });
     let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("k_lights"),
+        label: Some(entry),
         layout: &pipeline.get_bind_group_layout(0),
         entries: &[
             wgpu::BindGroupEntry {
@@ -297,17 +319,19 @@ pub fn run_lights(
             },
         ],
     });
-    let (diffuse, specular) = (ramp_texture(gpu, ramps.0), ramp_texture(gpu, ramps.1));
-    let ramps = ramp_bind_group(
-        device,
-        &pipeline.get_bind_group_layout(1),
-        &diffuse,
-        &specular,
-        &ramp_sampler(device),
-    );
+    let ramps = ramps.map(|(d, s)| {
+        let (diffuse, specular) = (ramp_texture(gpu, d), ramp_texture(gpu, s));
+        ramp_bind_group(
+            device,
+            &pipeline.get_bind_group_layout(1),
+            &diffuse,
+            &specular,
+            &ramp_sampler(device),
+        )
+    });
     let read = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("lights readback"),
-        size,
+        label: Some("kernel readback"),
+        size: output_bytes,
         usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
@@ -316,16 +340,14 @@ pub fn run_lights(
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
-        pass.set_bind_group(1, &ramps, &[]);
-        pass.dispatch_workgroups(cases.len().div_ceil(64) as u32, 1, 1);
+        if let Some(ramps) = &ramps {
+            pass.set_bind_group(1, ramps, &[]);
+        }
+        pass.dispatch_workgroups(invocations.div_ceil(64) as u32, 1, 1);
     }
-    encoder.copy_buffer_to_buffer(&output, 0, &read, 0, size);
+    encoder.copy_buffer_to_buffer(&output, 0, &read, 0, output_bytes);
     gpu.submit([encoder.finish()]);
-    let bytes = read_buffer(gpu, &read)?;
-    Ok(bytemuck::cast_slice::<u8, f32>(&bytes)
-        .chunks_exact(8)
-        .map(|c| ([c[0], c[1], c[2], c[3]], [c[4], c[5], c[6], c[7]]))
-        .collect())
+    read_buffer(gpu, &read)
 }
 
 /// What one run of the check found.

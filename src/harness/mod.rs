@@ -23,6 +23,7 @@ pub mod fragments;
 pub mod frames;
 pub mod kernels;
 pub mod lights;
+pub mod normal_map;
 pub mod outline_colour;
 pub mod properties;
 pub mod run;

@@ -43,6 +43,7 @@ pub fn diagnose_outline_colour(
                     gpu_model,
                     &ramps,
                     &FrameRequest {
+                        maps: None,
                         style: Style::Unlit,
                         outline: Some(OutlineStyle::Edges),
                         width: SIZE.0,

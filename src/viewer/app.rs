@@ -371,6 +371,7 @@ impl App {
 
         let scene = self.state.scene();
         let req = FrameRequest {
+            maps: None,
             style: self.state.style,
             outline: self.state.outline.then_some(self.state.outline_style),
             width,

@@ -103,6 +103,46 @@ fn the_cpp_course_files_draw_no_webgl_scene() {
 }
 
 #[test]
+fn an_unreadable_normal_map_is_named_before_gpu_work() {
+    let dir = temp_dir("normal-map");
+    let map = dir.join("gravel-normal.jpg");
+    std::fs::write(
+        &map,
+        [0xff, 0xd8, 0xff, 0xe0, 0, 0x10, b'J', b'F', b'I', b'F', 0],
+    )
+    .unwrap();
+    let m = map.to_str().unwrap();
+    let out = render_with(&dir, &["--scene", "fall-2022", "--normal-map", m]);
+    assert_input_error(
+        &out,
+        &["gravel-normal.jpg: unreadable normal map image: not a PNG image (it looks like JPEG)"],
+    );
+}
+
+#[test]
+fn normal_mapping_needs_texture_coordinates_and_a_webgl_scene() {
+    let dir = temp_dir("normal-map-model");
+    let map = dir.join("flat.png");
+    image::RgbaImage::from_pixel(2, 2, image::Rgba([128, 128, 255, 255]))
+        .save(&map)
+        .unwrap();
+    let m = map.to_str().unwrap();
+    let out = render_with(&dir, &["--scene", "fall-2022", "--normal-map", m]);
+    assert_input_error(&out, &["sphere: the model has no texture coordinates"]);
+    let out = render_with(&dir, &["--normal-map", m]);
+    assert_input_error(&out, &["a WebGL2 term's scene (--scene TERM)"]);
+    let args = [
+        "--scene",
+        "fall-2022",
+        "--shading",
+        "artsy",
+        "--normal-map",
+        m,
+    ];
+    assert_input_error(&render_with(&dir, &args), &["Phong shading"]);
+}
+
+#[test]
 fn unknown_option_is_a_usage_error() {
     let out = artrender(&["render", "--frobnicate"]);
     assert_eq!(out.status.code(), Some(2));

@@ -33,6 +33,7 @@ fn device_lost_mid_run(gpu: &Gpu) {
     assert!(err.to_string().contains("device was lost"), "{err}");
     let scene = Scene::course_default();
     let req = FrameRequest {
+        maps: None,
         style: Style::Phong,
         outline: Some(OutlineStyle::Edges),
         width: 64,
@@ -79,6 +80,7 @@ fn split_meshes(gpu: &Gpu) {
     );
     let scene = Scene::course_default();
     let req = FrameRequest {
+        maps: None,
         style: Style::Artsy,
         outline: Some(OutlineStyle::Edges),
         width: 320,

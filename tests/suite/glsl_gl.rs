@@ -348,6 +348,7 @@ fn translated_draw(gpu: &Gpu, dir: &Path, style: Style, ramps: &[Ramp; 2]) -> Ve
             &model,
             &gpu_ramps,
             &FrameRequest {
+                maps: None,
                 style,
                 outline: None,
                 width: SIZE.0,

@@ -32,6 +32,7 @@ mod inputs;
 mod layers;
 mod lights;
 mod mutants;
+mod normal_mapped;
 mod ramp;
 mod report_browser;
 mod stages;

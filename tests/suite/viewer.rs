@@ -222,6 +222,7 @@ fn headless_in(
         &builtin_ramp(RampRole::Specular, "toon").unwrap(),
     );
     let req = FrameRequest {
+        maps: None,
         style,
         outline,
         width,
