@@ -94,6 +94,12 @@ pub struct GpuModel {
 }
 
 impl GpuModel {
+    /// Whether the surface can be normal-mapped: the mesh had texture coordinates (and its
+    /// vertices with them fit one buffer).
+    pub fn has_texture_coordinates(&self) -> bool {
+        self.tangent_surface.is_some()
+    }
+
     /// How many parts the surface and the edge mesh were split into.
     pub fn parts(&self) -> (usize, usize) {
         (self.surface.len(), self.edges.len())

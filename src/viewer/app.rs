@@ -17,7 +17,7 @@ use winit::window::WindowId;
 use crate::assets::ramps::{builtin_ramp, RampRole};
 use crate::error::{Error, Result};
 use crate::files::save_png;
-use crate::gpu::render::FrameRequest;
+use crate::gpu::render::{FrameRequest, Style, NO_TEXTURE_COORDINATES};
 use crate::viewer::gfx::{open, without_source_location, Gfx};
 use crate::viewer::runner::{Probe, Runner};
 use crate::viewer::setup::Setup;
@@ -36,6 +36,7 @@ struct Errors {
     specular: Option<String>,
     model: Option<String>,
     outline: Option<String>,
+    maps: Option<String>,
     gpu: Option<String>,
 }
 
@@ -47,6 +48,7 @@ impl Errors {
             &self.specular,
             &self.model,
             &self.outline,
+            &self.maps,
             &self.gpu,
         ]
         .into_iter()
@@ -384,10 +386,19 @@ impl App {
             .map_or(IDLE_WAKE, |v| v.repaint_delay);
         let mut encoder = gfx.gpu.device.create_command_encoder(&Default::default());
         if let Some(model) = gfx.models.get(&self.state.selected) {
-            // An outline the shaders or the adapter cannot draw is said, and the rest drawn.
+            // An outline the shaders or the adapter cannot draw, or maps the model has no
+            // texture coordinates for, are said, and the rest drawn; the course normal-maps
+            // Phong shading only.
             self.errors.outline = req.outline.and_then(|o| gfx.renderer.cannot_draw(o));
+            let maps = gfx
+                .maps
+                .as_ref()
+                .filter(|_| self.state.style == Style::Phong);
+            self.errors.maps = (maps.is_some() && !model.has_texture_coordinates())
+                .then(|| NO_TEXTURE_COORDINATES.to_string());
             let req = FrameRequest {
                 outline: req.outline.filter(|_| self.errors.outline.is_none()),
+                maps: maps.filter(|_| self.errors.maps.is_none()),
                 ..req
             };
             let drawn = gfx.display.draw_3d(

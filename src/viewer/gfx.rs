@@ -7,7 +7,7 @@ use winit::event_loop::{ActiveEventLoop, OwnedDisplayHandle};
 use winit::window::Window;
 
 use crate::error::{Error, Result};
-use crate::gpu::render::{GpuModel, GpuRamps, Renderer};
+use crate::gpu::render::{GpuMaps, GpuModel, GpuRamps, Renderer};
 use crate::gpu::{BackendChoice, Gpu};
 use crate::viewer::display::Display;
 use crate::viewer::setup::{Present, Setup};
@@ -19,6 +19,8 @@ pub(crate) struct Gfx {
     pub(crate) renderer: Renderer,
     pub(crate) models: HashMap<usize, GpuModel>,
     pub(crate) ramps: GpuRamps,
+    /// The normal map and texture of `--normal-map` and `--texture`, where one is given.
+    pub(crate) maps: Option<GpuMaps>,
     pub(crate) egui_state: egui_winit::State,
     // Surfaces must not outlive their instance (none when frames are copied).
     _instance: Option<wgpu::Instance>,
@@ -113,6 +115,9 @@ fn finish(
     let mut models = HashMap::new();
     models.insert(setup.catalog.initial(), renderer.upload_model(&setup.first));
     let ramps = renderer.upload_ramps(&setup.diffuse, &setup.specular);
+    let (normal_map, texture) = &setup.maps;
+    let maps = (normal_map.is_some() || texture.is_some())
+        .then(|| renderer.upload_maps(normal_map.as_ref(), texture.as_ref()));
     let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
     let egui_state = egui_winit::State::new(
         ctx.clone(),
@@ -128,6 +133,7 @@ fn finish(
         renderer,
         models,
         ramps,
+        maps,
         egui_state,
         _instance: instance,
     })

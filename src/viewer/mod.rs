@@ -29,6 +29,7 @@ pub mod xput;
 
 use crate::assets::ramps::{resolve_ramp, RampRole};
 use crate::error::{Error, Result};
+use crate::gpu::render::Style;
 use setup::{load_shaders, Setup};
 pub use setup::{Present, ViewerArgs};
 
@@ -44,6 +45,21 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
     let specular = resolve_ramp(RampRole::Specular, &args.specular_ramp)?;
     let shaders = load_shaders(args)?;
     let scene = crate::harness::es_render::scene_named(&args.scene).map_err(Error::Usage)?;
+    let map = |path: &Option<std::path::PathBuf>, role| {
+        path.as_deref()
+            .map(|p| crate::assets::maps::load_map(p, role))
+            .transpose()
+    };
+    use crate::assets::maps::MapRole;
+    let maps = (
+        map(&args.normal_map, MapRole::NormalMap)?,
+        map(&args.texture, MapRole::Texture)?,
+    );
+    if maps.0.is_some() || maps.1.is_some() {
+        if let Some(why) = crate::gpu::render::normal_map_refusal(Style::Phong, &scene.scene) {
+            return Err(Error::Usage(why.to_string()));
+        }
+    }
     let script = match &args.script {
         Some(path) => Some(script::Script::load(path)?),
         None => None,
@@ -59,6 +75,7 @@ pub fn run(args: &ViewerArgs, verbose: bool) -> Result<bool> {
         shaders,
         script,
         scene,
+        maps,
     };
     app::run(setup)
 }

@@ -46,6 +46,13 @@ pub struct ViewerArgs {
     /// ...): its app's camera, lights, material and outline, lit in world space.
     #[arg(long, value_name = "SCENE", default_value = "handout")]
     pub scene: String,
+    /// A normal map (PNG) for Phong shading in a WebGL2 term's scene, read at the model's
+    /// texture coordinates, as `render --normal-map` takes it.
+    #[arg(long, value_name = "PNG")]
+    pub normal_map: Option<PathBuf>,
+    /// A surface texture (PNG), as `render --texture` takes it.
+    #[arg(long, value_name = "PNG")]
+    pub texture: Option<PathBuf>,
     /// Where the S key writes its screenshots (created if missing).
     #[arg(long, default_value = ".")]
     pub screenshot_dir: PathBuf,
@@ -120,4 +127,6 @@ pub struct Setup {
     pub script: Option<Script>,
     /// The scene `--scene` names.
     pub scene: NamedScene,
+    /// The images of `--normal-map` and `--texture`.
+    pub maps: (Option<image::RgbaImage>, Option<image::RgbaImage>),
 }

@@ -75,6 +75,11 @@ fn wrong_vertex_maths_fails(gpu: &Gpu) {
 /// A sphere of radius 0.5 with texture coordinates (u around, v down), as an OBJ file gives
 /// them: its seam's vertices apart.
 fn uv_sphere() -> Mesh {
+    parse_obj_str(&uv_sphere_obj(), std::path::Path::new("uv-sphere.obj")).expect("a valid OBJ")
+}
+
+/// [`uv_sphere`]'s OBJ text.
+pub(crate) fn uv_sphere_obj() -> String {
     let (slices, stacks) = (32, 16);
     let mut text = String::new();
     for i in 0..=stacks {
@@ -103,11 +108,11 @@ fn uv_sphere() -> Mesh {
             text += &format!("f {a}/{a}/{a} {c}/{c}/{c} {d}/{d}/{d}\n");
         }
     }
-    parse_obj_str(&text, std::path::Path::new("uv-sphere.obj")).expect("a valid OBJ")
+    text
 }
 
 /// A normal map of bumps: normals tilted up to 37° in x and y.
-fn bumps() -> RgbaImage {
+pub(crate) fn bumps() -> RgbaImage {
     RgbaImage::from_fn(64, 64, |x, y| {
         let tilt = |k: u32| 0.6 * (std::f32::consts::TAU * k as f32 / 16.0).sin();
         let (nx, ny) = (tilt(x), tilt(y));

@@ -546,6 +546,55 @@ fn check_scene(backend: BackendChoice) {
     s.passed();
 }
 
+/// `--normal-map` on a model with texture coordinates: the headless frame of the same scene
+/// and maps.
+fn check_normal_map(backend: BackendChoice) {
+    let dir = session_dir("normal-map", backend);
+    let (obj, png) = (dir.join("uv-sphere.obj"), dir.join("bumps.png"));
+    std::fs::write(&obj, crate::normal_mapped::uv_sphere_obj()).unwrap();
+    crate::normal_mapped::bumps().save(&png).unwrap();
+    let s = run_viewer(
+        &dir,
+        backend,
+        &[
+            "--scene",
+            "fall-2022",
+            "--model",
+            obj.to_str().unwrap(),
+            "--normal-map",
+            png.to_str().unwrap(),
+        ],
+        "wait 3\ncapture mapped.png\nquit\n",
+    );
+    let named = scene_named("fall-2022").expect("the term's scene");
+    let scene = ViewState::new(0, glam::Vec2::new(1024.0, 768.0))
+        .in_scene(named)
+        .scene();
+    let gpu = Gpu::new(backend).expect("adapter");
+    let renderer = Renderer::new(&gpu, &ShaderSources::builtin()).expect("pipelines");
+    let mesh = artrender::assets::obj::load_obj(&obj).unwrap();
+    let model = renderer.upload_model(&mesh);
+    let ramps = renderer.upload_ramps(
+        &builtin_ramp(RampRole::Diffuse, "toon").unwrap(),
+        &builtin_ramp(RampRole::Specular, "toon").unwrap(),
+    );
+    let maps = renderer.upload_maps(Some(&crate::normal_mapped::bumps()), None);
+    let req = FrameRequest {
+        style: Style::Phong,
+        outline: None,
+        width: 1024,
+        height: 768,
+        scene: &scene,
+        maps: Some(&maps),
+    };
+    let expected = renderer.render(&model, &ramps, &req).expect("frame");
+    assert!(
+        s.image("mapped.png") == expected,
+        "the window's normal-mapped frame differs from the headless one"
+    );
+    s.passed();
+}
+
 /// and passes, as in the other GPU tests.
 macro_rules! window_test {
     ($name:ident, $check:path) => {
@@ -601,6 +650,7 @@ window_test!(resize_and_drop, super::check_resize_and_drop);
 window_test!(reload, super::check_reload);
 window_test!(glsl_reload, super::check_glsl_reload);
 window_test!(term_scene, super::check_scene);
+window_test!(normal_map, super::check_normal_map);
 
 /// `artrender view` where no window can open: one line of its own that says why, exit 2, and
 /// no panic.
