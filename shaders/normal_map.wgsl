@@ -46,3 +46,11 @@ fn clip_position(f: WorldFrame, world: vec3f) -> vec4f {
 fn mapped_normal(texel: vec3f) -> vec3f {
     return texel * 2.0 - 1.0;
 }
+
+// The colour of a normal-mapped fragment: lit by lights.wgsl in tangent space (`lighting`
+// holds the tangent-space eye and lights) with the normal of `texel` where the map is on, else
+// (0, 0, 1); times the vertex colour, and the texture where one is on.
+fn normal_mapped_colour(lighting: Lighting, position: vec3f, texel: vec4f, use_normal_map: bool, colour: vec4f, use_texture: bool, texture: vec4f) -> vec4f {
+    let n = select(vec3f(0.0, 0.0, 1.0), mapped_normal(texel.rgb), use_normal_map);
+    return fragment_colour(illumination(lighting, position, n), colour, use_texture, texture);
+}

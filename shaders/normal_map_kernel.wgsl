@@ -1,6 +1,8 @@
-// Test kernel: normal_map.wgsl's vertex maths on a storage buffer of vertices, one invocation a
-// vertex, in the layout of src/harness/es_tangent.rs (`TangentCase::write`): the tangent-space
-// position, eye and lights, and the clip position, as normal.vert passes them on.
+// Test kernels of normal_map.wgsl. `k_tangent`: the vertex maths on a storage buffer of
+// vertices, one invocation a vertex, in the layout of src/harness/es_tangent.rs
+// (`TangentCase::write`): the tangent-space position, eye and lights, and the clip position, as
+// normal.vert passes them on. `k_normal_mapped`: the fragment's colour on tangent-space cases in
+// the layout of src/harness/es_normal.rs (`NormalCase::write`), as normal.frag gives it.
 
 struct TangentCase {
     lighting: Lighting,
@@ -42,4 +44,30 @@ fn k_tangent(@builtin(global_invocation_id) id: vec3u) {
         tangent_results[at + 2u + k] = vec4f(to_tangent(rows, c.lighting.lights[k].position), 0.0);
     }
     tangent_results[at + TANGENT_PARTS - 1u] = clip_position(f, p);
+}
+
+// A tangent-space fragment and the texel its normal map gives.
+struct NormalMapCase {
+    lighting: Lighting,
+    use_texture: u32,
+    spare: u32,
+    use_normal_map: u32,
+    position: vec3f,
+    normal: vec3f,
+    colour: vec4f,
+    texture: vec4f,
+    texel: vec4f,
+}
+
+@group(0) @binding(0) var<storage, read> normal_cases: array<NormalMapCase>;
+@group(0) @binding(1) var<storage, read_write> normal_results: array<vec4f>;
+
+@compute @workgroup_size(64)
+fn k_normal_mapped(@builtin(global_invocation_id) id: vec3u) {
+    let i = id.x;
+    if i >= arrayLength(&normal_cases) {
+        return;
+    }
+    let c = normal_cases[i];
+    normal_results[i] = normal_mapped_colour(c.lighting, c.position, c.texel, c.use_normal_map != 0u, c.colour, c.use_texture != 0u, c.texture);
 }

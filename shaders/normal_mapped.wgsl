@@ -75,7 +75,6 @@ fn fs_normal_mapped(in: TangentVaryings) -> @location(0) vec4f {
     l.lights[7].position = in.light7;
     let texel = textureSample(normal_map, map_sampler, in.uv);
     let texture = textureSample(surface_texture, map_sampler, in.uv);
-    let n = select(vec3f(0.0, 0.0, 1.0), mapped_normal(texel.rgb), maps.use_normal_map != 0u);
-    let c = illumination(l, in.position, n);
-    return fragment_colour(c, vec4f(1.0), maps.use_texture != 0u, texture);
+    let on = maps.use_normal_map != 0u;
+    return normal_mapped_colour(l, in.position, texel, on, vec4f(1.0), maps.use_texture != 0u, texture);
 }

@@ -53,11 +53,11 @@ pub enum ShaderFile {
     /// `fs_world_artsy`.
     World,
     /// Normal mapping: `world_position`, `world_normal`, `world_tangent`, `gram_schmidt`,
-    /// `tbn`, `to_tangent`, `clip_position`, `mapped_normal`.
+    /// `tbn`, `to_tangent`, `clip_position`, `mapped_normal`, `normal_mapped_colour`.
     NormalMap,
     /// The normal-mapped surface: `vs_normal_mapped`, `fs_normal_mapped`.
     NormalMapped,
-    /// Test kernel `k_tangent`.
+    /// Test kernels `k_tangent`, `k_normal_mapped`.
     NormalMapKernel,
 }
 
@@ -222,7 +222,7 @@ impl Module {
             Module::LightsKernel => &["k_lights"],
             Module::World => &["vs_world", "fs_world_phong", "fs_world_artsy"],
             Module::NormalMapped => &["vs_normal_mapped", "fs_normal_mapped"],
-            Module::NormalMapKernel => &["k_tangent"],
+            Module::NormalMapKernel => &["k_tangent", "k_normal_mapped"],
         }
     }
 }

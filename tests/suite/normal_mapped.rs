@@ -1,6 +1,7 @@
 //! artrender's own normal mapping on every adapter: the vertex maths of `normal_map.wgsl`
-//! (`k_tangent`) on normal.vert's 20,000 random vertices against the reference's bounds, wrong
-//! variants that must fail and right ones written another way that must pass; and the
+//! (`k_tangent`) on normal.vert's 20,000 random vertices and the fragment's colour
+//! (`k_normal_mapped`) on normal.frag's 100,000 random cases against the reference's bounds,
+//! wrong variants that must fail and right ones written another way that must pass; and the
 //! normal-mapped pipeline of a WebGL2 term's scene drawing a model with texture coordinates,
 //! its normal map and texture read.
 
@@ -14,7 +15,7 @@ use artrender::gpu::render::{FrameRequest, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
 use artrender::harness::es_render::scene_named;
-use artrender::harness::normal_map::check_tangents;
+use artrender::harness::normal_map::{check_normal_mapped, check_tangents};
 use artrender::reference::mesh::Mesh;
 use artrender::reference::normal_map::TangentBy;
 use image::RgbaImage;
@@ -190,6 +191,41 @@ fn normal_mapped_frames(gpu: &Gpu) {
     assert!(e.to_string().contains("no texture coordinates"), "{e}");
 }
 
+fn fragment_colour_holds(gpu: &Gpu) {
+    let o = check_normal_mapped(gpu, &ShaderSources::builtin(), 3, 100_000).expect("kernel runs");
+    assert_eq!(o.failing, 0, "{:?}", o.first);
+    // Written another way: the remapping as (t − 0.5)·2.
+    let sources = mutant(
+        ShaderFile::NormalMap,
+        "return texel * 2.0 - 1.0;",
+        "return (texel - 0.5) * 2.0;",
+    );
+    let o = check_normal_mapped(gpu, &sources, 4, 100_000).expect("kernel runs");
+    assert_eq!(o.failing, 0, "(t − 0.5)·2: {:?}", o.first);
+    let choice = "let n = select(vec3f(0.0, 0.0, 1.0), mapped_normal(texel.rgb), use_normal_map);";
+    let lit = "return fragment_colour(illumination(lighting, position, n), colour, use_texture, texture);";
+    for (what, from, to) in [
+        ("not remapped", "return texel * 2.0 - 1.0;", "return texel;"),
+        ("the map ignored", choice, "let n = vec3f(0.0, 0.0, 1.0);"),
+        (
+            "the map always on",
+            choice,
+            "let n = mapped_normal(texel.rgb);",
+        ),
+        (
+            "the texture dropped",
+            lit,
+            "return fragment_colour(illumination(lighting, position, n), colour, false, texture);",
+        ),
+    ] {
+        let sources = mutant(ShaderFile::NormalMap, from, to);
+        let o = check_normal_mapped(gpu, &sources, 5, 20_000).expect("kernel runs");
+        eprintln!("{what}: {} of 20000 cases fail", o.failing);
+        assert!(o.failing > 100, "{what}: {}", o.failing);
+    }
+}
+
+gpu_test!(normal_mapped_colour_holds, super::fragment_colour_holds);
 gpu_test!(
     normal_map_vertex_maths_passes,
     super::right_vertex_maths_passes
