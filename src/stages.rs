@@ -71,6 +71,26 @@ pub const INFLATED_OUTLINE_STAGE: Stage = Stage {
     specular: "toon",
 };
 
+/// Phong and the toon ramps in a WebGL2 term's scene (lit in world space by several lights,
+/// `world.wgsl`), the first with the inflated outline. Not the handout's; `verify`'s frames check
+/// draws them with random lights beside the five where the shaders have the pipelines.
+pub const WORLD_LIT_STAGES: [Stage; 2] = [
+    Stage {
+        file: "world-phong-inflated-outline.png",
+        style: Style::Phong,
+        outline: Some(OutlineStyle::Inflated),
+        diffuse: "toon",
+        specular: "toon",
+    },
+    Stage {
+        file: "world-toon.png",
+        style: Style::Artsy,
+        outline: None,
+        diffuse: "toon",
+        specular: "toon",
+    },
+];
+
 /// Renders one stage.
 pub fn render_stage(
     renderer: &Renderer,

@@ -169,6 +169,46 @@ fn outcome(
     }
 }
 
+/// Normal mapping of artrender's WGSL (the C++ course's files have none): `k_tangent` on
+/// `cases` × 200 random vertices and `k_normal_mapped` on as many tangent-space cases, each
+/// held to the reference's bounds; returns how many were judged.
+fn normal_mapping(
+    gpu: &Gpu,
+    shaders: &ShaderSet,
+    cases: u32,
+    seed: Option<u64>,
+) -> std::result::Result<u64, PropertyFailure> {
+    use crate::harness::normal_map::{check_normal_mapped, check_tangents};
+    use crate::reference::normal_map::TangentBy;
+    let ShaderSet::Wgsl(sources) = shaders else {
+        return Ok(0);
+    };
+    let n = cases as usize * 200;
+    let seed = seed.unwrap_or(0) ^ 0x6e6d;
+    let fail = |message: String| PropertyFailure {
+        message,
+        record: None,
+        checked: 0,
+    };
+    let vertices = check_tangents(gpu, sources, seed, n).map_err(|e| fail(e.to_string()))?;
+    if vertices.by != Some(TangentBy::Model) {
+        let why = vertices.failure.unwrap_or_default();
+        return Err(fail(format!(
+            "normal_map.wgsl: {} of {n} vertices of the normal-mapped surface fail: {why}",
+            vertices.failing
+        )));
+    }
+    let colours = check_normal_mapped(gpu, sources, seed, n).map_err(|e| fail(e.to_string()))?;
+    if colours.failing > 0 {
+        return Err(fail(format!(
+            "normal_map.wgsl: {} of {n} normal-mapped fragments fail: {}",
+            colours.failing,
+            colours.first.unwrap_or_default()
+        )));
+    }
+    Ok(2 * n as u64)
+}
+
 /// The kernels that shade the cases of `shading-kernel`.
 enum ShadingKernel {
     /// artrender's compute kernels (which classify edges too).
@@ -253,7 +293,10 @@ pub fn verify(gpu: &Gpu, opts: &VerifyOptions) -> Result<Summary> {
                 name,
                 "samples",
                 start,
-                shading_property(shading, &cfg).map(|n| (n, 0)),
+                shading_property(shading, &cfg).and_then(|n| {
+                    let mapped = normal_mapping(gpu, &opts.shaders, opts.cases, cfg.seed)?;
+                    Ok((n + mapped, 0))
+                }),
             ),
             "fragments" => outcome(
                 name,
@@ -522,15 +565,18 @@ fn course_pictures(
     Ok(stem)
 }
 
-/// The stages the frames check draws: the handout's five, and the toon stage with the inflated
-/// outline where the shaders have one (WGSL; the C++ course's GLSL files have none).
+/// The stages the frames check draws: the handout's five, and where the shaders have the
+/// pipelines (WGSL; the C++ course's GLSL files have none) the toon stage with the inflated
+/// outline and the two stages of a WebGL2 term's scene, lit by random lights.
 fn frame_stages(renderer: &Renderer) -> Vec<&'static crate::stages::Stage> {
     use crate::gpu::render::OutlineStyle;
-    use crate::stages::{INFLATED_OUTLINE_STAGE, STAGES};
+    use crate::stages::{INFLATED_OUTLINE_STAGE, STAGES, WORLD_LIT_STAGES};
     let inflated = renderer.cannot_draw(OutlineStyle::Inflated).is_none();
+    let world = inflated && renderer.cannot_draw_world().is_none();
     STAGES
         .iter()
         .chain(inflated.then_some(&INFLATED_OUTLINE_STAGE))
+        .chain(WORLD_LIT_STAGES.iter().filter(|_| world))
         .collect()
 }
 
@@ -548,7 +594,10 @@ fn whole_frames(
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
     use crate::harness::frames::check_stage_frame;
+    use crate::harness::lights::random_world_lighting;
     use crate::harness::properties::views;
+    use crate::reference::scene::Scene;
+    use crate::stages::WORLD_LIT_STAGES;
 
     let fail = |message: String| PropertyFailure {
         message,
@@ -585,9 +634,21 @@ fn whole_frames(
                 view.distance = view.distance.max(fit);
             }
             let scene = view.scene();
+            // The lights of the world-lit stages, this view's own.
+            let world_lit = Scene {
+                world_lighting: Some(
+                    random_world_lighting(cfg.seed.unwrap_or(0) ^ (m as u64) << 32 ^ k as u64, 1)
+                        [0],
+                ),
+                ..scene
+            };
             for stage in stages.iter().copied() {
+                let scene = match WORLD_LIT_STAGES.contains(stage) {
+                    true => &world_lit,
+                    false => &scene,
+                };
                 let (image, check) = check_stage_frame(
-                    renderer, gpu_model, mesh, edges, &scene, stage, width, height,
+                    renderer, gpu_model, mesh, edges, scene, stage, width, height,
                 )
                 .map_err(|e| fail(e.to_string()))?;
                 let too_ambiguous = check.ambiguous_share() > MAX_AMBIGUOUS_FRAME_SHARE;

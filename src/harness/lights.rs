@@ -24,6 +24,7 @@ use crate::reference::lights::{
 };
 use crate::reference::lights_bounds;
 use crate::reference::ramp::Ramp;
+use crate::reference::scene::WorldLighting;
 use crate::reference::slips::holds;
 
 /// One case: the uniforms, the fragment's interpolated inputs and the texture's colour there.
@@ -231,6 +232,29 @@ pub fn case_stream(seed: u64) -> impl Iterator<Item = LightsCase> {
             return Some(case);
         }
     })
+}
+
+/// Random WebGL2 lighting for whole frames: the lights, material and specular model of the
+/// cases of `seed`, the lights moved out to 3–5 from the origin (point lights beyond the
+/// models, however they are scaled and moved; directional lights unchanged in direction).
+pub fn random_world_lighting(seed: u64, n: usize) -> Vec<WorldLighting> {
+    random_cases(seed, n)
+        .into_iter()
+        .map(|case| {
+            let mut lights = case.lights;
+            for (k, l) in lights.iter_mut().enumerate() {
+                let p = Vec3::from(l.position);
+                let out = 3.0 + (k % 3) as f32;
+                l.position = (p.try_normalize().unwrap_or(Vec3::Y) * out).to_array();
+            }
+            WorldLighting {
+                lights,
+                count: case.count,
+                material: case.material,
+                specular_model: case.specular_model,
+            }
+        })
+        .collect()
 }
 
 /// The reference's preconditions, with room: the normal, each light vector, the eye vector and

@@ -131,6 +131,24 @@ fn wgsl_variants() -> Vec<Variant> {
     ] {
         v.push(variant(input, "outline.wgsl", inflated, to));
     }
+    // A WebGL2 term's scene (frames) and normal mapping (the shading check's kernels).
+    let identity = matrix("mat4x4f", glam::Mat4::IDENTITY.to_cols_array_2d());
+    for (input, from) in [("model", "f.model"), ("normal_matrix", "f.normal_matrix")] {
+        v.push(variant(input, "world.wgsl", from, &identity));
+        v.push(variant(input, "normal_map.wgsl", from, &identity));
+    }
+    v.push(variant(
+        "tangent",
+        "normal_map.wgsl",
+        "vec4f(tangent, 0.0)",
+        "vec4f(0.0, 0.0, 1.0, 0.0)",
+    ));
+    v.push(variant(
+        "normal map texel",
+        "normal_map.wgsl",
+        "mapped_normal(texel.rgb)",
+        "mapped_normal(vec3f(0.5, 0.5, 1.0))",
+    ));
     let edge = "v.position, v.normal, v.left_normal, v.right_normal";
     for (input, to) in [
         (

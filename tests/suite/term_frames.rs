@@ -19,9 +19,9 @@ use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
 use artrender::harness::es_render::term_scene;
 use artrender::harness::frames::{check_frame, FrameCheck, FrameSpec};
-use artrender::harness::lights::random_cases;
+use artrender::harness::lights::random_world_lighting;
 use artrender::harness::properties::VIEW_MODELS;
-use artrender::reference::scene::{Scene, WorldLighting};
+use artrender::reference::scene::Scene;
 use glam::{Mat4, Quat, Vec3};
 use image::RgbaImage;
 use proptest::test_runner::TestRunner;
@@ -79,32 +79,10 @@ fn term_scenes(gpu: &Gpu) {
     eprintln!("{frames} frames of the terms' scenes verified");
 }
 
-/// The lights, material and specular model of a random lighting case, the point lights moved
-/// out to 3–5 from the origin, beyond the models however they are scaled and moved.
-fn random_lighting(seed: u64, n: usize) -> Vec<WorldLighting> {
-    random_cases(seed, n)
-        .into_iter()
-        .map(|case| {
-            let mut lights = case.lights;
-            for (k, l) in lights.iter_mut().enumerate() {
-                let p = Vec3::from(l.position);
-                let out = 3.0 + (k % 3) as f32;
-                l.position = (p.try_normalize().unwrap_or(Vec3::Y) * out).to_array();
-            }
-            WorldLighting {
-                lights,
-                count: case.count,
-                material: case.material,
-                specular_model: case.specular_model,
-            }
-        })
-        .collect()
-}
-
 fn random_frames(gpu: &Gpu) {
     let renderer = Renderer::new(gpu, &ShaderSources::builtin()).expect("pipelines");
     let mut runner = TestRunner::deterministic();
-    let lighting = random_lighting(41, VIEWS * VIEW_MODELS.len());
+    let lighting = random_world_lighting(41, VIEWS * VIEW_MODELS.len());
     let mut frames = 0;
     for (k, name) in VIEW_MODELS.iter().enumerate() {
         let m = model(&renderer, name);
