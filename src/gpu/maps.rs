@@ -1,6 +1,7 @@
 //! The normal map and the surface texture of a normal-mapped surface on the GPU: their
-//! textures, the sampler (repeat, linear filtering), the flags that say which are on, and the
-//! layouts the normal-mapped pipeline binds them with.
+//! textures, the sampler (repeat, linear filtering) and the flags that say which are on. They
+//! bind with the ramps' layout ([`crate::gpu::resources::ramp_layout`]): two textures and a
+//! sampler.
 //!
 //! Texture coordinate v = 0 is the image's first (top) row, as WebGL reads an image it is not
 //! told to flip. The course samples with mipmaps (`NEAREST_MIPMAP_LINEAR`); artrender samples
@@ -24,34 +25,6 @@ struct MapFlags {
     use_normal_map: u32,
     use_texture: u32,
     _pad: [u32; 2],
-}
-
-/// The layout of group 1 of the normal-mapped pipeline: the normal map, the surface texture,
-/// the sampler.
-pub(crate) fn maps_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let texture = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("maps"),
-        entries: &[
-            texture(0),
-            texture(1),
-            wgpu::BindGroupLayoutEntry {
-                binding: 2,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
-        ],
-    })
 }
 
 /// An RGBA8 texture of `image` (not sRGB: texels as stored), or of one white texel.

@@ -10,8 +10,8 @@
 use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
+use crate::gpu::maps::upload_maps;
 pub use crate::gpu::maps::GpuMaps;
-use crate::gpu::maps::{maps_layout, upload_maps};
 use crate::gpu::parts::{edge_quad_ranges, surface_parts};
 use crate::gpu::program::{Program, ShaderSet, Stages};
 pub(crate) use crate::gpu::resources::{cleared_depth, target};
@@ -218,8 +218,9 @@ impl Renderer {
                 uniform_entry(2, wgpu::ShaderStages::FRAGMENT),
             ],
         });
-        let maps_layout = maps_layout(device);
         let ramp_layout = ramp_layout(device);
+        // The maps bind as the ramps do: two textures and a sampler.
+        let maps_layout = ramp_layout.clone();
         let layout = |groups: &[&wgpu::BindGroupLayout]| {
             let groups: Vec<_> = groups.iter().map(|g| Some(*g)).collect();
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -447,82 +448,67 @@ impl Renderer {
         scene: &Scene,
         aspect: f32,
     ) -> (wgpu::BindGroup, wgpu::BindGroup) {
-        let device = &self.gpu.device;
-        let uniform = |label: &str, bytes: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            })
-        };
-        let frame = uniform("frame", bytemuck::bytes_of(&scene.frame(aspect)));
-        let inflate = uniform(
-            "inflate frame",
-            bytemuck::bytes_of(&scene.world_frame(aspect)),
-        );
-        let shading = uniform("shading", bytemuck::bytes_of(&scene.shading()));
-        let surface = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("surface"),
-            layout: &self.surface_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: frame.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: shading.as_entire_binding(),
-                },
-            ],
-        });
-        let outline = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("outline"),
-            layout: &self.outline_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: frame.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: inflate.as_entire_binding(),
-                },
-            ],
-        });
-        (surface, outline)
+        let frame = self.uniform("frame", bytemuck::bytes_of(&scene.frame(aspect)));
+        let world = scene.world_frame(aspect);
+        let world = self.uniform("world frame", bytemuck::bytes_of(&world));
+        let shading = self.uniform("shading", bytemuck::bytes_of(&scene.shading()));
+        (
+            self.uniform_group("surface", &self.surface_layout, &[&frame, &shading]),
+            self.uniform_group("outline", &self.outline_layout, &[&frame, &world]),
+        )
     }
 
     /// The bind group of the world pipelines (group 0: world frame and lighting) for a scene of
     /// the WebGL2 course and an aspect ratio; `None` for a scene of the C++ course.
     pub(crate) fn world_group(&self, scene: &Scene, aspect: f32) -> Option<wgpu::BindGroup> {
+        let [frame, lighting] = self.world_buffers(scene, aspect)?;
+        Some(self.uniform_group("world", &self.world_layout, &[&frame, &lighting]))
+    }
+
+    /// The uniform buffers of a scene of the WebGL2 course: its world frame and its lighting;
+    /// `None` for a scene of the C++ course.
+    fn world_buffers(&self, scene: &Scene, aspect: f32) -> Option<[wgpu::Buffer; 2]> {
         let lighting = scene.lighting_words()?;
-        let device = &self.gpu.device;
-        let uniform = |label: &str, bytes: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        let frame = scene.world_frame(aspect);
+        Some([
+            self.uniform("world frame", bytemuck::bytes_of(&frame)),
+            self.uniform("lighting", bytemuck::cast_slice(&lighting)),
+        ])
+    }
+
+    /// A uniform buffer holding `bytes`.
+    fn uniform(&self, label: &str, bytes: &[u8]) -> wgpu::Buffer {
+        self.gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
                 contents: bytes,
                 usage: wgpu::BufferUsages::UNIFORM,
             })
-        };
-        let frame = uniform(
-            "world frame",
-            bytemuck::bytes_of(&scene.world_frame(aspect)),
-        );
-        let lighting = uniform("lighting", bytemuck::cast_slice(&lighting));
-        Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("world"),
-            layout: &self.world_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: frame.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: lighting.as_entire_binding(),
-                },
-            ],
-        }))
+    }
+
+    /// A bind group of `layout` with `buffers` at bindings 0, 1, ...
+    fn uniform_group(
+        &self,
+        label: &str,
+        layout: &wgpu::BindGroupLayout,
+        buffers: &[&wgpu::Buffer],
+    ) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(binding, buffer)| wgpu::BindGroupEntry {
+                binding: binding as u32,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        self.gpu
+            .device
+            .create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries: &entries,
+            })
     }
 
     /// The normal-mapped surface's pipeline, group 0 (world frame, lighting, the maps' flags)
@@ -543,41 +529,14 @@ impl Renderer {
         if let Some(why) = normal_map_refusal(req.style, req.scene) {
             return refuse(why);
         }
-        let (Some(lighting), Some(part)) = (req.scene.lighting_words(), &model.tangent_surface)
-        else {
+        let (Some([frame, lighting]), Some(part)) = (
+            self.world_buffers(req.scene, aspect),
+            &model.tangent_surface,
+        ) else {
             return refuse(NO_TEXTURE_COORDINATES);
         };
-        let device = &self.gpu.device;
-        let uniform = |label: &str, bytes: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents: bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            })
-        };
-        let frame = uniform(
-            "world frame",
-            bytemuck::bytes_of(&req.scene.world_frame(aspect)),
-        );
-        let lighting = uniform("lighting", bytemuck::cast_slice(&lighting));
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("normal mapped"),
-            layout: &self.normal_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: frame.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: lighting.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: maps.flags.as_entire_binding(),
-                },
-            ],
-        });
+        let buffers = [&frame, &lighting, &maps.flags];
+        let group = self.uniform_group("normal mapped", &self.normal_layout, &buffers);
         Ok((pipeline, group, part))
     }
 

@@ -27,16 +27,37 @@ pub fn run_tangents(
     sources: &ShaderSources,
     cases: &[TangentCase],
 ) -> Result<Vec<[f32; 4]>> {
-    let module = compile(gpu, sources, Module::NormalMapKernel)?;
-    let mut words = vec![0u32; cases.len() * CASE_WORDS];
-    for (case, slot) in cases.iter().zip(words.chunks_exact_mut(CASE_WORDS)) {
-        case.write(slot);
-    }
     let parts = TANGENT_PARTS as usize;
+    run_cases(
+        gpu,
+        sources,
+        "k_tangent",
+        (cases, CASE_WORDS, TangentCase::write),
+        parts,
+    )
+}
+
+/// How a case is written into its words.
+type Write<C> = fn(&C, &mut [u32]);
+
+/// Runs the kernel `entry` of normal mapping's module on `cases`, each written into
+/// `words` 32-bit words by `write`, with `parts` `vec4f` results a case.
+fn run_cases<C>(
+    gpu: &Gpu,
+    sources: &ShaderSources,
+    entry: &str,
+    (cases, words, write): (&[C], usize, Write<C>),
+    parts: usize,
+) -> Result<Vec<[f32; 4]>> {
+    let module = compile(gpu, sources, Module::NormalMapKernel)?;
+    let mut input = vec![0u32; cases.len() * words];
+    for (case, slot) in cases.iter().zip(input.chunks_exact_mut(words)) {
+        write(case, slot);
+    }
     let bytes = dispatch(
         gpu,
-        (&module, "k_tangent"),
-        (&words, cases.len()),
+        (&module, entry),
+        (&input, cases.len()),
         (cases.len() * parts * 16) as u64,
         None,
     )?;
@@ -67,22 +88,12 @@ pub fn run_normal_mapped(
     sources: &ShaderSources,
     cases: &[NormalCase],
 ) -> Result<Vec<[f32; 4]>> {
-    let module = compile(gpu, sources, Module::NormalMapKernel)?;
-    let mut words = vec![0u32; cases.len() * NORMAL_CASE_WORDS];
-    for (case, slot) in cases.iter().zip(words.chunks_exact_mut(NORMAL_CASE_WORDS)) {
-        case.write(slot);
-    }
-    let bytes = dispatch(
-        gpu,
-        (&module, "k_normal_mapped"),
-        (&words, cases.len()),
-        (cases.len() * 16) as u64,
-        None,
-    )?;
-    Ok(bytemuck::cast_slice::<u8, f32>(&bytes)
-        .chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
-        .collect())
+    let input = (
+        cases,
+        NORMAL_CASE_WORDS,
+        NormalCase::write as Write<NormalCase>,
+    );
+    run_cases(gpu, sources, "k_normal_mapped", input, 1)
 }
 
 /// What the fragment check found.

@@ -11,7 +11,7 @@ use common::mutant;
 
 use artrender::assets::models::builtin;
 use artrender::assets::ramps::{resolve_ramp, RampRole};
-use artrender::gpu::render::{GpuModel, Renderer, Style};
+use artrender::gpu::render::{GpuModel, OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
 use artrender::harness::frames::{
@@ -86,6 +86,33 @@ fn frame(
         scene,
         style: stage.style,
         outline: stage.outline,
+        diffuse: &d,
+        specular: &s,
+        width: size.0,
+        height: size.1,
+    };
+    check_frame(renderer, &m.gpu, &ramps, &spec).expect("frame renders")
+}
+
+/// Renders and checks one frame of `style` and `outline` in `scene`, toon ramps for artsy
+/// shading.
+pub(crate) fn frame_in(
+    renderer: &Renderer,
+    m: &Model,
+    style: Style,
+    outline: Option<OutlineStyle>,
+    scene: &Scene,
+    size: (u32, u32),
+) -> (RgbaImage, FrameCheck) {
+    let d = resolve_ramp(RampRole::Diffuse, "toon").expect("built-in ramp");
+    let s = resolve_ramp(RampRole::Specular, "toon").expect("built-in ramp");
+    let ramps = renderer.upload_ramps(&d, &s);
+    let spec = FrameSpec {
+        mesh: &m.mesh,
+        edges: &m.edges,
+        scene,
+        style,
+        outline,
         diffuse: &d,
         specular: &s,
         width: size.0,

@@ -5,16 +5,15 @@
 //! right ones written another way that must pass.
 
 use crate::common;
-use crate::frames::{expect_pass, model, random_views, Model, SIZES};
+use crate::frames::{expect_pass, frame_in, model, random_views, Model, SIZES};
 use crate::gpu_test;
 
 use common::mutant;
 
-use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::gpu::render::{OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
-use artrender::harness::frames::{check_frame, FrameCheck, FrameSpec};
+use artrender::harness::frames::FrameCheck;
 use artrender::harness::properties::VIEW_MODELS;
 use artrender::reference::scene::Scene;
 use glam::{Mat4, Quat, Vec3};
@@ -36,21 +35,14 @@ fn frame(
     scene: &Scene,
     size: (u32, u32),
 ) -> (RgbaImage, FrameCheck) {
-    let d = resolve_ramp(RampRole::Diffuse, "toon").expect("built-in ramp");
-    let s = resolve_ramp(RampRole::Specular, "toon").expect("built-in ramp");
-    let ramps = renderer.upload_ramps(&d, &s);
-    let spec = FrameSpec {
-        mesh: &m.mesh,
-        edges: &m.edges,
-        scene,
+    frame_in(
+        renderer,
+        m,
         style,
-        outline: Some(OutlineStyle::Inflated),
-        diffuse: &d,
-        specular: &s,
-        width: size.0,
-        height: size.1,
-    };
-    check_frame(renderer, &m.gpu, &ramps, &spec).expect("frame renders")
+        Some(OutlineStyle::Inflated),
+        scene,
+        size,
+    )
 }
 
 fn random_frames(gpu: &Gpu) {

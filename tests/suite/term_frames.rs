@@ -7,54 +7,25 @@
 //! written another way that must pass.
 
 use crate::common;
-use crate::frames::{expect_pass, model, random_views, Model, SIZES};
+use crate::frames::{expect_pass, frame_in as frame, model, random_views, SIZES};
 use crate::gpu_test;
 
 use common::mutant;
 
-use artrender::assets::ramps::{resolve_ramp, RampRole};
 use artrender::glsl::terms::{Era, TERMS};
 use artrender::gpu::render::{OutlineStyle, Renderer, Style};
 use artrender::gpu::shaders::{ShaderFile, ShaderSources};
 use artrender::gpu::Gpu;
 use artrender::harness::es_render::term_scene;
-use artrender::harness::frames::{check_frame, FrameCheck, FrameSpec};
 use artrender::harness::lights::random_world_lighting;
 use artrender::harness::properties::VIEW_MODELS;
 use artrender::reference::scene::Scene;
 use glam::{Mat4, Quat, Vec3};
-use image::RgbaImage;
 use proptest::test_runner::TestRunner;
 use serde_json::json;
 
 /// Random views per model, each with lights of its own.
 const VIEWS: usize = 30;
-
-/// Renders and checks one frame, toon ramps for artsy shading.
-fn frame(
-    renderer: &Renderer,
-    m: &Model,
-    style: Style,
-    outline: Option<OutlineStyle>,
-    scene: &Scene,
-    size: (u32, u32),
-) -> (RgbaImage, FrameCheck) {
-    let d = resolve_ramp(RampRole::Diffuse, "toon").expect("built-in ramp");
-    let s = resolve_ramp(RampRole::Specular, "toon").expect("built-in ramp");
-    let ramps = renderer.upload_ramps(&d, &s);
-    let spec = FrameSpec {
-        mesh: &m.mesh,
-        edges: &m.edges,
-        scene,
-        style,
-        outline,
-        diffuse: &d,
-        specular: &s,
-        width: size.0,
-        height: size.1,
-    };
-    check_frame(renderer, &m.gpu, &ramps, &spec).expect("frame renders")
-}
 
 fn term_scenes(gpu: &Gpu) {
     let renderer = Renderer::new(gpu, &ShaderSources::builtin()).expect("pipelines");

@@ -24,6 +24,20 @@ fn flat_with_thickness(thickness: f32) -> Frame {
     )
 }
 
+/// Every matrix of the inflated outline the identity, as [`flat`]'s: NDC is the view-space
+/// position itself.
+fn unmoved(thickness: f32) -> WorldFrame {
+    let identity = Mat4::IDENTITY.to_cols_array_2d();
+    WorldFrame {
+        model: identity,
+        normal_matrix: identity,
+        view: identity,
+        projection: identity,
+        thickness,
+        _pad: [0.0; 3],
+    }
+}
+
 fn mesh(triangles: &[[Vec3; 3]]) -> Mesh {
     let positions: Vec<Vec3> = triangles.iter().flatten().copied().collect();
     Mesh {
@@ -296,15 +310,7 @@ fn the_inflated_outline_shows_only_where_the_surface_left_the_stencil_at_zero() 
         .iter()
         .map(|p| ((*p - centre).normalize() - Vec3::Z).normalize())
         .collect();
-    let identity = Mat4::IDENTITY.to_cols_array_2d();
-    let inflate = WorldFrame {
-        model: identity,
-        normal_matrix: identity,
-        view: identity,
-        projection: identity,
-        thickness: 0.2,
-        _pad: [0.0; 3],
-    };
+    let inflate = unmoved(0.2);
     let r = Rasterizer::new(&m, Some(OutlinePass::Inflated(&inflate)), &flat(), VP);
     let all = pixels(&r);
     let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
@@ -339,15 +345,7 @@ fn an_inflated_vertex_whose_direction_is_undefined_may_move_by_the_thickness_or_
     ];
     // Normals facing the camera: the view normal's x and y are 0.
     let m = mesh(&[t]);
-    let identity = Mat4::IDENTITY.to_cols_array_2d();
-    let inflate = WorldFrame {
-        model: identity,
-        normal_matrix: identity,
-        view: identity,
-        projection: identity,
-        thickness: 0.2,
-        _pad: [0.0; 3],
-    };
+    let inflate = unmoved(0.2);
     let r = Rasterizer::new(&m, Some(OutlinePass::Inflated(&inflate)), &flat(), VP);
     let all = pixels(&r);
     let at = |x: u32, y: u32| &all[(y * VP.width + x) as usize].0;
