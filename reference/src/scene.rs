@@ -7,7 +7,9 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::{normal_matrix, Camera, Transforms};
-use crate::lights::{self, Lighting, SpecularModel, LIGHTING_WORDS, MAX_LIGHTS};
+use crate::lights::uniforms::{
+    self as lights, Lighting, SpecularModel, LIGHTING_WORDS, MAX_LIGHTS,
+};
 
 /// A point light fixed in world space, with the course's three intensities.
 #[derive(Clone, Copy, Debug, PartialEq)]

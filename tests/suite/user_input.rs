@@ -76,7 +76,8 @@ fn a_shader_folder_without_wgsl_files_is_refused() {
             "{}: no .wgsl file of the shader interface in this folder (expected one or more of \
              common.wgsl, blinn_phong.wgsl, ramp.wgsl, silhouette.wgsl, inflate.wgsl, surface.wgsl, \
              unlit.wgsl, phong.wgsl, artsy.wgsl, outline.wgsl, capture.wgsl, outline_capture.wgsl, \
-             counter.wgsl, kernels.wgsl, lights.wgsl, lights_kernel.wgsl)",
+             counter.wgsl, kernels.wgsl, lights.wgsl, lights_kernel.wgsl, world.wgsl, \
+             normal_map.wgsl, normal_mapped.wgsl, normal_map_kernel.wgsl)",
             empty.display()
         ),
     );
