@@ -9,6 +9,7 @@
 
 use wgpu::util::DeviceExt;
 
+use crate::gpu::resources::rgba8_texture;
 use crate::gpu::Gpu;
 
 /// The normal map, the surface texture and which of the two are on, bound for one frame.
@@ -31,25 +32,7 @@ struct MapFlags {
 fn map_texture(gpu: &Gpu, image: Option<&image::RgbaImage>) -> wgpu::Texture {
     let white = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
     let image = image.unwrap_or(&white);
-    gpu.device.create_texture_with_data(
-        &gpu.queue,
-        &wgpu::TextureDescriptor {
-            label: Some("map"),
-            size: wgpu::Extent3d {
-                width: image.width(),
-                height: image.height(),
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        image.as_raw(),
-    )
+    rgba8_texture(gpu, "map", image.dimensions(), image.as_raw())
 }
 
 /// Uploads the maps of one surface: each is on where given.

@@ -100,16 +100,27 @@ pub(crate) fn target(
 
 /// A ramp as a W × 1 RGBA8 unorm texture.
 pub fn ramp_texture(gpu: &Gpu, ramp: &Ramp) -> wgpu::Texture {
-    let size = wgpu::Extent3d {
-        width: ramp.width() as u32,
-        height: 1,
-        depth_or_array_layers: 1,
-    };
+    let texels = bytemuck::cast_slice(&ramp.texels);
+    rgba8_texture(gpu, "ramp", (ramp.width() as u32, 1), texels)
+}
+
+/// A `width` × `height` RGBA8 unorm texture (no sRGB: texel values as stored) holding
+/// `texels`, row by row from the top, for sampling.
+pub(crate) fn rgba8_texture(
+    gpu: &Gpu,
+    label: &str,
+    (width, height): (u32, u32),
+    texels: &[u8],
+) -> wgpu::Texture {
     gpu.device.create_texture_with_data(
         &gpu.queue,
         &wgpu::TextureDescriptor {
-            label: Some("ramp"),
-            size,
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -118,7 +129,7 @@ pub fn ramp_texture(gpu: &Gpu, ramp: &Ramp) -> wgpu::Texture {
             view_formats: &[],
         },
         wgpu::util::TextureDataOrder::LayerMajor,
-        bytemuck::cast_slice(&ramp.texels),
+        texels,
     )
 }
 

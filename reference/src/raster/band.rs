@@ -4,6 +4,7 @@
 
 use crate::interval::Interval;
 
+use super::prim::Prim;
 use super::{
     Band, Candidate, Coverage, Outline, Pixel, PixelClass, Rasterizer, BAND_ROWS, MAX_CANDIDATES,
 };
@@ -15,42 +16,29 @@ impl Rasterizer {
         let y0 = index as u32 * BAND_ROWS;
         let y1 = (y0 + BAND_ROWS).min(self.viewport.height);
         let mut s = Slots::new((width * (y1 - y0)) as usize);
-        let at = |x: u32, y: u32| ((y - y0) * width + x) as usize;
-        let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
-
-        for &id in &self.surface_bins[index] {
-            let p = &self.surface[id as usize];
-            for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {
-                for x in p.bbox.x0..=p.bbox.x1 {
-                    let (qx, qy) = centre(x, y);
-                    let coverage = p.coverage(qx, qy);
-                    if coverage == Coverage::None {
-                        continue;
-                    }
-                    let i = at(x, y);
-                    let depth = p.depth(qx, qy);
-                    // Cleared to 1.0 and tested with Less: at 1.0 or beyond a fragment fails.
-                    if depth.lo < 1.0 {
-                        let full = coverage == Coverage::Full && depth.hi < 1.0;
-                        s.insert(
-                            i,
-                            Slot {
-                                prim: id,
-                                full,
-                                depth,
-                            },
-                        );
-                    }
-                    if p.covers_nominally(qx, qy) {
-                        let z = p.nominal_depth(qx, qy);
-                        if z < s.nominal_depth[i] {
-                            s.nominal_depth[i] = z;
-                            s.nominal[i] = Some(id);
-                        }
-                    }
+        let surface = (&self.surface[..], &self.surface_bins[index][..]);
+        self.each_covered(surface, y0, y1, |id, p, (qx, qy), coverage, i| {
+            let depth = p.depth(qx, qy);
+            // Cleared to 1.0 and tested with Less: at 1.0 or beyond a fragment fails.
+            if depth.lo < 1.0 {
+                let full = coverage == Coverage::Full && depth.hi < 1.0;
+                s.insert(
+                    i,
+                    Slot {
+                        prim: id,
+                        full,
+                        depth,
+                    },
+                );
+            }
+            if p.covers_nominally(qx, qy) {
+                let z = p.nominal_depth(qx, qy);
+                if z < s.nominal_depth[i] {
+                    s.nominal_depth[i] = z;
+                    s.nominal[i] = Some(id);
                 }
             }
-        }
+        });
 
         let mut outline = vec![Outline::No; s.count.len()];
         let mut nominal_outline = vec![false; s.count.len()];
@@ -73,39 +61,26 @@ impl Rasterizer {
         outline: &mut [Outline],
         nominal_outline: &mut [bool],
     ) {
-        let width = self.viewport.width;
-        let at = |x: u32, y: u32| ((y - y0) * width + x) as usize;
-        let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
         // The depth buffer after the surface pass lies in [lowest, highest].
         let lowest: Vec<f64> = (0..s.count.len())
             .map(|i| s.list(i).iter().map(|c| c.depth.lo).fold(1.0, f64::min))
             .collect();
         let highest: Vec<f64> = s.best_full.iter().map(|b| b.min(1.0)).collect();
-        for &id in &self.outline_bins[index] {
-            let p = &self.outline[id as usize];
-            for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {
-                for x in p.bbox.x0..=p.bbox.x1 {
-                    let (qx, qy) = centre(x, y);
-                    let coverage = p.coverage(qx, qy);
-                    if coverage == Coverage::None {
-                        continue;
-                    }
-                    let i = at(x, y);
-                    let z = p.depth(qx, qy);
-                    let (lo, hi) = (z.lo + p.bias.lo, z.hi + p.bias.hi);
-                    if coverage == Coverage::Full && hi < lowest[i] {
-                        outline[i] = Outline::Yes;
-                    } else if lo < highest[i] {
-                        outline[i] = outline[i].max(Outline::Maybe);
-                    }
-                    if p.covers_nominally(qx, qy)
-                        && p.nominal_depth(qx, qy) + p.nominal_bias < s.nominal_depth[i]
-                    {
-                        nominal_outline[i] = true;
-                    }
-                }
+        let prims = (&self.outline[..], &self.outline_bins[index][..]);
+        self.each_covered(prims, y0, y1, |_, p, (qx, qy), coverage, i| {
+            let z = p.depth(qx, qy);
+            let (lo, hi) = (z.lo + p.bias.lo, z.hi + p.bias.hi);
+            if coverage == Coverage::Full && hi < lowest[i] {
+                outline[i] = Outline::Yes;
+            } else if lo < highest[i] {
+                outline[i] = outline[i].max(Outline::Maybe);
             }
-        }
+            if p.covers_nominally(qx, qy)
+                && p.nominal_depth(qx, qy) + p.nominal_bias < s.nominal_depth[i]
+            {
+                nominal_outline[i] = true;
+            }
+        });
     }
 
     /// The inflated outline through the stencil the surface left: certainly shown where a
@@ -121,28 +96,43 @@ impl Rasterizer {
         outline: &mut [Outline],
         nominal_outline: &mut [bool],
     ) {
-        let width = self.viewport.width;
-        let at = |x: u32, y: u32| ((y - y0) * width + x) as usize;
-        let centre = |x: u32, y: u32| (f64::from(x) + 0.5, f64::from(y) + 0.5);
         let zero_certain = |i: usize| s.count[i] == 0 && !s.overflow[i];
         let zero_possible = |i: usize| s.best_full[i] == f64::INFINITY;
-        for &id in &self.outline_bins[index] {
-            let p = &self.outline[id as usize];
+        let prims = (&self.outline[..], &self.outline_bins[index][..]);
+        self.each_covered(prims, y0, y1, |_, p, (qx, qy), coverage, i| {
+            if !zero_possible(i) {
+                return;
+            }
+            outline[i] = if coverage == Coverage::Full && zero_certain(i) {
+                Outline::Yes
+            } else {
+                outline[i].max(Outline::Maybe)
+            };
+            if p.covers_nominally(qx, qy) && s.nominal[i].is_none() {
+                nominal_outline[i] = true;
+            }
+        });
+    }
+
+    /// Calls `visit(id, prim, centre, coverage, i)` for every pixel of rows `y0..y1` that a
+    /// primitive of the band's bin `(prims, bin)` may cover: the primitive's index, the pixel's
+    /// centre, the coverage class (never NONE) and the pixel's index in the band.
+    fn each_covered(
+        &self,
+        (prims, bin): (&[Prim], &[u32]),
+        y0: u32,
+        y1: u32,
+        mut visit: impl FnMut(u32, &Prim, (f64, f64), Coverage, usize),
+    ) {
+        let width = self.viewport.width;
+        for &id in bin {
+            let p = &prims[id as usize];
             for y in p.bbox.y0.max(y0)..=p.bbox.y1.min(y1 - 1) {
                 for x in p.bbox.x0..=p.bbox.x1 {
-                    let (qx, qy) = centre(x, y);
-                    let coverage = p.coverage(qx, qy);
-                    let i = at(x, y);
-                    if coverage == Coverage::None || !zero_possible(i) {
-                        continue;
-                    }
-                    outline[i] = if coverage == Coverage::Full && zero_certain(i) {
-                        Outline::Yes
-                    } else {
-                        outline[i].max(Outline::Maybe)
-                    };
-                    if p.covers_nominally(qx, qy) && s.nominal[i].is_none() {
-                        nominal_outline[i] = true;
+                    let centre = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    let coverage = p.coverage(centre.0, centre.1);
+                    if coverage != Coverage::None {
+                        visit(id, p, centre, coverage, ((y - y0) * width + x) as usize);
                     }
                 }
             }
